@@ -1,0 +1,61 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "vfa/types.h"
+
+namespace vfa::dynamics {
+
+/// Outcome of an inverse step: not every (next state, action) pair has a predecessor, and
+/// backward exploration treats that as a normal event, not an error.
+struct StepBackResult {
+  bool ok = false;       ///< A predecessor was found and written.
+  std::string message;   ///< Why not, when !ok.
+};
+
+/// A discrete-time model x+ = P+(x, u) (the paper's forward projection, eq. 4) with an optional
+/// inverse state projection x = P-(x+, u) (eq. 1), in OMPL's propagate / canPropagateBackward
+/// vocabulary. The public methods check sizes and finiteness; subclasses implement the Do* hooks
+/// (NVI). Unless a subclass says otherwise, const methods are not guaranteed thread-safe:
+/// Clone() one per thread.
+class Dynamics {
+ public:
+  virtual ~Dynamics() = default;
+
+  int state_size() const { return state_size_; }
+  int action_size() const { return action_size_; }
+  double time_step() const { return time_step_; }  ///< [s]
+  /// The admissible actions.
+  const Box& action_bounds() const { return action_bounds_; }
+
+  /// P+: writes the successor of (state, action). @throws std::invalid_argument on a size
+  /// mismatch, a null output, a non-finite input or an action outside action_bounds().
+  void Step(CRef state, CRef action, Eigen::VectorXd* next_state) const;
+
+  /// True if StepBack is available.
+  bool can_step_back() const { return DoCanStepBack(); }
+  /// P-: writes the predecessor of next_state under action, if one exists.
+  /// @throws std::invalid_argument as Step, and std::logic_error unless can_step_back().
+  StepBackResult StepBack(CRef next_state, CRef action, Eigen::VectorXd* state) const;
+
+  virtual std::unique_ptr<Dynamics> Clone() const = 0;
+
+ protected:
+  Dynamics(int state_size, int action_size, double time_step, Box action_bounds);
+
+ private:
+  void CheckArguments(const char* method, CRef state, CRef action, const void* out) const;
+  virtual void DoStep(CRef state, CRef action, Eigen::VectorXd* next_state) const = 0;
+  virtual bool DoCanStepBack() const { return false; }
+  virtual StepBackResult DoStepBack(CRef next_state, CRef action, Eigen::VectorXd* state) const;
+
+  int state_size_;
+  int action_size_;
+  double time_step_;
+  Box action_bounds_;
+};
+
+}  // namespace vfa::dynamics

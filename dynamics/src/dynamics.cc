@@ -1,0 +1,57 @@
+#include "vfa/dynamics/dynamics.h"
+
+#include <cmath>
+
+#include "vfa/assert.h"
+
+namespace vfa::dynamics {
+
+Dynamics::Dynamics(int state_size, int action_size, double time_step, Box action_bounds)
+    : state_size_(state_size),
+      action_size_(action_size),
+      time_step_(time_step),
+      action_bounds_(std::move(action_bounds)) {
+  VFA_THROW_UNLESS(state_size >= 1 && action_size >= 1,
+                   "Dynamics::Dynamics(): state and action sizes must be >= 1");
+  VFA_THROW_UNLESS(time_step > 0 && std::isfinite(time_step),
+                   "Dynamics::Dynamics(): time_step must be finite and > 0");
+  std::string error;
+  VFA_THROW_UNLESS(action_bounds_.IsValid(&error),
+                   "Dynamics::Dynamics(): invalid action bounds: " << error);
+  VFA_THROW_UNLESS(action_bounds_.dim() == action_size,
+                   "Dynamics::Dynamics(): action bounds have dimension "
+                       << action_bounds_.dim() << ", expected " << action_size);
+}
+
+void Dynamics::CheckArguments(const char* method, CRef state, CRef action, const void* out) const {
+  VFA_THROW_UNLESS(out != nullptr, "Dynamics::" << method << "(): output is null");
+  VFA_THROW_UNLESS(state.size() == state_size_, "Dynamics::" << method << "(): state has size "
+                                                             << state.size() << ", expected "
+                                                             << state_size_);
+  VFA_THROW_UNLESS(action.size() == action_size_, "Dynamics::" << method
+                                                               << "(): action has size "
+                                                               << action.size() << ", expected "
+                                                               << action_size_);
+  VFA_THROW_UNLESS(state.allFinite(), "Dynamics::" << method << "(): state is not finite");
+  VFA_THROW_UNLESS(action.allFinite(), "Dynamics::" << method << "(): action is not finite");
+  VFA_THROW_UNLESS(action_bounds_.Contains(action),
+                   "Dynamics::" << method << "(): action is outside the action bounds");
+}
+
+void Dynamics::Step(CRef state, CRef action, Eigen::VectorXd* next_state) const {
+  CheckArguments("Step", state, action, next_state);
+  DoStep(state, action, next_state);
+}
+
+StepBackResult Dynamics::StepBack(CRef next_state, CRef action, Eigen::VectorXd* state) const {
+  CheckArguments("StepBack", next_state, action, state);
+  VFA_THROW_LOGIC_UNLESS(can_step_back(),
+                         "Dynamics::StepBack(): this model has no inverse state projection");
+  return DoStepBack(next_state, action, state);
+}
+
+StepBackResult Dynamics::DoStepBack(CRef, CRef, Eigen::VectorXd*) const {
+  return {false, "not implemented"};
+}
+
+}  // namespace vfa::dynamics

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "vfa/least_squares_objective.h"
+#include "vfa/rbf_network.h"
+
+namespace vfa {
+
+/// The fit of eq. 7: residual r_k = V(z_k) - V_k for each pattern (z_k, V_k), over all parameters
+/// of an RbfNetwork. The trained vector theta has the network's parameter order except that each
+/// sigma entry is replaced by log(sigma), so that an unconstrained trainer keeps sigma > 0.
+class RbfFitObjective final : public LeastSquaresObjective {
+ public:
+  /// `network` gives the structure (shape, neuron count, input scaling); points are dim x p raw
+  /// states, one per column. The objective keeps copies.
+  /// @throws std::invalid_argument on size mismatches, no patterns or non-finite data.
+  RbfFitObjective(const RbfNetwork& network, Eigen::MatrixXd points, Eigen::VectorXd targets);
+
+  int num_parameters() const override { return network_.num_parameters(); }
+  int num_samples() const override { return static_cast<int>(targets_.size()); }
+  int residual_size() const override { return 1; }
+  bool EvaluateSample(int i, CRef theta, Eigen::Ref<Eigen::VectorXd> residual,
+                      Eigen::MatrixXd* jacobian) const override;
+  /// The fused kernel RbfNetwork::SquaredError, chain-ruled to log sigma.
+  bool EvaluateCostAndGradient(CRef theta, double* cost, Eigen::VectorXd* gradient) const override;
+
+  /// theta of `network` (log sigma in place of sigma).
+  static Eigen::VectorXd ThetaFromNetwork(const RbfNetwork& network);
+  /// Writes theta into `network` (same structure as this objective's). Returns false, leaving
+  /// it unchanged, if theta is not finite or a sigma overflows.
+  bool ApplyTheta(CRef theta, RbfNetwork* network) const;
+
+  const Eigen::MatrixXd& points() const { return points_; }
+  const Eigen::VectorXd& targets() const { return targets_; }
+
+ private:
+  RbfNetwork network_;
+  Eigen::MatrixXd points_;
+  Eigen::VectorXd targets_;
+  Eigen::ArrayXd is_sigma_;  // 1 where theta holds a log sigma, 0 elsewhere.
+};
+
+}  // namespace vfa

@@ -1,0 +1,18 @@
+#pragma once
+
+/// @file
+/// Umbrella header: the whole public API of vfa.
+
+#include "vfa/assert.h"
+#include "vfa/atomic_file.h"
+#include "vfa/least_squares_objective.h"
+#include "vfa/rbf_fit_objective.h"
+#include "vfa/rbf_fitter.h"
+#include "vfa/rbf_network.h"
+#include "vfa/structure_adaptation.h"
+#include "vfa/trainer.h"
+#include "vfa/types.h"
+#include "vfa/version.h"
+
+#include "vfa/solvers/rprop_trainer.h"
+#include "vfa/dynamics/dynamics.h"

@@ -1,0 +1,25 @@
+#include "vfa/least_squares_objective.h"
+
+#include <cmath>
+
+namespace vfa {
+
+bool LeastSquaresObjective::EvaluateCostAndGradient(CRef theta, double* cost,
+                                                    Eigen::VectorXd* gradient) const {
+  const int m = residual_size();
+  Eigen::VectorXd residual(m);
+  Eigen::MatrixXd jacobian;
+  double total = 0.0;
+  if (gradient != nullptr) gradient->setZero(num_parameters());
+  for (int i = 0; i < num_samples(); ++i) {
+    if (!EvaluateSample(i, theta, residual, gradient != nullptr ? &jacobian : nullptr)) {
+      return false;
+    }
+    total += 0.5 * residual.squaredNorm();
+    if (gradient != nullptr) gradient->noalias() += jacobian.transpose() * residual;
+  }
+  *cost = total;
+  return std::isfinite(total);
+}
+
+}  // namespace vfa

@@ -1,0 +1,81 @@
+#include "vfa/rbf_fit_objective.h"
+
+#include <cmath>
+#include <utility>
+
+#include "vfa/assert.h"
+
+namespace vfa {
+namespace {
+
+Eigen::ArrayXd SigmaMask(const RbfNetwork& network) {
+  Eigen::ArrayXd mask = Eigen::ArrayXd::Zero(network.num_parameters());
+  const int block = network.parameters_per_neuron();
+  for (int i = 0; i < network.num_neurons(); ++i) {
+    mask.segment(i * block + network.dim(), network.sigma_size()).setOnes();
+  }
+  return mask;
+}
+
+}  // namespace
+
+RbfFitObjective::RbfFitObjective(const RbfNetwork& network, Eigen::MatrixXd points,
+                                 Eigen::VectorXd targets)
+    : network_(network), points_(std::move(points)), targets_(std::move(targets)) {
+  VFA_THROW_UNLESS(points_.rows() == network_.dim(),
+                   "RbfFitObjective::RbfFitObjective(): points have "
+                       << points_.rows() << " rows, the network has dimension " << network_.dim());
+  VFA_THROW_UNLESS(points_.cols() == targets_.size(),
+                   "RbfFitObjective::RbfFitObjective(): " << points_.cols() << " points but "
+                                                          << targets_.size() << " targets");
+  VFA_THROW_UNLESS(targets_.size() > 0, "RbfFitObjective::RbfFitObjective(): no patterns");
+  VFA_THROW_UNLESS(points_.allFinite() && targets_.allFinite(),
+                   "RbfFitObjective::RbfFitObjective(): patterns are not finite");
+  is_sigma_ = SigmaMask(network_);
+}
+
+Eigen::VectorXd RbfFitObjective::ThetaFromNetwork(const RbfNetwork& network) {
+  const Eigen::ArrayXd mask = SigmaMask(network);
+  Eigen::ArrayXd params = network.parameters().array();
+  return (mask > 0).select(params.log(), params).matrix();
+}
+
+bool RbfFitObjective::ApplyTheta(CRef theta, RbfNetwork* network) const {
+  if (theta.size() != network_.num_parameters() || !theta.allFinite()) return false;
+  const Eigen::VectorXd params = (is_sigma_ > 0).select(theta.array().exp(), theta.array()).matrix();
+  // exp of a large log sigma overflows to inf; exp of a very negative one underflows to 0.
+  if (!params.allFinite() || ((is_sigma_ > 0) && (params.array() <= 0.0)).any()) return false;
+  network->set_parameters(params);
+  return true;
+}
+
+bool RbfFitObjective::EvaluateCostAndGradient(CRef theta, double* cost,
+                                              Eigen::VectorXd* gradient) const {
+  RbfNetwork network = network_;
+  if (!ApplyTheta(theta, &network)) return false;
+  *cost = network.SquaredError(points_, targets_, gradient);
+  if (gradient != nullptr) {
+    // d/dlog(sigma) = sigma d/dsigma.
+    const Eigen::ArrayXd params = network.parameters().array();
+    gradient->array() = (is_sigma_ > 0).select(gradient->array() * params, gradient->array());
+    if (!gradient->allFinite()) return false;
+  }
+  return std::isfinite(*cost);
+}
+
+bool RbfFitObjective::EvaluateSample(int i, CRef theta, Eigen::Ref<Eigen::VectorXd> residual,
+                                     Eigen::MatrixXd* jacobian) const {
+  if (i < 0 || i >= num_samples() || residual.size() != 1) return false;
+  RbfNetwork network = network_;
+  if (!ApplyTheta(theta, &network)) return false;
+  residual(0) = network.Evaluate(points_.col(i)) - targets_(i);
+  if (jacobian != nullptr) {
+    const Eigen::ArrayXd params = network.parameters().array();
+    Eigen::ArrayXd row = network.ParameterGradient(points_.col(i)).array();
+    row = (is_sigma_ > 0).select(row * params, row);
+    *jacobian = row.matrix().transpose();
+  }
+  return std::isfinite(residual(0));
+}
+
+}  // namespace vfa
