@@ -3,9 +3,11 @@ function(vfa_set_warnings target)
   target_compile_options(${target} PRIVATE $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow
                                            -Wnon-virtual-dtor>)
   # GCC 12 reports false positives inside its own AVX-512 intrinsics when Eigen's packet math
-  # is inlined with -march=native on AVX-512 hosts.
+  # is inlined with -march=native on AVX-512 hosts (uninitialised masks, and 512-bit loads on
+  # small fixed-size vectors in size-guarded dead branches).
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(${target} PRIVATE $<BUILD_INTERFACE:-Wno-maybe-uninitialized>)
+    target_compile_options(${target} PRIVATE
+                           $<BUILD_INTERFACE:-Wno-maybe-uninitialized -Wno-array-bounds>)
   endif()
   if(VFA_WERROR)
     target_compile_options(${target} PRIVATE $<BUILD_INTERFACE:-Werror>)

@@ -16,3 +16,13 @@ configure_file(include/vfa/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/vfa/
 target_include_directories(vfa_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/vfa/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vfa)
+
+# Eigen objects cross vfa's library boundary (returned by value, freed by the caller). Eigen's
+# heap allocator depends on the SIMD flags of each translation unit: under AVX or AVX-512 it
+# over-allocates and offsets the pointer, under SSE2 it calls malloc directly, so a vector
+# allocated inside a -march=native libvfa and freed by a portable program corrupts the heap.
+# Pinning the assumed alignment to malloc's own 16 bytes and telling Eigen that malloc already
+# provides it makes every translation unit use plain malloc/free. Eigen then uses unaligned
+# packet loads on heap data, which cost the same as aligned ones on AVX2/AVX-512 hardware.
+# Exported, so consumers compile with the same settings.
+target_compile_definitions(vfa_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)

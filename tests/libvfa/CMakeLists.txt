@@ -1,0 +1,4 @@
+vfa_add_test(rbf_network_test DEPS vfa_core)
+vfa_add_test(rbf_network_io_test DEPS vfa_core)
+vfa_add_test(rbf_fit_objective_test DEPS vfa_core)
+vfa_add_test(structure_adaptation_test DEPS vfa_core vfa_solvers)

@@ -1,0 +1,85 @@
+#include "vfa/rbf_fit_objective.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "testing/gradient_check.h"
+#include "testing/problems.h"
+
+namespace vfa {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+class RbfFitObjectiveTest : public ::testing::TestWithParam<RbfNetwork::Shape> {};
+INSTANTIATE_TEST_SUITE_P(BothShapes, RbfFitObjectiveTest,
+                         ::testing::Values(RbfNetwork::Shape::kIsotropic,
+                                           RbfNetwork::Shape::kDiagonal));
+
+TEST_P(RbfFitObjectiveTest, ThetaRoundTripsThroughLogSigma) {
+  const RbfNetwork network = testing::RandomNetwork(3, GetParam(), 7, 3);
+  const RbfFitObjective objective(network, testing::UniformPoints(3, 10, 1), Eigen::VectorXd::Zero(10));
+  const Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(network);
+  RbfNetwork copy = network;
+  ASSERT_TRUE(objective.ApplyTheta(theta + 0 * theta, &copy));
+  EXPECT_LT((copy.parameters() - network.parameters()).lpNorm<Eigen::Infinity>(), 1e-15);
+  // log sigma may go negative: sigma stays positive.
+  Eigen::VectorXd shifted = theta;
+  shifted(3) = -5.0;  // log sigma of neuron 0
+  ASSERT_TRUE(objective.ApplyTheta(shifted, &copy));
+  EXPECT_NEAR(copy.sigma(0)(0), std::exp(-5.0), 1e-18);
+}
+
+TEST_P(RbfFitObjectiveTest, GradientMatchesCentralDifferencesInTheta) {
+  const RbfNetwork network = testing::RandomNetwork(2, GetParam(), 8, 13);
+  const Eigen::MatrixXd points = testing::UniformPoints(2, 40, 2);
+  const RbfFitObjective objective(network, points,
+                                  testing::EvaluateTarget(&testing::BumpPlusSine, points));
+  const Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(network);
+  double cost;
+  Eigen::VectorXd gradient;
+  ASSERT_TRUE(objective.EvaluateCostAndGradient(theta, &cost, &gradient));
+  const Eigen::VectorXd numeric = testing::CentralDifferenceGradient(
+      [&](const Eigen::VectorXd& t) {
+        double c;
+        EXPECT_TRUE(objective.EvaluateCostAndGradient(t, &c, nullptr));
+        return c;
+      },
+      theta);
+  EXPECT_LT(testing::MaxRelativeError(gradient, numeric), 1e-7);
+}
+
+TEST_P(RbfFitObjectiveTest, FusedKernelEqualsPerSampleJacobians) {
+  const RbfNetwork network = testing::RandomNetwork(3, GetParam(), 6, 23);
+  const Eigen::MatrixXd points = testing::UniformPoints(3, 25, 5);
+  const RbfFitObjective objective(network, points, Eigen::VectorXd::LinSpaced(25, -1, 1));
+  const Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(network);
+  double fused_cost, loop_cost;
+  Eigen::VectorXd fused, loop;
+  ASSERT_TRUE(objective.EvaluateCostAndGradient(theta, &fused_cost, &fused));
+  // The base-class default: sum over EvaluateSample's residuals and Jacobian rows.
+  ASSERT_TRUE(objective.LeastSquaresObjective::EvaluateCostAndGradient(theta, &loop_cost, &loop));
+  EXPECT_NEAR(fused_cost, loop_cost, 1e-12);
+  EXPECT_LT(testing::MaxRelativeError(fused, loop), 1e-12);
+}
+
+TEST(RbfFitObjectiveTest, RejectsBadPatternsAndReportsBadTheta) {
+  const RbfNetwork network = testing::RandomNetwork(2, RbfNetwork::Shape::kIsotropic, 3, 1);
+  EXPECT_THAT([&] { RbfFitObjective(network, Eigen::MatrixXd::Zero(3, 5), Eigen::VectorXd::Zero(5)); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("points have 3 rows")));
+  EXPECT_THAT([&] { RbfFitObjective(network, Eigen::MatrixXd::Zero(2, 5), Eigen::VectorXd::Zero(4)); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("5 points but 4 targets")));
+  Eigen::VectorXd targets = Eigen::VectorXd::Zero(5);
+  targets(2) = std::nan("");
+  EXPECT_THAT([&] { RbfFitObjective(network, Eigen::MatrixXd::Zero(2, 5), targets); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("not finite")));
+  const RbfFitObjective objective(network, Eigen::MatrixXd::Zero(2, 5), Eigen::VectorXd::Zero(5));
+  Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(network);
+  theta(2) = 1e6;  // log sigma: exp overflows
+  double cost;
+  EXPECT_FALSE(objective.EvaluateCostAndGradient(theta, &cost, nullptr));
+}
+
+}  // namespace
+}  // namespace vfa

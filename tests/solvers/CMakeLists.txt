@@ -1,0 +1,1 @@
+vfa_add_test(rprop_trainer_test DEPS vfa_solvers)

@@ -1,0 +1,80 @@
+#pragma once
+
+// Known-answer problems for trainer and network tests.
+
+#include <cmath>
+#include <random>
+#include <utility>
+#include <Eigen/QR>
+
+#include <Eigen/Core>
+
+#include "vfa/least_squares_objective.h"
+#include "vfa/rbf_network.h"
+
+namespace vfa::testing {
+
+/// Uniform points in [0, 1]^dim, one per column, from a seeded generator (own transform, so the
+/// same on every standard library).
+inline Eigen::MatrixXd UniformPoints(int dim, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Eigen::MatrixXd points(dim, count);
+  for (int j = 0; j < count; ++j) {
+    for (int k = 0; k < dim; ++k) points(k, j) = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  }
+  return points;
+}
+
+/// The 2-D training target of the foundation issue: a Gaussian bump plus a sine,
+/// f(x, y) = exp(-((x - 0.5)^2 + (y - 0.5)^2) / 0.08) + 0.3 sin(2 pi x).
+inline double BumpPlusSine(const Eigen::Ref<const Eigen::VectorXd>& z) {
+  const double dx = z(0) - 0.5, dy = z(1) - 0.5;
+  return std::exp(-(dx * dx + dy * dy) / 0.08) + 0.3 * std::sin(2 * M_PI * z(0));
+}
+
+inline Eigen::VectorXd EvaluateTarget(double (*f)(const Eigen::Ref<const Eigen::VectorXd>&),
+                                      const Eigen::MatrixXd& points) {
+  Eigen::VectorXd values(points.cols());
+  for (Eigen::Index j = 0; j < points.cols(); ++j) values(j) = f(points.col(j));
+  return values;
+}
+
+/// A random network with well-conditioned parameters (centres in [0, 1], widths in
+/// [0.2, 0.6], weights in [-1, 1], thresholds in [-0.1, 0.1]).
+inline RbfNetwork RandomNetwork(int dim, RbfNetwork::Shape shape, int neurons,
+                                std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto uniform = [&rng](double lo, double hi) {
+    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  };
+  RbfNetwork network(dim, shape);
+  for (int i = 0; i < neurons; ++i) {
+    Eigen::VectorXd mu(dim), sigma(network.sigma_size());
+    for (int k = 0; k < dim; ++k) mu(k) = uniform(0, 1);
+    for (int k = 0; k < sigma.size(); ++k) sigma(k) = uniform(0.2, 0.6);
+    network.AddNeuron(mu, sigma, uniform(-1, 1), uniform(-0.1, 0.1));
+  }
+  return network;
+}
+
+/// Linear least squares r = A theta - b with a known minimiser (A full column rank).
+class LinearLeastSquares final : public LeastSquaresObjective {
+ public:
+  LinearLeastSquares(Eigen::MatrixXd a, Eigen::VectorXd b) : a_(std::move(a)), b_(std::move(b)) {}
+  int num_parameters() const override { return static_cast<int>(a_.cols()); }
+  int num_samples() const override { return static_cast<int>(a_.rows()); }
+  int residual_size() const override { return 1; }
+  bool EvaluateSample(int i, CRef theta, Eigen::Ref<Eigen::VectorXd> residual,
+                      Eigen::MatrixXd* jacobian) const override {
+    residual(0) = a_.row(i).dot(theta) - b_(i);
+    if (jacobian != nullptr) *jacobian = a_.row(i);
+    return true;
+  }
+  Eigen::VectorXd Minimizer() const { return a_.colPivHouseholderQr().solve(b_); }
+
+ private:
+  Eigen::MatrixXd a_;
+  Eigen::VectorXd b_;
+};
+
+}  // namespace vfa::testing
