@@ -1,1 +1,3 @@
+find_package(benchmark REQUIRED)
 
+vfa_add_benchmark(rbf_network_benchmark DEPS vfa_core vfa_solvers)

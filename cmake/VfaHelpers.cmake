@@ -17,7 +17,7 @@ endfunction()
 # Code generation flags shared by every vfa target (not exported: consumers choose their own).
 function(vfa_set_codegen target)
   if(VFA_NATIVE)
-    target_compile_options(${target} PRIVATE $<BUILD_INTERFACE:-march=native>)
+    target_compile_options(${target} PRIVATE $<BUILD_INTERFACE:-march=native -mprefer-vector-width=512>)
   endif()
   if(VFA_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all

@@ -4,19 +4,14 @@
 #include <cmath>
 #include <vector>
 
+#include "rbf_kernel.h"
 #include "vfa/assert.h"
 
 namespace vfa {
 namespace {
 
-// Neuron counts are rounded up to this many so the kernels always work on whole AVX packets of
-// doubles; padding neurons have w = 0 and precision 0, so they add exactly 0.
-constexpr int kPacket = 4;
-// Neurons processed per inner block: the per-block scratch (two arrays of this size) lives on
-// the stack and in L1, which is what keeps single-point evaluation allocation-free.
-constexpr int kBlock = 256;
-
-using ArrayBlock = Eigen::Array<double, kBlock, 1>;
+constexpr int kPacket = internal::kRbfPacket;
+constexpr int kBlock = internal::kRbfBlock;
 
 bool AllPositive(const Eigen::VectorXd& x) { return (x.array() > 0.0).all(); }
 
@@ -164,32 +159,20 @@ double RbfNetwork::threshold(int index) const {
   return thresholds_(index);
 }
 
-// The kernel: sum_i w_i exp(-q_i(u)) over neurons, in blocks of kBlock, with Eigen's vectorised
-// exp. q_i = precision_i |u - mu_i|^2 (isotropic) or sum_k precision_ik (u_k - mu_ik)^2.
+// The kernel: sum_i w_i exp(-q_i(u)) over neurons, in blocks of kBlock on stack scratch.
 double RbfNetwork::EvaluateFeature(const double* u) const {
   const int total = padded_count();
-  double sum = 0.0;
-  ArrayBlock q;
+  const long stride = static_cast<long>(centers_.rows());
+  const bool diagonal = shape_ == Shape::kDiagonal;
+  alignas(64) double q[kBlock];
+  alignas(64) double lanes[kPacket] = {};
   for (int start = 0; start < total; start += kBlock) {
     const int len = std::min(kBlock, total - start);
-    auto qb = q.head(len);
-    if (shape_ == Shape::kIsotropic) {
-      qb = (centers_.col(0).segment(start, len).array() - u[0]).square();
-      for (int k = 1; k < dim_; ++k) {
-        qb += (centers_.col(k).segment(start, len).array() - u[k]).square();
-      }
-      qb *= precision_.col(0).segment(start, len).array();
-    } else {
-      qb = (centers_.col(0).segment(start, len).array() - u[0]).square() *
-           precision_.col(0).segment(start, len).array();
-      for (int k = 1; k < dim_; ++k) {
-        qb += (centers_.col(k).segment(start, len).array() - u[k]).square() *
-              precision_.col(k).segment(start, len).array();
-      }
-    }
-    sum += (weights_.segment(start, len).array() * (-qb).exp()).sum();
+    internal::WeightedGaussians(centers_.data(), precision_.data(), weights_.data(), dim_,
+                                diagonal, stride, start, len, u, q);
+    internal::AccumulateLanes(q, len, lanes);
   }
-  return sum - threshold_sum_;
+  return internal::SumLanes(lanes) - threshold_sum_;
 }
 
 double RbfNetwork::Evaluate(const Eigen::VectorXd& z) const {
@@ -330,11 +313,8 @@ double RbfNetwork::SquaredError(const Eigen::Ref<const Eigen::MatrixXd>& points,
         g += d2 * precision_.col(k).head(total).array();
       }
     }
-    if (shape_ == Shape::kIsotropic) {
-      g = (-dist2 * precision_.col(0).head(total).array()).exp();
-    } else {
-      g = (-g).exp();
-    }
+    if (shape_ == Shape::kIsotropic) g = dist2 * precision_.col(0).head(total).array();
+    internal::ExpNegativeInPlace(total, g.data());
     const double value = (weights_.head(total).array() * g).sum() - threshold_sum_;
     const double r = value - targets(j);
     cost += 0.5 * r * r;

@@ -1,0 +1,183 @@
+#pragma once
+
+// The vectorised inner loops of RbfNetwork (private to libvfa). They are written as plain loops
+// over fixed-size blocks of neurons with no cross-iteration dependence, which GCC and Clang turn
+// into full-width SIMD code at -O2/-O3 for whatever ISA the build targets (SSE2, AVX2 + FMA or
+// AVX-512); no intrinsics, so the portable build (-DVFA_NATIVE=OFF) is the same code.
+
+#include <cstdint>
+#include <cstring>
+
+// The exp must be inlined into the neuron loops for them to vectorise; GCC's inliner gives up
+// on some instantiations by itself.
+#if defined(__GNUC__)
+#define VFA_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define VFA_ALWAYS_INLINE inline
+#endif
+
+namespace vfa::internal {
+
+// Neuron counts are padded to this many (the widest SIMD width, 8 doubles on AVX-512); padding
+// neurons have w = 0 and zero precision, so they add exactly 0 to every sum.
+constexpr int kRbfPacket = 8;
+// Neurons per block: the per-block scratch fits in L1 and on the stack.
+constexpr int kRbfBlock = 256;
+
+VFA_ALWAYS_INLINE double BitsToDouble(std::uint64_t bits) {
+  double value;
+  std::memcpy(&value, &bits, sizeof(value));
+  return value;
+}
+VFA_ALWAYS_INLINE std::uint64_t DoubleToBits(double value) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &value, sizeof(bits));
+  return bits;
+}
+
+/// exp(-q) for q >= 0 with a relative error of about 2 ulp (Cody-Waite reduction by ln 2 and a
+/// degree-13 Taylor polynomial on |r| <= ln(2)/2, whose truncation error is below 1e-17).
+/// Arguments beyond 708 are clamped (exp(-708) = 3e-308, negligible next to any weight), which
+/// keeps 2^n a normal number and the code branch-free.
+VFA_ALWAYS_INLINE double ExpNegative(double q) {
+  constexpr double kLog2e = 1.4426950408889634;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // high bits of ln 2 (fdlibm)
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;  // ln 2 - kLn2Hi
+  constexpr double kShifter = 0x1.8p52;  // adding it rounds to an integer kept in the low bits
+  double x = -q;
+  x = x < -708.0 ? -708.0 : x;
+  const double shifted = x * kLog2e + kShifter;
+  const double n = shifted - kShifter;
+  const double r = (x - n * kLn2Hi) - n * kLn2Lo;
+  // Horner form of sum_{k=0}^{13} r^k / k!.
+  double p = 1.0 / 6227020800.0;
+  p = p * r + 1.0 / 479001600.0;
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  // The low bits of `shifted` hold n in two's complement; 2^n has exponent field n + 1023.
+  const std::uint64_t n_bits = DoubleToBits(shifted) - DoubleToBits(kShifter);
+  const double two_to_n = BitsToDouble((n_bits + 1023u) << 52);
+  return p * two_to_n;
+}
+
+/// q_i for neurons [start, start + len) at feature point u:
+/// isotropic: precision_i * sum_k (mu_ik - u_k)^2; diagonal: sum_k precision_ik (mu_ik - u_k)^2.
+/// `centers` and `precision` are column-major (rows = neurons, `stride` = rows per column).
+inline void Exponents(const double* centers, const double* precision, int dim, bool diagonal,
+                      long stride, int start, int len, const double* u, double* q) {
+  for (int i = 0; i < len; ++i) q[i] = 0.0;
+  for (int k = 0; k < dim; ++k) {
+    const double* c = centers + k * stride + start;
+    const double uk = u[k];
+    if (diagonal) {
+      const double* p = precision + k * stride + start;
+      for (int i = 0; i < len; ++i) {
+        const double t = c[i] - uk;
+        q[i] += t * t * p[i];
+      }
+    } else {
+      for (int i = 0; i < len; ++i) {
+        const double t = c[i] - uk;
+        q[i] += t * t;
+      }
+    }
+  }
+  if (!diagonal) {
+    const double* p = precision + start;
+    for (int i = 0; i < len; ++i) q[i] *= p[i];
+  }
+}
+
+/// g_i = exp(-q_i), in place.
+inline void ExpNegativeInPlace(int len, double* q) {
+  for (int i = 0; i < len; ++i) q[i] = ExpNegative(q[i]);
+}
+
+/// One fused pass for neurons [start, start + len): out_i = w_i exp(-q_i(u)), with the input
+/// dimension D a compile-time constant so the loop over dimensions unrolls into registers and
+/// the whole body vectorises over neurons (no q array written and re-read per dimension).
+template <int D, bool kDiagonal>
+inline void WeightedGaussiansFixedDim(const double* centers, const double* precision,
+                                      const double* weights, long stride, int start, int len,
+                                      const double* u, double* __restrict out) {
+  const double* __restrict c[D];
+  const double* __restrict p[D];
+  double uk[D];
+  for (int k = 0; k < D; ++k) {
+    c[k] = centers + k * stride + start;
+    p[k] = precision + (kDiagonal ? k * stride : 0) + start;
+    uk[k] = u[k];
+  }
+  const double* __restrict w = weights + start;
+  for (int i = 0; i < len; ++i) {
+    double q = 0.0;
+    for (int k = 0; k < D; ++k) {
+      const double t = c[k][i] - uk[k];
+      if constexpr (kDiagonal) {
+        q += t * t * p[k][i];
+      } else {
+        q += t * t;
+      }
+    }
+    if constexpr (!kDiagonal) q *= p[0][i];
+    out[i] = w[i] * ExpNegative(q);
+  }
+}
+
+/// out_i = w_i exp(-q_i(u)) for any dimension: the fixed-dimension kernel for D <= 8 (the paper's
+/// states have 2 and 5 dimensions), the blocked generic one beyond.
+inline void WeightedGaussians(const double* centers, const double* precision,
+                              const double* weights, int dim, bool diagonal, long stride,
+                              int start, int len, const double* u, double* out) {
+#define VFA_RBF_CASE(D)                                                                      \
+  case D:                                                                                    \
+    if (diagonal) {                                                                          \
+      WeightedGaussiansFixedDim<D, true>(centers, precision, weights, stride, start, len, u, \
+                                         out);                                               \
+    } else {                                                                                 \
+      WeightedGaussiansFixedDim<D, false>(centers, precision, weights, stride, start, len, u, \
+                                          out);                                              \
+    }                                                                                        \
+    return;
+  switch (dim) {
+    VFA_RBF_CASE(1)
+    VFA_RBF_CASE(2)
+    VFA_RBF_CASE(3)
+    VFA_RBF_CASE(4)
+    VFA_RBF_CASE(5)
+    VFA_RBF_CASE(6)
+    VFA_RBF_CASE(7)
+    VFA_RBF_CASE(8)
+    default:
+      break;
+  }
+#undef VFA_RBF_CASE
+  Exponents(centers, precision, dim, diagonal, stride, start, len, u, out);
+  ExpNegativeInPlace(len, out);
+  for (int i = 0; i < len; ++i) out[i] *= weights[start + i];
+}
+
+/// sum of kRbfPacket-lane partial sums of x (len a multiple of kRbfPacket).
+inline void AccumulateLanes(const double* x, int len, double* lanes) {
+  for (int i = 0; i < len; i += kRbfPacket) {
+    for (int l = 0; l < kRbfPacket; ++l) lanes[l] += x[i + l];
+  }
+}
+
+inline double SumLanes(const double* lanes) {
+  double total = 0.0;
+  for (int l = 0; l < kRbfPacket; ++l) total += lanes[l];
+  return total;
+}
+
+}  // namespace vfa::internal
