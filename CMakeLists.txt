@@ -37,10 +37,11 @@ add_subdirectory(dynamics)
 add_subdirectory(solvers)
 
 # The umbrella target outside programs link: vfa::vfa.
-add_library(vfa INTERFACE)
-add_library(vfa::vfa ALIAS vfa)
-target_link_libraries(vfa INTERFACE vfa_core vfa_dynamics vfa_solvers)
-install(TARGETS vfa EXPORT vfaTargets)
+add_library(vfa_all INTERFACE)
+add_library(vfa::vfa ALIAS vfa_all)
+target_link_libraries(vfa_all INTERFACE vfa_core vfa_dynamics vfa_solvers)
+set_target_properties(vfa_all PROPERTIES EXPORT_NAME vfa)
+install(TARGETS vfa_all EXPORT vfaTargets)
 
 if(VFA_BUILD_EXPERIMENTS)
   add_subdirectory(experiments)

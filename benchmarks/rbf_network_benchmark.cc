@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "vfa/random.h"
 #include "vfa/rbf_fit_objective.h"
 #include "vfa/rbf_network.h"
 #include "vfa/solvers/rprop_trainer.h"
@@ -21,12 +22,9 @@ constexpr int kDim = 5;
 constexpr int kPoints = 256;  // points per EvaluateBatch call
 
 Eigen::MatrixXd UniformPoints(int dim, int count, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  Eigen::MatrixXd points(dim, count);
-  for (int j = 0; j < count; ++j) {
-    for (int k = 0; k < dim; ++k) points(k, j) = static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  }
-  return points;
+  vfa::Rng rng(seed);
+  return vfa::UniformPoints(vfa::Box(Eigen::VectorXd::Zero(dim), Eigen::VectorXd::Ones(dim)), count,
+                            &rng);
 }
 
 // Neurons spread over [0, 1]^5 with widths 0.1..0.3, so that exp arguments span the range a

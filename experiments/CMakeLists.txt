@@ -1,1 +1,30 @@
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
+# Shared experiment plumbing: config archives, output directories, results and plots.
+add_library(vfa_experiments_common STATIC
+  common/config_archive.cc
+  common/output.cc
+  common/svg_plot.cc)
+target_include_directories(vfa_experiments_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vfa_experiments_common PUBLIC vfa_core nlohmann_json::nlohmann_json)
+set_target_properties(vfa_experiments_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+vfa_set_warnings(vfa_experiments_common)
+vfa_set_codegen(vfa_experiments_common)
+
+# The experiments themselves, as a library so tests can run them without the CLI.
+add_library(vfa_experiments STATIC
+  demo/demo.cc)
+target_link_libraries(vfa_experiments PUBLIC vfa_experiments_common vfa_core vfa_solvers vfa_dynamics)
+set_target_properties(vfa_experiments PROPERTIES POSITION_INDEPENDENT_CODE ON)
+vfa_set_warnings(vfa_experiments)
+vfa_set_codegen(vfa_experiments)
+
+add_executable(vfa_cli
+  vfa_main.cc
+  demo/demo_command.cc)
+target_link_libraries(vfa_cli PRIVATE vfa_experiments CLI11::CLI11)
+set_target_properties(vfa_cli PROPERTIES OUTPUT_NAME vfa)
+vfa_set_warnings(vfa_cli)
+vfa_set_codegen(vfa_cli)
+install(TARGETS vfa_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

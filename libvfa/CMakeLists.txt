@@ -2,6 +2,7 @@ vfa_add_library(core
   SOURCES
     src/atomic_file.cc
     src/least_squares_objective.cc
+    src/random.cc
     src/rbf_fit_objective.cc
     src/rbf_fitter.cc
     src/rbf_network.cc

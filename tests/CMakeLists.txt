@@ -8,3 +8,6 @@ target_link_libraries(vfa_testing INTERFACE vfa_core)
 
 add_subdirectory(libvfa)
 add_subdirectory(solvers)
+if(VFA_BUILD_EXPERIMENTS)
+  add_subdirectory(experiments)
+endif()

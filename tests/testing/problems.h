@@ -10,19 +10,15 @@
 #include <Eigen/Core>
 
 #include "vfa/least_squares_objective.h"
+#include "vfa/random.h"
 #include "vfa/rbf_network.h"
 
 namespace vfa::testing {
 
-/// Uniform points in [0, 1]^dim, one per column, from a seeded generator (own transform, so the
-/// same on every standard library).
+/// Uniform points in [0, 1]^dim, one per column, from a seeded generator.
 inline Eigen::MatrixXd UniformPoints(int dim, int count, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  Eigen::MatrixXd points(dim, count);
-  for (int j = 0; j < count; ++j) {
-    for (int k = 0; k < dim; ++k) points(k, j) = static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  }
-  return points;
+  Rng rng(seed);
+  return vfa::UniformPoints(Box(Eigen::VectorXd::Zero(dim), Eigen::VectorXd::Ones(dim)), count, &rng);
 }
 
 /// The 2-D training target of the foundation issue: a Gaussian bump plus a sine,
@@ -43,10 +39,8 @@ inline Eigen::VectorXd EvaluateTarget(double (*f)(const Eigen::Ref<const Eigen::
 /// [0.2, 0.6], weights in [-1, 1], thresholds in [-0.1, 0.1]).
 inline RbfNetwork RandomNetwork(int dim, RbfNetwork::Shape shape, int neurons,
                                 std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  auto uniform = [&rng](double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  };
+  Rng rng(seed);
+  auto uniform = [&rng](double lo, double hi) { return Uniform(lo, hi, &rng); };
   RbfNetwork network(dim, shape);
   for (int i = 0; i < neurons; ++i) {
     Eigen::VectorXd mu(dim), sigma(network.sigma_size());

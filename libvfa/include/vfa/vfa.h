@@ -6,6 +6,7 @@
 #include "vfa/assert.h"
 #include "vfa/atomic_file.h"
 #include "vfa/least_squares_objective.h"
+#include "vfa/random.h"
 #include "vfa/rbf_fit_objective.h"
 #include "vfa/rbf_fitter.h"
 #include "vfa/rbf_network.h"

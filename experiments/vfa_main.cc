@@ -1,0 +1,30 @@
+// The vfa experiments CLI: git-style subcommands (docs/cli.md).
+
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "demo/demo_command.h"
+#include "vfa/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vfa " VFA_VERSION_STRING
+               ": radial-basis value functions and inverse state projection "
+               "(Buck, Beetz & Schmitt 2002)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", VFA_VERSION_STRING);
+  vfa::experiments::RegisterDemoCommand(&app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "vfa: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vfa: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

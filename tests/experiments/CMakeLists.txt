@@ -1,0 +1,12 @@
+vfa_add_test(demo_test DEPS vfa_experiments LABEL smoke)
+
+# The CLI's contract: a bad option exits 2 with a message, --dump-config prints the config.
+add_test(NAME cli_rejects_unknown_key COMMAND vfa_cli demo --set no_such_key=1)
+set_tests_properties(cli_rejects_unknown_key PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "unknown key 'no_such_key'")
+add_test(NAME cli_rejects_bad_value COMMAND vfa_cli demo --set rounds=0)
+set_tests_properties(cli_rejects_bad_value PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "rounds must be >= 1")
+add_test(NAME cli_dump_config COMMAND vfa_cli demo --dump-config --set neurons=7)
+set_tests_properties(cli_dump_config PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "\"neurons\": 7")
