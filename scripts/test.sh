@@ -14,8 +14,10 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DVFA_WERROR=ON
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
-echo "== ASan + UBSan build of the unit tests"
+# The portable code path (-DVFA_NATIVE=OFF) is the one instrumented, so it is tested too.
+echo "== ASan + UBSan build of the unit tests (portable, no -march=native)"
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVFA_SANITIZE=ON -DVFA_WERROR=ON \
+      -DVFA_NATIVE=OFF \
       -DVFA_BUILD_BENCHMARKS=OFF -DVFA_BUILD_EXPERIMENTS=OFF
 cmake --build build-sanitize -j"$jobs"
 # Any sanitizer report aborts the test binary, which fails its test.
