@@ -22,7 +22,8 @@ vfa_set_codegen(vfa_experiments)
 
 add_executable(vfa_cli
   vfa_main.cc
-  demo/demo_command.cc)
+  demo/demo_command.cc
+  simulate/simulate_command.cc)
 target_link_libraries(vfa_cli PRIVATE vfa_experiments CLI11::CLI11)
 set_target_properties(vfa_cli PROPERTIES OUTPUT_NAME vfa)
 vfa_set_warnings(vfa_cli)

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "demo/demo_command.h"
+#include "simulate/simulate_command.h"
 #include "vfa/version.h"
 
 int main(int argc, char** argv) {
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", VFA_VERSION_STRING);
   vfa::experiments::RegisterDemoCommand(&app);
+  vfa::experiments::RegisterSimulateCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,6 +7,7 @@ vfa_add_library(core
     src/rbf_fitter.cc
     src/rbf_network.cc
     src/rbf_network_io.cc
+    src/statistics.cc
     src/structure_adaptation.cc
     src/text_format.cc
     src/trainer.cc

@@ -1,6 +1,7 @@
 #include "vfa/dynamics/dynamics.h"
 
 #include <cmath>
+#include <utility>
 
 #include "vfa/assert.h"
 
@@ -41,6 +42,17 @@ void Dynamics::CheckArguments(const char* method, CRef state, CRef action, const
 void Dynamics::Step(CRef state, CRef action, Eigen::VectorXd* next_state) const {
   CheckArguments("Step", state, action, next_state);
   DoStep(state, action, next_state);
+}
+
+StepStatus Dynamics::TryStep(CRef state, CRef action, Eigen::VectorXd* next_state) const {
+  CheckArguments("TryStep", state, action, next_state);
+  return DoTryStep(state, action, next_state);
+}
+
+StepStatus Dynamics::DoTryStep(CRef state, CRef action, Eigen::VectorXd* next_state) const {
+  DoStep(state, action, next_state);
+  if (!next_state->allFinite()) return {false, "the successor state is not finite"};
+  return {true, ""};
 }
 
 StepBackResult Dynamics::StepBack(CRef next_state, CRef action, Eigen::VectorXd* state) const {

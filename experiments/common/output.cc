@@ -40,16 +40,6 @@ void WriteCsv(const std::string& path, const std::vector<std::string>& header,
   WriteFileAtomically(path, out.str());
 }
 
-Interval WilsonInterval95(int successes, int trials) {
-  if (trials <= 0) return {0.0, 1.0};
-  const double z = 1.959963984540054;
-  const double n = trials, p = static_cast<double>(successes) / n;
-  const double denominator = 1 + z * z / n;
-  const double centre = (p + z * z / (2 * n)) / denominator;
-  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denominator;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
-}
-
 nlohmann::json BuildInfo() {
   return {{"vfa", VFA_VERSION_STRING},
           {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +

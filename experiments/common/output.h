@@ -20,13 +20,6 @@ void WriteJson(const std::string& path, const nlohmann::json& json);
 void WriteCsv(const std::string& path, const std::vector<std::string>& header,
               const std::vector<std::vector<double>>& rows);
 
-/// The 95% Wilson score interval of a binomial proportion (successes of trials).
-struct Interval {
-  double lower = 0.0;
-  double upper = 0.0;
-};
-Interval WilsonInterval95(int successes, int trials);
-
 /// Versions of vfa and its dependencies, for config.json.
 nlohmann::json BuildInfo();
 

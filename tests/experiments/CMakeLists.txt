@@ -10,3 +10,11 @@ set_tests_properties(cli_rejects_bad_value PROPERTIES LABELS smoke
 add_test(NAME cli_dump_config COMMAND vfa_cli demo --dump-config --set neurons=7)
 set_tests_properties(cli_dump_config PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "\"neurons\": 7")
+add_test(NAME cli_simulate_rejects_unknown_controller
+         COMMAND vfa_cli simulate aircraft --controller pilot --out ${CMAKE_CURRENT_BINARY_DIR}/sim_bad)
+set_tests_properties(cli_simulate_rejects_unknown_controller PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "controller is 'pilot'")
+add_test(NAME cli_simulate_writes_results
+         COMMAND vfa_cli simulate aircraft --runs 5 --traces 1 --out ${CMAKE_CURRENT_BINARY_DIR}/sim)
+set_tests_properties(cli_simulate_writes_results PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "wrote .*results.json, config.json and 1 episode CSV")

@@ -10,6 +10,7 @@
 #include "common/output.h"
 #include "vfa/atomic_file.h"
 #include "vfa/rbf_network.h"
+#include "vfa/statistics.h"
 
 namespace vfa::experiments {
 namespace {
@@ -115,6 +116,9 @@ TEST(OutputTest, WilsonIntervalMatchesHandComputedValues) {
   const Interval half = WilsonInterval95(50, 100);
   EXPECT_NEAR(half.lower, 0.403831, 1e-5);
   EXPECT_NEAR(half.upper, 0.596169, 1e-5);
+  EXPECT_EQ(WilsonInterval95(0, 10).lower, 0.0);
+  EXPECT_THAT([] { WilsonInterval95(3, 2); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("3 successes of 2 trials")));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "vfa/atomic_file.h"
 #include "vfa/least_squares_objective.h"
 #include "vfa/random.h"
+#include "vfa/statistics.h"
 #include "vfa/rbf_fit_objective.h"
 #include "vfa/rbf_fitter.h"
 #include "vfa/rbf_network.h"

@@ -9,12 +9,15 @@
 
 namespace vfa::dynamics {
 
-/// Outcome of an inverse step: not every (next state, action) pair has a predecessor, and
-/// backward exploration treats that as a normal event, not an error.
-struct StepBackResult {
-  bool ok = false;       ///< A predecessor was found and written.
-  std::string message;   ///< Why not, when !ok.
+/// Outcome of a step that can fail as an algorithm outcome (not a caller mistake): a forward step
+/// whose integrator fails (TryStep), or an inverse step for which no predecessor exists (StepBack).
+/// Backward exploration treats "no predecessor" as a normal event, not an error.
+struct StepStatus {
+  bool ok = false;       ///< The output was computed and written.
+  std::string message;   ///< Why not, when !ok (e.g. a CVODE flag name).
 };
+/// The inverse step's outcome (the name used by the learning code).
+using StepBackResult = StepStatus;
 
 /// A discrete-time model x+ = P+(x, u) (the paper's forward projection, eq. 4) with an optional
 /// inverse state projection x = P-(x+, u) (eq. 1), in OMPL's propagate / canPropagateBackward
@@ -33,7 +36,12 @@ class Dynamics {
 
   /// P+: writes the successor of (state, action). @throws std::invalid_argument on a size
   /// mismatch, a null output, a non-finite input or an action outside action_bounds().
+  /// If the model can fail (e.g. an integrator error), Step writes NaN to *next_state; use
+  /// TryStep to learn why.
   void Step(CRef state, CRef action, Eigen::VectorXd* next_state) const;
+  /// As Step, but reports a failed step (e.g. CVODE's flag name) instead of writing NaN silently.
+  /// @throws std::invalid_argument as Step.
+  StepStatus TryStep(CRef state, CRef action, Eigen::VectorXd* next_state) const;
 
   /// True if StepBack is available.
   bool can_step_back() const { return DoCanStepBack(); }
@@ -49,6 +57,8 @@ class Dynamics {
  private:
   void CheckArguments(const char* method, CRef state, CRef action, const void* out) const;
   virtual void DoStep(CRef state, CRef action, Eigen::VectorXd* next_state) const = 0;
+  // Default: DoStep, then ok unless the output is non-finite.
+  virtual StepStatus DoTryStep(CRef state, CRef action, Eigen::VectorXd* next_state) const;
   virtual bool DoCanStepBack() const { return false; }
   virtual StepBackResult DoStepBack(CRef next_state, CRef action, Eigen::VectorXd* state) const;
 
