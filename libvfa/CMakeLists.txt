@@ -28,3 +28,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/vfa/version.h
 # packet loads on heap data, which cost the same as aligned ones on AVX2/AVX-512 hardware.
 # Exported, so consumers compile with the same settings.
 target_compile_definitions(vfa_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+
+# See rbf_kernel.h: contraction is explicit in the kernel, so evaluation is bit-reproducible
+# whatever the alignment of the neuron arrays.
+set_source_files_properties(src/rbf_network.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -5,6 +5,7 @@
 // into full-width SIMD code at -O2/-O3 for whatever ISA the build targets (SSE2, AVX2 + FMA or
 // AVX-512); no intrinsics, so the portable build (-DVFA_NATIVE=OFF) is the same code.
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -14,6 +15,16 @@
 #define VFA_ALWAYS_INLINE inline __attribute__((always_inline))
 #else
 #define VFA_ALWAYS_INLINE inline
+#endif
+
+// Explicit fused multiply-adds where the hardware has them, and no implicit contraction anywhere
+// (this file's users are compiled with -ffp-contract=off): the scalar remainder iterations and
+// the SIMD body of a vectorised loop then perform identical IEEE operations, so V does not
+// depend on how the loop was peeled, i.e. on the heap addresses of the neuron arrays.
+#if defined(__FMA__)
+#define VFA_FMA(a, b, c) std::fma((a), (b), (c))
+#else
+#define VFA_FMA(a, b, c) ((a) * (b) + (c))
 #endif
 
 namespace vfa::internal {
@@ -46,24 +57,24 @@ VFA_ALWAYS_INLINE double ExpNegative(double q) {
   constexpr double kShifter = 0x1.8p52;  // adding it rounds to an integer kept in the low bits
   double x = -q;
   x = x < -708.0 ? -708.0 : x;
-  const double shifted = x * kLog2e + kShifter;
+  const double shifted = VFA_FMA(x, kLog2e, kShifter);
   const double n = shifted - kShifter;
-  const double r = (x - n * kLn2Hi) - n * kLn2Lo;
+  const double r = VFA_FMA(-n, kLn2Lo, VFA_FMA(-n, kLn2Hi, x));
   // Horner form of sum_{k=0}^{13} r^k / k!.
   double p = 1.0 / 6227020800.0;
-  p = p * r + 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  p = VFA_FMA(p, r, 1.0 / 479001600.0);
+  p = VFA_FMA(p, r, 1.0 / 39916800.0);
+  p = VFA_FMA(p, r, 1.0 / 3628800.0);
+  p = VFA_FMA(p, r, 1.0 / 362880.0);
+  p = VFA_FMA(p, r, 1.0 / 40320.0);
+  p = VFA_FMA(p, r, 1.0 / 5040.0);
+  p = VFA_FMA(p, r, 1.0 / 720.0);
+  p = VFA_FMA(p, r, 1.0 / 120.0);
+  p = VFA_FMA(p, r, 1.0 / 24.0);
+  p = VFA_FMA(p, r, 1.0 / 6.0);
+  p = VFA_FMA(p, r, 0.5);
+  p = VFA_FMA(p, r, 1.0);
+  p = VFA_FMA(p, r, 1.0);
   // The low bits of `shifted` hold n in two's complement; 2^n has exponent field n + 1023.
   const std::uint64_t n_bits = DoubleToBits(shifted) - DoubleToBits(kShifter);
   const double two_to_n = BitsToDouble((n_bits + 1023u) << 52);
@@ -124,9 +135,9 @@ inline void WeightedGaussiansFixedDim(const double* centers, const double* preci
     for (int k = 0; k < D; ++k) {
       const double t = c[k][i] - uk[k];
       if constexpr (kDiagonal) {
-        q += t * t * p[k][i];
+        q = VFA_FMA(t * t, p[k][i], q);
       } else {
-        q += t * t;
+        q = VFA_FMA(t, t, q);
       }
     }
     if constexpr (!kDiagonal) q *= p[0][i];

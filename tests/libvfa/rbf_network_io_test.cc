@@ -48,8 +48,14 @@ TEST_F(RbfNetworkIoTest, RoundTripIsExactForBothShapes) {
     EXPECT_EQ(loaded.parameters(), network.parameters());
     EXPECT_EQ(loaded.input_offset(), network.input_offset());
     EXPECT_EQ(loaded.input_scale(), network.input_scale());
-    const Eigen::VectorXd z = Eigen::VectorXd::Constant(5, 0.3);
-    EXPECT_EQ(loaded.Evaluate(z), network.Evaluate(z));
+    // Bit-identical values although the loaded network's arrays have another capacity and
+    // alignment (the kernel's results must not depend on how its loops were peeled).
+    const Eigen::MatrixXd points = testing::UniformPoints(5, 300, 12);
+    Eigen::VectorXd a, b;
+    network.EvaluateBatch(points, &a);
+    loaded.EvaluateBatch(points, &b);
+    EXPECT_EQ(a, b);
+    for (int j = 0; j < 300; j += 37) EXPECT_EQ(loaded.Evaluate(points.col(j)), a(j));
   }
 }
 
