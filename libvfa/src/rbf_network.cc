@@ -139,7 +139,7 @@ void RbfNetwork::RemoveNeuron(int index) {
   weights_(last) = 0.0;
   thresholds_(last) = 0.0;
   // Recomputed rather than decremented so that removals never accumulate rounding error.
-  threshold_sum_ = thresholds_.head(num_neurons_).sum();
+  RecomputeThresholdSum();
 }
 
 Eigen::VectorXd RbfNetwork::center(int index) const {
@@ -382,7 +382,15 @@ void RbfNetwork::set_parameters(const Eigen::VectorXd& params) {
     thresholds_(i) = in(dim_ + s + 1);
     UpdatePrecision(i);
   }
-  threshold_sum_ = thresholds_.head(num_neurons_).sum();
+  RecomputeThresholdSum();
+}
+
+// A plain loop in index order: the same sum AddNeuron accumulates, so a network's value never
+// depends on whether it was built neuron by neuron, loaded or given new parameters (Eigen's
+// vectorised sum() would reassociate depending on the array's alignment).
+void RbfNetwork::RecomputeThresholdSum() {
+  threshold_sum_ = 0.0;
+  for (int i = 0; i < num_neurons_; ++i) threshold_sum_ += thresholds_(i);
 }
 
 }  // namespace vfa

@@ -215,6 +215,21 @@ TEST(RbfNetworkTest, InputScalingMapsBoxToUnitCube) {
   EXPECT_NEAR(network.Evaluate(Eigen::VectorXd(Eigen::Vector2d(15, 0))), 1.0, 1e-15);
 }
 
+TEST(RbfNetworkTest, ValueDoesNotDependOnHowTheNetworkWasBuilt) {
+  // Neuron by neuron, by set_parameters into another network, and by parsing: bit-identical V.
+  const RbfNetwork built = testing::RandomNetwork(3, Shape::kIsotropic, 37, 5);
+  RbfNetwork reparameterised = testing::RandomNetwork(3, Shape::kIsotropic, 37, 99);
+  reparameterised.set_parameters(built.parameters());
+  const RbfNetwork parsed = RbfNetwork::FromText(built.ToText(), "inline");
+  const Eigen::MatrixXd points = testing::UniformPoints(3, 200, 8);
+  Eigen::VectorXd a, b, c;
+  built.EvaluateBatch(points, &a);
+  reparameterised.EvaluateBatch(points, &b);
+  parsed.EvaluateBatch(points, &c);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a, c);
+}
+
 TEST(RbfNetworkTest, EmptyNetworkIsZero) {
   const RbfNetwork network(3);
   EXPECT_EQ(network.Evaluate(Eigen::VectorXd(Eigen::Vector3d(1, 2, 3))), 0.0);

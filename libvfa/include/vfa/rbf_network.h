@@ -134,6 +134,7 @@ class RbfNetwork {
   double EvaluateFeature(const double* u) const;
   void CheckIndex(int index, const char* method) const;
   void UpdatePrecision(int index);
+  void RecomputeThresholdSum();
   int padded_count() const;
 
   int dim_;
