@@ -40,6 +40,19 @@ double Rmse(const RbfNetwork& network, const Eigen::MatrixXd& points, const Eige
 
 }  // namespace
 
+RbfFitter::Options DemoConfig::FitterOptions() const {
+  RbfFitter::Options fit;
+  fit.max_rounds = rounds;
+  fit.merge = fit.prune = fit.insert = adapt;
+  fit.merge_distance = merge_distance;
+  fit.prune_min_weight = prune_min_weight;
+  fit.insert_rmse = insert_rmse;
+  fit.insert_patience = insert_patience;
+  fit.max_insertions_per_round = max_insertions_per_round;
+  fit.insert_sigma = insert_sigma;
+  return fit;
+}
+
 bool DemoConfig::IsValid(std::string* error) const {
   auto fail = [error](const std::string& why) {
     *error = why;
@@ -48,24 +61,18 @@ bool DemoConfig::IsValid(std::string* error) const {
   if (target != "bump_sine_2d" && target != "smooth_5d") {
     return fail("target must be bump_sine_2d or smooth_5d, not '" + target + "'");
   }
-  if (shape != "isotropic" && shape != "diagonal") {
-    return fail("shape must be isotropic or diagonal, not '" + shape + "'");
-  }
-  if (variant != "rprop+" && variant != "rprop-" && variant != "irprop+" && variant != "irprop-") {
-    return fail("variant must be rprop+, rprop-, irprop+ or irprop-, not '" + variant + "'");
+  // The library's parsers are the one list of valid names; their messages name the choices.
+  try {
+    RbfShapeFromString(shape);
+    solvers::RpropVariantFromString(variant);
+  } catch (const std::invalid_argument& e) {
+    return fail(e.what());
   }
   if (train_points < 1 || test_points < 1) return fail("train_points and test_points must be >= 1");
   if (neurons < 1) return fail("neurons must be >= 1");
   if (!(sigma > 0)) return fail("sigma must be > 0");
   if (epochs_per_round < 1 || rounds < 1) return fail("epochs_per_round and rounds must be >= 1");
-  RbfFitter::Options fitter;
-  fitter.merge_distance = merge_distance;
-  fitter.prune_min_weight = prune_min_weight;
-  fitter.insert_rmse = insert_rmse;
-  fitter.insert_patience = insert_patience;
-  fitter.max_insertions_per_round = max_insertions_per_round;
-  fitter.insert_sigma = insert_sigma;
-  return fitter.IsValid(error);
+  return FitterOptions().IsValid(error);
 }
 
 nlohmann::json RunDemo(const DemoConfig& config, const std::string& out_dir) {
@@ -93,15 +100,7 @@ nlohmann::json RunDemo(const DemoConfig& config, const std::string& out_dir) {
   rprop.max_iterations = config.epochs_per_round;
   rprop.callbacks.push_back(PrintProgress(100));
   const solvers::RpropTrainer trainer(rprop);
-  RbfFitter::Options fit;
-  fit.max_rounds = config.rounds;
-  fit.merge = fit.prune = fit.insert = config.adapt;
-  fit.merge_distance = config.merge_distance;
-  fit.prune_min_weight = config.prune_min_weight;
-  fit.insert_rmse = config.insert_rmse;
-  fit.insert_patience = config.insert_patience;
-  fit.max_insertions_per_round = config.max_insertions_per_round;
-  fit.insert_sigma = config.insert_sigma;
+  const RbfFitter::Options fit = config.FitterOptions();
   std::fprintf(stderr, "demo: fitting %d %s neurons to %d patterns of %s (%s)\n", config.neurons,
                config.shape.c_str(), config.train_points, config.target.c_str(),
                config.variant.c_str());

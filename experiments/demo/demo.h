@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vfa/rbf_fitter.h"
+
 namespace vfa::experiments {
 
 struct DemoConfig {
@@ -50,6 +52,8 @@ struct DemoConfig {
     a->Visit("seed", &seed, "seed of the training and held-out points");
   }
   bool IsValid(std::string* error) const;
+  /// The structure-adaptation options these fields describe.
+  RbfFitter::Options FitterOptions() const;
 };
 
 /// Runs the demo, writes its outputs into out_dir (created if missing) and returns the results
