@@ -40,7 +40,7 @@ void AircraftStepBack(benchmark::State& state, AircraftIntegrator integrator) {
   const Eigen::VectorXd a = Action();
   Eigen::VectorXd back(5);
   for (auto _ : state) {
-    const vfa::dynamics::StepBackResult result = model.StepBack(next, a, &back);
+    const vfa::StepBackResult result = model.StepBack(next, a, &back);
     benchmark::DoNotOptimize(result.ok);
     benchmark::DoNotOptimize(back.data());
   }

@@ -10,7 +10,6 @@ vfa_add_library(dynamics
     src/autoland.cc
     src/autoland_episodes.cc
     src/cvode_integrator.cc
-    src/dynamics.cc
     src/lift_curve.cc
     src/room.cc
   PUBLIC_DEPS vfa_core

@@ -1,6 +1,8 @@
 vfa_add_library(core
   SOURCES
+    src/action_maximizer.cc
     src/atomic_file.cc
+    src/dynamics.cc
     src/least_squares_objective.cc
     src/random.cc
     src/rbf_fit_objective.cc

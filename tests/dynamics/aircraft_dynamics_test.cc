@@ -146,7 +146,7 @@ TEST_P(AircraftRoundTripTest, StepBackInvertsStep) {
     Eigen::VectorXd back;
     model.Step(z, a, &next);
     // next has a predecessor (z), so "no predecessor" is never appropriate here.
-    const dynamics::StepBackResult result = model.StepBack(next, a, &back);
+    const StepBackResult result = model.StepBack(next, a, &back);
     if (!result.ok) {
       ++num_failed;
       ADD_FAILURE() << "no predecessor found for a forward step: " << result.message;
@@ -176,7 +176,7 @@ TEST(AircraftDynamicsTest, EulerStepBackReportsMissingPredecessorsAsOutcome) {
     const Eigen::VectorXd next = RandomBoxState(&rng);
     const Eigen::VectorXd a = RandomAction(model, &rng);
     Eigen::VectorXd back;
-    const dynamics::StepBackResult result = model.StepBack(next, a, &back);
+    const StepBackResult result = model.StepBack(next, a, &back);
     if (!result.ok) {
       ++num_missing;
       EXPECT_THAT(result.message, HasSubstr("no predecessor"));
@@ -217,7 +217,7 @@ TEST(AircraftDynamicsTest, BadInputGivesClearErrors) {
 TEST(AircraftDynamicsTest, CloneAndCopiesGiveIdenticalSteps) {
   for (AircraftIntegrator integrator : {AircraftIntegrator::kEuler, AircraftIntegrator::kCvode}) {
     const AircraftDynamics model(WithIntegrator(integrator));
-    const std::unique_ptr<dynamics::Dynamics> clone = model.Clone();
+    const std::unique_ptr<Dynamics> clone = model.Clone();
     const Eigen::VectorXd z = Vec({25000.0, 7000.0, 0.05, 180.0, -10.0});
     const Eigen::VectorXd a = Vec({500000.0, -0.02});
     Eigen::VectorXd first;

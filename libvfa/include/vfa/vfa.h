@@ -3,6 +3,7 @@
 /// @file
 /// Umbrella header: the whole public API of vfa.
 
+#include "vfa/action_maximizer.h"
 #include "vfa/assert.h"
 #include "vfa/atomic_file.h"
 #include "vfa/least_squares_objective.h"
@@ -17,4 +18,4 @@
 #include "vfa/version.h"
 
 #include "vfa/solvers/rprop_trainer.h"
-#include "vfa/dynamics/dynamics.h"
+#include "vfa/dynamics.h"

@@ -8,7 +8,7 @@
 
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/dynamics/cvode_integrator.h"
-#include "vfa/dynamics/dynamics.h"
+#include "vfa/dynamics.h"
 
 namespace vfa::dynamics {
 

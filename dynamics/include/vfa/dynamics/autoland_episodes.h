@@ -11,7 +11,7 @@
 #include "vfa/dynamics/aircraft_controllers.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/dynamics/autoland.h"
-#include "vfa/dynamics/dynamics.h"
+#include "vfa/dynamics.h"
 
 namespace vfa::dynamics {
 

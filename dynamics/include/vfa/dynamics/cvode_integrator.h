@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 
 #include "vfa/dynamics/continuous_dynamics.h"
-#include "vfa/dynamics/dynamics.h"
+#include "vfa/dynamics.h"
 #include "vfa/types.h"
 
 namespace vfa::dynamics {

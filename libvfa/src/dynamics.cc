@@ -1,11 +1,13 @@
-#include "vfa/dynamics/dynamics.h"
+#include "vfa/dynamics.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "vfa/assert.h"
 
-namespace vfa::dynamics {
+namespace vfa {
 
 Dynamics::Dynamics(int state_size, int action_size, double time_step, Box action_bounds)
     : state_size_(state_size),
@@ -55,6 +57,67 @@ StepStatus Dynamics::DoTryStep(CRef state, CRef action, Eigen::VectorXd* next_st
   return {true, ""};
 }
 
+void Dynamics::StepMany(CRef state, const Eigen::MatrixXd& actions,
+                        Eigen::MatrixXd* next_states) const {
+  VFA_THROW_UNLESS(actions.rows() == action_size_,
+                   "Dynamics::StepMany(): actions have " << actions.rows() << " rows, expected "
+                                                          << action_size_);
+  for (Eigen::Index j = 0; j < actions.cols(); ++j) {
+    CheckArguments("StepMany", state, actions.col(j), next_states);
+  }
+  next_states->resize(state_size_, actions.cols());
+  DoStepMany(state, actions, next_states);
+}
+
+void Dynamics::DoStepMany(CRef state, const Eigen::MatrixXd& actions,
+                          Eigen::MatrixXd* next_states) const {
+  Eigen::VectorXd next(state_size_);
+  for (Eigen::Index j = 0; j < actions.cols(); ++j) {
+    if (DoTryStep(state, actions.col(j), &next).ok) {
+      next_states->col(j) = next;
+    } else {
+      next_states->col(j).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+}
+
+StepStatus Dynamics::StepWithActionJacobian(CRef state, CRef action, Eigen::VectorXd* next_state,
+                                            Eigen::MatrixXd* jacobian) const {
+  CheckArguments("StepWithActionJacobian", state, action, next_state);
+  VFA_THROW_UNLESS(jacobian != nullptr, "Dynamics::StepWithActionJacobian(): jacobian is null");
+  jacobian->resize(state_size_, action_size_);
+  return DoStepWithActionJacobian(state, action, next_state, jacobian);
+}
+
+StepStatus Dynamics::DoStepWithActionJacobian(CRef state, CRef action,
+                                              Eigen::VectorXd* next_state,
+                                              Eigen::MatrixXd* jacobian) const {
+  StepStatus status = DoTryStep(state, action, next_state);
+  if (!status.ok) return status;
+  Eigen::VectorXd perturbed = action;
+  Eigen::VectorXd plus(state_size_), minus(state_size_);
+  for (int k = 0; k < action_size_; ++k) {
+    const double lo = action_bounds_.lower[k], hi = action_bounds_.upper[k];
+    const double h = 1e-6 * (hi - lo);
+    if (h == 0.0) {  // A fixed action component: nothing to differentiate.
+      jacobian->col(k).setZero();
+      continue;
+    }
+    // Stay inside the bounds: the model may be undefined outside them.
+    const double a_plus = std::min(action[k] + h, hi);
+    const double a_minus = std::max(action[k] - h, lo);
+    perturbed[k] = a_plus;
+    status = DoTryStep(state, perturbed, &plus);
+    if (!status.ok) return status;
+    perturbed[k] = a_minus;
+    status = DoTryStep(state, perturbed, &minus);
+    if (!status.ok) return status;
+    perturbed[k] = action[k];
+    jacobian->col(k) = (plus - minus) / (a_plus - a_minus);
+  }
+  return {true, ""};
+}
+
 StepBackResult Dynamics::StepBack(CRef next_state, CRef action, Eigen::VectorXd* state) const {
   CheckArguments("StepBack", next_state, action, state);
   VFA_THROW_LOGIC_UNLESS(can_step_back(),
@@ -66,4 +129,4 @@ StepBackResult Dynamics::DoStepBack(CRef, CRef, Eigen::VectorXd*) const {
   return {false, "not implemented"};
 }
 
-}  // namespace vfa::dynamics
+}  // namespace vfa

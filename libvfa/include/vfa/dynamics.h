@@ -7,7 +7,7 @@
 
 #include "vfa/types.h"
 
-namespace vfa::dynamics {
+namespace vfa {
 
 /// Outcome of a step that can fail as an algorithm outcome (not a caller mistake): a forward step
 /// whose integrator fails (TryStep), or an inverse step for which no predecessor exists (StepBack).
@@ -43,6 +43,20 @@ class Dynamics {
   /// @throws std::invalid_argument as Step.
   StepStatus TryStep(CRef state, CRef action, Eigen::VectorXd* next_state) const;
 
+  /// P+ for one state and many actions (the columns of `actions`), as the greedy policy needs it
+  /// for its candidate actions. Column j of *next_states is Step(state, actions.col(j)); a failed
+  /// step gives a NaN column. Models with a batched evaluation (learned projections) override the
+  /// hook; the default loops over Step. @throws std::invalid_argument as Step, for any column.
+  void StepMany(CRef state, const Eigen::MatrixXd& actions, Eigen::MatrixXd* next_states) const;
+
+  /// d P+(state, action) / d action (state_size x action_size) and the successor itself.
+  /// Models with an analytic derivative (learned projections) override the hook; the default is
+  /// central differences with step 1e-6 times the width of each action bound, one-sided where a
+  /// central step would leave the bounds. Returns the step's status; on failure the Jacobian is
+  /// unspecified. @throws std::invalid_argument as Step, or if either output is null.
+  StepStatus StepWithActionJacobian(CRef state, CRef action, Eigen::VectorXd* next_state,
+                                    Eigen::MatrixXd* jacobian) const;
+
   /// True if StepBack is available.
   bool can_step_back() const { return DoCanStepBack(); }
   /// P-: writes the predecessor of next_state under action, if one exists.
@@ -59,6 +73,11 @@ class Dynamics {
   virtual void DoStep(CRef state, CRef action, Eigen::VectorXd* next_state) const = 0;
   // Default: DoStep, then ok unless the output is non-finite.
   virtual StepStatus DoTryStep(CRef state, CRef action, Eigen::VectorXd* next_state) const;
+  virtual void DoStepMany(CRef state, const Eigen::MatrixXd& actions,
+                          Eigen::MatrixXd* next_states) const;
+  virtual StepStatus DoStepWithActionJacobian(CRef state, CRef action,
+                                              Eigen::VectorXd* next_state,
+                                              Eigen::MatrixXd* jacobian) const;
   virtual bool DoCanStepBack() const { return false; }
   virtual StepBackResult DoStepBack(CRef next_state, CRef action, Eigen::VectorXd* state) const;
 
@@ -68,4 +87,4 @@ class Dynamics {
   Box action_bounds_;
 };
 
-}  // namespace vfa::dynamics
+}  // namespace vfa
