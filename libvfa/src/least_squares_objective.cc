@@ -22,4 +22,18 @@ bool LeastSquaresObjective::EvaluateCostAndGradient(CRef theta, double* cost,
   return std::isfinite(total);
 }
 
+bool LeastSquaresObjective::EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
+                                              Eigen::Ref<RowMajorMatrix>* jacobian) const {
+  const int m = residual_size();
+  Eigen::MatrixXd sample_jacobian;
+  for (int i = 0; i < num_samples(); ++i) {
+    if (!EvaluateSample(i, theta, residuals.segment(i * m, m),
+                        jacobian != nullptr ? &sample_jacobian : nullptr)) {
+      return false;
+    }
+    if (jacobian != nullptr) jacobian->middleRows(i * m, m) = sample_jacobian;
+  }
+  return residuals.allFinite();
+}
+
 }  // namespace vfa

@@ -78,4 +78,27 @@ bool RbfFitObjective::EvaluateSample(int i, CRef theta, Eigen::Ref<Eigen::Vector
   return std::isfinite(residual(0));
 }
 
+bool RbfFitObjective::EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
+                                        Eigen::Ref<RowMajorMatrix>* jacobian) const {
+  if (residuals.size() != num_samples()) return false;
+  RbfNetwork network = network_;
+  if (!ApplyTheta(theta, &network)) return false;
+  Eigen::VectorXd values;
+  network.EvaluateBatch(points_, &values);
+  residuals = values - targets_;
+  if (jacobian != nullptr) {
+    if (jacobian->rows() != num_samples() || jacobian->cols() != num_parameters()) {
+      return false;
+    }
+    // d/dlog(sigma) = sigma d/dsigma, as a per-column scale.
+    const Eigen::RowVectorXd scale =
+        (is_sigma_ > 0).select(network.parameters().array(), 1.0).matrix().transpose();
+    for (int i = 0; i < num_samples(); ++i) {
+      jacobian->row(i) = network.ParameterGradient(points_.col(i)).transpose().cwiseProduct(scale);
+    }
+    if (!jacobian->allFinite()) return false;
+  }
+  return residuals.allFinite();
+}
+
 }  // namespace vfa

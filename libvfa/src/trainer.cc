@@ -46,6 +46,18 @@ TrainerSummary Trainer::Train(const LeastSquaresObjective& objective,
   return summary;
 }
 
+CallbackResult RunCallbacks(const std::vector<IterationCallback>& callbacks,
+                            const IterationRecord& record) {
+  CallbackResult verdict = CallbackResult::kContinue;
+  for (const auto& callback : callbacks) {
+    const CallbackResult r = callback(record);
+    if (r == CallbackResult::kAbort || (r == CallbackResult::kStop && verdict == CallbackResult::kContinue)) {
+      verdict = r;
+    }
+  }
+  return verdict;
+}
+
 IterationCallback PrintProgress(int every) {
   VFA_THROW_UNLESS(every >= 1, "PrintProgress(): every is " << every << ", expected >= 1");
   return [every](const IterationRecord& record) {

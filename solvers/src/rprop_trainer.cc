@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "vfa/assert.h"
+#include "enum_names.h"
 
 namespace vfa::solvers {
 
@@ -18,13 +19,9 @@ const char* ToString(RpropTrainer::Variant variant) {
 }
 
 RpropTrainer::Variant RpropVariantFromString(const std::string& name) {
-  for (auto v : {RpropTrainer::Variant::kRpropPlus, RpropTrainer::Variant::kRpropMinus,
-                 RpropTrainer::Variant::kIRpropPlus, RpropTrainer::Variant::kIRpropMinus}) {
-    if (name == ToString(v)) return v;
-  }
-  VFA_THROW_UNLESS(false, "RpropVariantFromString(): unknown variant '"
-                              << name << "', expected rprop+, rprop-, irprop+ or irprop-");
-  return RpropTrainer::Variant::kIRpropPlus;  // unreachable
+  using V = RpropTrainer::Variant;
+  return internal::EnumFromString("RpropVariantFromString", name,
+                                  {V::kRpropPlus, V::kRpropMinus, V::kIRpropPlus, V::kIRpropMinus});
 }
 
 bool RpropTrainer::Options::IsValid(std::string* error) const {
@@ -141,13 +138,7 @@ TrainerSummary RpropTrainer::DoTrain(const LeastSquaresObjective& objective,
     }
     const IterationRecord record{iteration, cost, gradient.lpNorm<Eigen::Infinity>(), elapsed()};
     summary.records.push_back(record);
-    CallbackResult verdict = CallbackResult::kContinue;
-    for (const auto& callback : options_.callbacks) {
-      const CallbackResult r = callback(record);
-      if (r == CallbackResult::kAbort || (r == CallbackResult::kStop && verdict != CallbackResult::kAbort)) {
-        verdict = r;
-      }
-    }
+    const CallbackResult verdict = RunCallbacks(options_.callbacks, record);
     if (verdict == CallbackResult::kAbort) {
       summary.termination = TerminationType::kUserAbort;
       summary.message = "a callback aborted";

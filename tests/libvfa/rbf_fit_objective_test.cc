@@ -64,6 +64,38 @@ TEST_P(RbfFitObjectiveTest, FusedKernelEqualsPerSampleJacobians) {
   EXPECT_LT(testing::MaxRelativeError(fused, loop), 1e-12);
 }
 
+TEST_P(RbfFitObjectiveTest, BatchedResidualJacobianMatchesCentralDifferencesAndSamples) {
+  using RowMajor = LeastSquaresObjective::RowMajorMatrix;
+  const RbfNetwork network = testing::RandomNetwork(2, GetParam(), 5, 31);
+  const Eigen::MatrixXd points = testing::UniformPoints(2, 12, 7);
+  const RbfFitObjective objective(network, points,
+                                  testing::EvaluateTarget(&testing::BumpPlusSine, points));
+  const Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(network);
+  const int p = objective.num_parameters();
+  Eigen::VectorXd residuals(12);
+  RowMajor jacobian(12, p);
+  Eigen::Ref<RowMajor> jacobian_ref(jacobian);
+  ASSERT_TRUE(objective.EvaluateResiduals(theta, residuals, &jacobian_ref));
+  // Against the base-class loop over EvaluateSample.
+  Eigen::VectorXd loop_residuals(12);
+  RowMajor loop_jacobian(12, p);
+  Eigen::Ref<RowMajor> loop_ref(loop_jacobian);
+  ASSERT_TRUE(objective.LeastSquaresObjective::EvaluateResiduals(theta, loop_residuals, &loop_ref));
+  EXPECT_LT((residuals - loop_residuals).lpNorm<Eigen::Infinity>(), 1e-13);
+  EXPECT_LT((jacobian - loop_jacobian).lpNorm<Eigen::Infinity>(), 1e-13);
+  // Each row against central differences of that residual.
+  for (int i = 0; i < 12; ++i) {
+    const Eigen::VectorXd numeric = testing::CentralDifferenceGradient(
+        [&](const Eigen::VectorXd& t) {
+          Eigen::VectorXd r(12);
+          EXPECT_TRUE(objective.EvaluateResiduals(t, r, nullptr));
+          return r(i);
+        },
+        theta);
+    EXPECT_LT(testing::MaxRelativeError(jacobian.row(i).transpose(), numeric), 1e-7) << "row " << i;
+  }
+}
+
 TEST(RbfFitObjectiveTest, RejectsBadPatternsAndReportsBadTheta) {
   const RbfNetwork network = testing::RandomNetwork(2, RbfNetwork::Shape::kIsotropic, 3, 1);
   EXPECT_THAT([&] { RbfFitObjective(network, Eigen::MatrixXd::Zero(3, 5), Eigen::VectorXd::Zero(5)); },

@@ -152,7 +152,7 @@ TEST(RpropTrainerTest, InvalidOptionsAndArgumentsThrow) {
               ThrowsMessage<std::invalid_argument>(HasSubstr("theta is not finite")));
   EXPECT_EQ(RpropVariantFromString("irprop-"), Variant::kIRpropMinus);
   EXPECT_THAT([] { RpropVariantFromString("adam"); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("unknown variant 'adam'")));
+              ThrowsMessage<std::invalid_argument>(HasSubstr("unknown name 'adam'")));
 }
 
 }  // namespace

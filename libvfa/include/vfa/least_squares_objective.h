@@ -24,6 +24,17 @@ class LeastSquaresObjective {
   virtual bool EvaluateSample(int i, CRef theta, Eigen::Ref<Eigen::VectorXd> residual,
                               Eigen::MatrixXd* jacobian) const = 0;
 
+  /// Row-major, as Ceres lays out a parameter block's Jacobian.
+  using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  /// All residuals at once, stacked by sample (rows i*m .. i*m+m-1 are r_i, m = residual_size()),
+  /// and, if `jacobian` is non-null, the full Jacobian (num_samples()*m x num_parameters(),
+  /// row-major) into it. The default loops over EvaluateSample; objectives with a batched
+  /// kernel override it (the Ceres trainer calls only this and EvaluateSample).
+  /// @pre residuals has num_samples()*m entries and *jacobian, if given, the full size.
+  virtual bool EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
+                                 Eigen::Ref<RowMajorMatrix>* jacobian) const;
+
   /// C(theta) and, if `gradient` is non-null, dC/dtheta = sum_i J_i^T r_i. The default loops over
   /// EvaluateSample; objectives with a fused batch kernel override it (full-batch trainers such
   /// as Rprop call only this).

@@ -22,6 +22,9 @@ class RbfFitObjective final : public LeastSquaresObjective {
   int residual_size() const override { return 1; }
   bool EvaluateSample(int i, CRef theta, Eigen::Ref<Eigen::VectorXd> residual,
                       Eigen::MatrixXd* jacobian) const override;
+  /// One copy of the network for all samples (EvaluateSample makes one per call).
+  bool EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
+                         Eigen::Ref<RowMajorMatrix>* jacobian) const override;
   /// The fused kernel RbfNetwork::SquaredError, chain-ruled to log sigma.
   bool EvaluateCostAndGradient(CRef theta, double* cost, Eigen::VectorXd* gradient) const override;
 

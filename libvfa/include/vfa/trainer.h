@@ -64,6 +64,11 @@ class Trainer {
                                  Eigen::VectorXd* theta) const = 0;
 };
 
+/// Calls every callback (all of them, in order) and combines their verdicts: kAbort wins over
+/// kStop, which wins over kContinue. For trainer implementations.
+CallbackResult RunCallbacks(const std::vector<IterationCallback>& callbacks,
+                            const IterationRecord& record);
+
 /// Built-in callbacks (ensmallen style).
 /// Prints "iteration cost |g|max seconds" every `every` iterations to stderr.
 IterationCallback PrintProgress(int every = 10);
