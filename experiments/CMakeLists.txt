@@ -5,7 +5,8 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(vfa_experiments_common STATIC
   common/config_archive.cc
   common/output.cc
-  common/svg_plot.cc)
+  common/svg_plot.cc
+  common/targets.cc)
 target_include_directories(vfa_experiments_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vfa_experiments_common PUBLIC vfa_core nlohmann_json::nlohmann_json)
 set_target_properties(vfa_experiments_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -14,6 +15,7 @@ vfa_set_codegen(vfa_experiments_common)
 
 # The experiments themselves, as a library so tests can run them without the CLI.
 add_library(vfa_experiments STATIC
+  compare_fitters/compare_fitters.cc
   demo/demo.cc)
 target_link_libraries(vfa_experiments PUBLIC vfa_experiments_common vfa_core vfa_solvers vfa_dynamics)
 set_target_properties(vfa_experiments PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -22,6 +24,7 @@ vfa_set_codegen(vfa_experiments)
 
 add_executable(vfa_cli
   vfa_main.cc
+  compare_fitters/compare_fitters_command.cc
   demo/demo_command.cc
   simulate/simulate_command.cc)
 target_link_libraries(vfa_cli PRIVATE vfa_experiments CLI11::CLI11)

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "compare_fitters/compare_fitters_command.h"
 #include "demo/demo_command.h"
 #include "simulate/simulate_command.h"
 #include "vfa/version.h"
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", VFA_VERSION_STRING);
   vfa::experiments::RegisterDemoCommand(&app);
+  vfa::experiments::RegisterCompareFittersCommand(&app);
   vfa::experiments::RegisterSimulateCommand(&app);
   try {
     app.parse(argc, argv);

@@ -5,6 +5,7 @@ find_package(Ceres 2.1 REQUIRED)
 vfa_add_library(solvers
   SOURCES
     src/ceres_trainer.cc
+    src/make_trainer.cc
     src/rprop_trainer.cc
   PUBLIC_DEPS vfa_core
   PRIVATE_DEPS Ceres::ceres)

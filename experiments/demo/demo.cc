@@ -6,6 +6,7 @@
 #include "common/config_archive.h"
 #include "common/output.h"
 #include "common/svg_plot.h"
+#include "common/targets.h"
 #include "vfa/atomic_file.h"
 #include "vfa/random.h"
 #include "vfa/rbf_fitter.h"
@@ -14,31 +15,6 @@
 #include "vfa/structure_adaptation.h"
 
 namespace vfa::experiments {
-namespace {
-
-int TargetDim(const std::string& target) { return target == "smooth_5d" ? 5 : 2; }
-
-// bump_sine_2d: the foundation issue's test target; smooth_5d: the solvers issue's comparison
-// target f(z) = exp(-3 |z - c|^2) (1 + 0.5 sin(6 z_0)), c = (0.5, ..., 0.5).
-double Target(const std::string& target, const Eigen::Ref<const Eigen::VectorXd>& z) {
-  if (target == "smooth_5d") {
-    return std::exp(-3 * (z.array() - 0.5).square().sum()) * (1 + 0.5 * std::sin(6 * z(0)));
-  }
-  const double dx = z(0) - 0.5, dy = z(1) - 0.5;
-  return std::exp(-(dx * dx + dy * dy) / 0.08) + 0.3 * std::sin(2 * M_PI * z(0));
-}
-
-Eigen::VectorXd Targets(const std::string& target, const Eigen::MatrixXd& points) {
-  Eigen::VectorXd values(points.cols());
-  for (Eigen::Index j = 0; j < points.cols(); ++j) values(j) = Target(target, points.col(j));
-  return values;
-}
-
-double Rmse(const RbfNetwork& network, const Eigen::MatrixXd& points, const Eigen::VectorXd& v) {
-  return std::sqrt(2 * network.SquaredError(points, v) / static_cast<double>(v.size()));
-}
-
-}  // namespace
 
 RbfFitter::Options DemoConfig::FitterOptions() const {
   RbfFitter::Options fit;
@@ -58,7 +34,7 @@ bool DemoConfig::IsValid(std::string* error) const {
     *error = why;
     return false;
   };
-  if (target != "bump_sine_2d" && target != "smooth_5d") {
+  if (!IsKnownTarget(target)) {
     return fail("target must be bump_sine_2d or smooth_5d, not '" + target + "'");
   }
   // The library's parsers are the one list of valid names; their messages name the choices.

@@ -36,4 +36,16 @@ bool LeastSquaresObjective::EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::Vect
   return residuals.allFinite();
 }
 
+std::vector<std::vector<int>> LeastSquaresObjective::ParameterBlocks() const {
+  std::vector<int> all(num_parameters());
+  for (int j = 0; j < num_parameters(); ++j) all[j] = j;
+  return {all};
+}
+
+std::vector<int> LeastSquaresObjective::SampleSupport(int /*i*/, CRef /*theta*/) const {
+  std::vector<int> blocks(ParameterBlocks().size());
+  for (size_t k = 0; k < blocks.size(); ++k) blocks[k] = static_cast<int>(k);
+  return blocks;
+}
+
 }  // namespace vfa

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include "vfa/assert.h"
 
@@ -76,6 +77,39 @@ bool RbfFitObjective::EvaluateSample(int i, CRef theta, Eigen::Ref<Eigen::Vector
     *jacobian = row.matrix().transpose();
   }
   return std::isfinite(residual(0));
+}
+
+std::vector<std::vector<int>> RbfFitObjective::ParameterBlocks() const {
+  const int block = network_.parameters_per_neuron();
+  const int local = block - 1;  // centre, widths, weight
+  std::vector<std::vector<int>> blocks(network_.num_neurons() + 1);
+  for (int i = 0; i < network_.num_neurons(); ++i) {
+    for (int k = 0; k < local; ++k) blocks[i].push_back(i * block + k);
+    blocks.back().push_back(i * block + local);
+  }
+  return blocks;
+}
+
+void RbfFitObjective::set_support_cutoff(double cutoff) {
+  VFA_THROW_UNLESS(cutoff >= 0 && cutoff < 1, "RbfFitObjective::set_support_cutoff(): cutoff "
+                                                  << cutoff << " is not in [0, 1)");
+  support_cutoff_ = cutoff;
+}
+
+std::vector<int> RbfFitObjective::SampleSupport(int i, CRef theta) const {
+  const int n = network_.num_neurons();
+  std::vector<int> support;
+  RbfNetwork network = network_;
+  if (i < 0 || i >= num_samples() || !ApplyTheta(theta, &network)) {
+    for (int k = 0; k <= n; ++k) support.push_back(k);
+    return support;
+  }
+  const Eigen::VectorXd g = network.GaussianFactors(points_.col(i));
+  for (int k = 0; k < n; ++k) {
+    if (g(k) >= support_cutoff_) support.push_back(k);
+  }
+  support.push_back(n);
+  return support;
 }
 
 bool RbfFitObjective::EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,

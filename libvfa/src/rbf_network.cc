@@ -241,6 +241,22 @@ Eigen::VectorXd RbfNetwork::Gradient(const Eigen::VectorXd& z) const {
   return grad;
 }
 
+Eigen::VectorXd RbfNetwork::GaussianFactors(const Eigen::VectorXd& z) const {
+  VFA_THROW_UNLESS(z.size() == dim_, "RbfNetwork::GaussianFactors(): z has size "
+                                         << z.size() << ", expected " << dim_);
+  VFA_THROW_UNLESS(z.allFinite(), "RbfNetwork::GaussianFactors(): z is not finite");
+  const Eigen::VectorXd u = ToFeatureSpace(z);
+  Eigen::VectorXd factors(num_neurons_);
+  for (int i = 0; i < num_neurons_; ++i) factors(i) = std::exp(-Exponent(i, u));
+  return factors;
+}
+
+double RbfNetwork::Exponent(int i, const Eigen::VectorXd& u) const {
+  const Eigen::ArrayXd diff = u.array() - centers_.row(i).transpose().array();
+  return shape_ == Shape::kIsotropic ? diff.square().sum() * precision_(i, 0)
+                                     : (diff.square() * precision_.row(i).transpose().array()).sum();
+}
+
 Eigen::VectorXd RbfNetwork::ParameterGradient(const Eigen::VectorXd& z) const {
   VFA_THROW_UNLESS(z.size() == dim_, "RbfNetwork::ParameterGradient(): z has size "
                                          << z.size() << ", expected " << dim_);
@@ -252,13 +268,7 @@ Eigen::VectorXd RbfNetwork::ParameterGradient(const Eigen::VectorXd& z) const {
   for (int i = 0; i < num_neurons_; ++i) {
     const Eigen::ArrayXd diff = u.array() - centers_.row(i).transpose().array();
     const Eigen::ArrayXd sig = sigmas_.row(i).transpose().array();
-    double q;
-    if (shape_ == Shape::kIsotropic) {
-      q = diff.square().sum() * precision_(i, 0);
-    } else {
-      q = (diff.square() * precision_.row(i).transpose().array()).sum();
-    }
-    const double g = std::exp(-q);
+    const double g = std::exp(-Exponent(i, u));
     const double e = weights_(i) * g;
     auto out = grad.segment(i * block, block);
     if (shape_ == Shape::kIsotropic) {

@@ -9,6 +9,7 @@
 
 #include "testing/problems.h"
 #include "vfa/rbf_fit_objective.h"
+#include "vfa/solvers/make_trainer.h"
 #include "vfa/solvers/rprop_trainer.h"
 
 namespace vfa::solvers {
@@ -76,6 +77,9 @@ INSTANTIATE_TEST_SUITE_P(
                              Layout::kPerSample},
                       Config{Strategy::kLevenbergMarquardt, LinearSolver::kCgnr, Layout::kDenseBlock},
                       Config{Strategy::kLevenbergMarquardt, LinearSolver::kCgnr, Layout::kPerSample},
+                      Config{Strategy::kLevenbergMarquardt, LinearSolver::kSparseNormalCholesky,
+                             Layout::kSparse},
+                      Config{Strategy::kLevenbergMarquardt, LinearSolver::kCgnr, Layout::kSparse},
                       Config{Strategy::kDogleg, LinearSolver::kDenseQr, Layout::kDenseBlock},
                       Config{Strategy::kDogleg, LinearSolver::kDenseNormalCholesky, Layout::kPerSample}),
     [](const auto& param_info) {
@@ -166,6 +170,43 @@ TEST(CeresTrainerTest, LayoutsGiveTheSameIterates) {
   EXPECT_EQ(a.iterations, b.iterations);
   EXPECT_LT((dense - per_sample).lpNorm<Eigen::Infinity>(), 1e-9);
   EXPECT_NEAR(a.final_cost, b.final_cost, 1e-12 * a.initial_cost);
+}
+
+TEST(CeresTrainerTest, SparseSupportDropsFarNeuronsAndKeepsTheThresholds) {
+  const KnownOptimumFit fit;
+  RbfFitObjective objective(fit.truth, fit.points, fit.Targets(fit.points));
+  const Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(fit.truth);
+  const auto blocks = objective.ParameterBlocks();
+  ASSERT_EQ(blocks.size(), 5u);  // 4 neurons + thresholds
+  EXPECT_EQ(blocks.back(), (std::vector<int>{4, 9, 14, 19}));  // theta_i of each 5-entry neuron
+  objective.set_support_cutoff(0.3);
+  // Pattern 0 against each neuron's Gaussian factor.
+  const Eigen::VectorXd g = fit.truth.GaussianFactors(fit.points.col(0));
+  std::vector<int> expected;
+  for (int k = 0; k < 4; ++k) {
+    if (g(k) >= 0.3) expected.push_back(k);
+  }
+  expected.push_back(4);
+  EXPECT_EQ(objective.SampleSupport(0, theta), expected);
+  EXPECT_LT(expected.size(), 5u) << "the test wants a pattern some neuron does not reach";
+}
+
+TEST(CeresTrainerTest, MakeTrainerBuildsEveryNamedTrainer) {
+  for (const std::string& name : TrainerNames()) {
+    EXPECT_EQ(MakeTrainer(name, {})->name(), name);
+  }
+  const auto sparse = MakeTrainer("ceres-lm:cgnr:sparse", {});
+  const auto* ceres = dynamic_cast<const CeresTrainer*>(sparse.get());
+  ASSERT_NE(ceres, nullptr);
+  EXPECT_EQ(ceres->options().linear_solver, LinearSolver::kCgnr);
+  EXPECT_EQ(ceres->options().layout, Layout::kSparse);
+  EXPECT_THAT([] { MakeTrainer("adam", {}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("unknown trainer 'adam', expected one of "
+                                                             "rprop+, rprop-, irprop+")));
+  EXPECT_THAT([] { MakeTrainer("irprop+:cgnr", {}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("only the ceres trainers")));
+  EXPECT_THAT([] { MakeTrainer("ceres-dogleg:cgnr", {}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("dogleg needs a factorising")));
 }
 
 TEST(CeresTrainerTest, CallbacksStopAbortAndThrowingAreReported) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "vfa/types.h"
@@ -34,6 +36,13 @@ class LeastSquaresObjective {
   /// @pre residuals has num_samples()*m entries and *jacobian, if given, the full size.
   virtual bool EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
                                  Eigen::Ref<RowMajorMatrix>* jacobian) const;
+
+  /// Optional structure for trainers that exploit it (the Ceres trainer): a partition of the
+  /// parameter indices into blocks. Default: one block of every parameter, in order.
+  virtual std::vector<std::vector<int>> ParameterBlocks() const;
+  /// The blocks (indices into ParameterBlocks()) on which r_i depends non-negligibly at theta,
+  /// ascending. Default: all of them.
+  virtual std::vector<int> SampleSupport(int i, CRef theta) const;
 
   /// C(theta) and, if `gradient` is non-null, dC/dtheta = sum_i J_i^T r_i. The default loops over
   /// EvaluateSample; objectives with a fused batch kernel override it (full-batch trainers such

@@ -25,6 +25,16 @@ class RbfFitObjective final : public LeastSquaresObjective {
   /// One copy of the network for all samples (EvaluateSample makes one per call).
   bool EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
                          Eigen::Ref<RowMajorMatrix>* jacobian) const override;
+  /// One block per neuron (its centre, widths and weight), then one block of all thresholds:
+  /// the thresholds enter every residual (dr/dtheta_i = -1), the rest only near the centre.
+  std::vector<std::vector<int>> ParameterBlocks() const override;
+  /// The neurons whose Gaussian factor at pattern i is at least support_cutoff(), and the
+  /// threshold block.
+  std::vector<int> SampleSupport(int i, CRef theta) const override;
+  double support_cutoff() const { return support_cutoff_; }
+  /// @throws std::invalid_argument unless 0 <= cutoff < 1.
+  void set_support_cutoff(double cutoff);
+
   /// The fused kernel RbfNetwork::SquaredError, chain-ruled to log sigma.
   bool EvaluateCostAndGradient(CRef theta, double* cost, Eigen::VectorXd* gradient) const override;
 
@@ -42,6 +52,9 @@ class RbfFitObjective final : public LeastSquaresObjective {
   Eigen::MatrixXd points_;
   Eigen::VectorXd targets_;
   Eigen::ArrayXd is_sigma_;  // 1 where theta holds a log sigma, 0 elsewhere.
+  // exp(-q) below this counts as no dependence (1e-9: below double-precision noise of a sum of
+  // O(1) terms, times the weight).
+  double support_cutoff_ = 1e-9;
 };
 
 }  // namespace vfa

@@ -95,6 +95,10 @@ class RbfNetwork {
   /// dV/dz at z (raw input coordinates, i.e. the chain rule through the scaling is applied).
   Eigen::VectorXd Gradient(const Eigen::VectorXd& z) const;
 
+  /// The Gaussian factor exp(-|u - mu_i|^2 / (2 sigma_i^2)) of every neuron at z (u: z in
+  /// feature space), in [0, 1]: how much neuron i takes part at z.
+  Eigen::VectorXd GaussianFactors(const Eigen::VectorXd& z) const;
+
   /// dV/dparameters at z, in the parameter order documented above (paper eq. 19-22 without the
   /// residual factor). Note: eq. 20 as printed carries an extra 1/2; the derivative of
   /// exp(-r^2 / (2 sigma^2)) with respect to sigma is exp(.) r^2 / sigma^3, which is what this
@@ -128,6 +132,8 @@ class RbfNetwork {
 
  private:
   double EvaluateRef(const Eigen::Ref<const Eigen::VectorXd>& z) const;
+  // q_i = |u - mu_i|^2 / (2 sigma_i^2) at a feature-space point u (scalar reference code).
+  double Exponent(int i, const Eigen::VectorXd& u) const;
   void EvaluateBatchRef(const Eigen::Ref<const Eigen::MatrixXd>& points,
                         Eigen::VectorXd* values) const;
   void Reserve(int capacity);

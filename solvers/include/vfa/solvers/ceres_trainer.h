@@ -19,6 +19,15 @@ namespace vfa::solvers {
 ///   at full speed. Suits dense Jacobians and the dense or CGNR linear solvers.
 /// - kPerSample: one residual block per sample (EvaluateSample), which Ceres can evaluate on
 ///   num_threads threads. The Jacobian is still one dense row per sample.
+/// - kSparse: one residual block per sample over only the parameter blocks the objective names
+///   in SampleSupport (for an RBF fit: the neurons near the pattern, and the thresholds), so
+///   the Jacobian is sparse and SPARSE_NORMAL_CHOLESKY or CGNR work on its nonzeros. The
+///   support moves with the centres and widths, so the problem is rebuilt every
+///   structure_update_iterations iterations; within a round, blocks outside a sample's support
+///   are held at the round's starting values in that residual (their derivative is dropped).
+///   This is an inexact Gauss-Newton model, exact up to the objective's support cutoff.
+/// Parameter blocks come from LeastSquaresObjective::ParameterBlocks (an RBF fit: one per
+/// neuron plus one of the thresholds), which also sets the block-Jacobi preconditioner of CGNR.
 /// Ceres keeps only steps that lower the cost, so theta returns the best point found.
 /// No Ceres header appears here: the problem is built in ceres_trainer.cc.
 class CeresTrainer final : public Trainer {
@@ -26,7 +35,7 @@ class CeresTrainer final : public Trainer {
   enum class Strategy { kLevenbergMarquardt, kDogleg };
   /// Ceres' LinearSolverType values that suit a general (non bundle-adjustment) problem.
   enum class LinearSolver { kDenseQr, kDenseNormalCholesky, kSparseNormalCholesky, kCgnr };
-  enum class Layout { kDenseBlock, kPerSample };
+  enum class Layout { kDenseBlock, kPerSample, kSparse };
 
   struct Options {
     Strategy strategy = Strategy::kLevenbergMarquardt;
@@ -45,6 +54,8 @@ class CeresTrainer final : public Trainer {
     /// Ceres' initial trust-region radius (1e4 in Ceres). A large one makes the first LM steps
     /// nearly Gauss-Newton.
     double initial_trust_region_radius = 1e4;
+    /// kSparse: iterations between rebuilds of the sparsity structure.
+    int structure_update_iterations = 10;
     /// Stop (kConvergence) when the cost falls to this or below.
     double cost_tolerance = 0.0;
     std::vector<IterationCallback> callbacks;  ///< Called after every iteration.
@@ -69,7 +80,7 @@ const char* ToString(CeresTrainer::Strategy strategy);
 const char* ToString(CeresTrainer::LinearSolver solver);
 const char* ToString(CeresTrainer::Layout layout);
 /// Parse "lm"/"dogleg", "dense-qr"/"dense-normal-cholesky"/"sparse-normal-cholesky"/"cgnr",
-/// "dense-block"/"per-sample". @throws std::invalid_argument naming the accepted values.
+/// "dense-block"/"per-sample"/"sparse". @throws std::invalid_argument naming the accepted values.
 CeresTrainer::Strategy CeresStrategyFromString(const std::string& name);
 CeresTrainer::LinearSolver CeresLinearSolverFromString(const std::string& name);
 CeresTrainer::Layout CeresLayoutFromString(const std::string& name);

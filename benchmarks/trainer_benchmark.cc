@@ -1,0 +1,106 @@
+// One Ceres iteration vs one Rprop epoch on the same RBF fit (docs/fitter_comparison.md): the
+// solvers issue's 5-D problem (5000 patterns, 200 isotropic neurons on the first patterns,
+// sigma 0.1), or smaller ones via the neuron-count argument.
+//
+// A Ceres "iteration" here is CeresTrainer::Train with max_iterations = 1 from the same start,
+// so it includes building the Ceres problem (small next to the solve) and two evaluations.
+
+#include <cmath>
+#include <map>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "vfa/random.h"
+#include "vfa/rbf_fit_objective.h"
+#include "vfa/rbf_network.h"
+#include "vfa/solvers/ceres_trainer.h"
+#include "vfa/structure_adaptation.h"
+
+namespace {
+
+constexpr int kDim = 5;
+constexpr int kPatterns = 5000;
+
+struct Problem {
+  Eigen::MatrixXd points;
+  Eigen::VectorXd targets;
+  vfa::RbfNetwork start{kDim};
+};
+
+const Problem& GetProblem(int neurons) {
+  static std::map<int, Problem> cache;
+  auto it = cache.find(neurons);
+  if (it != cache.end()) return it->second;
+  Problem p;
+  vfa::Rng rng(1);
+  p.points = vfa::UniformPoints(vfa::Box(Eigen::VectorXd::Zero(kDim), Eigen::VectorXd::Ones(kDim)),
+                                kPatterns, &rng);
+  p.targets.resize(kPatterns);
+  for (int j = 0; j < kPatterns; ++j) {
+    const Eigen::VectorXd z = p.points.col(j);
+    p.targets(j) = std::exp(-3 * (z.array() - 0.5).square().sum()) * (1 + 0.5 * std::sin(6 * z(0)));
+  }
+  vfa::NeuronPlacement placement;
+  placement.selection = vfa::NeuronPlacement::Selection::kFirst;
+  placement.count = neurons;
+  placement.sigma = 0.1;
+  vfa::PlaceNeuronsOnPatterns(placement, p.points, p.targets, &p.start);
+  return cache.emplace(neurons, std::move(p)).first->second;
+}
+
+void BM_RpropEpoch(benchmark::State& state) {
+  const Problem& p = GetProblem(static_cast<int>(state.range(0)));
+  const vfa::RbfFitObjective objective(p.start, p.points, p.targets);
+  const Eigen::VectorXd theta = vfa::RbfFitObjective::ThetaFromNetwork(p.start);
+  Eigen::VectorXd gradient;
+  double cost = 0;
+  // An Rprop epoch is one cost-and-gradient evaluation plus an O(P) update.
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(objective.EvaluateCostAndGradient(theta, &cost, &gradient));
+    benchmark::DoNotOptimize(gradient.data());
+  }
+  state.counters["parameters"] = objective.num_parameters();
+}
+
+void CeresIteration(benchmark::State& state, vfa::solvers::CeresTrainer::LinearSolver solver,
+                    vfa::solvers::CeresTrainer::Layout layout) {
+  const Problem& p = GetProblem(static_cast<int>(state.range(0)));
+  const vfa::RbfFitObjective objective(p.start, p.points, p.targets);
+  vfa::solvers::CeresTrainer::Options options;
+  options.max_iterations = 1;
+  options.linear_solver = solver;
+  options.layout = layout;
+  const vfa::solvers::CeresTrainer trainer(options);
+  for (auto _ : state) {
+    Eigen::VectorXd theta = vfa::RbfFitObjective::ThetaFromNetwork(p.start);
+    benchmark::DoNotOptimize(trainer.Train(objective, &theta));
+  }
+  state.counters["parameters"] = objective.num_parameters();
+}
+
+using LinearSolver = vfa::solvers::CeresTrainer::LinearSolver;
+using Layout = vfa::solvers::CeresTrainer::Layout;
+
+void BM_CeresLm_DenseNormalCholesky(benchmark::State& state) {
+  CeresIteration(state, LinearSolver::kDenseNormalCholesky, Layout::kDenseBlock);
+}
+void BM_CeresLm_Cgnr(benchmark::State& state) {
+  CeresIteration(state, LinearSolver::kCgnr, Layout::kDenseBlock);
+}
+void BM_CeresLm_CgnrSparse(benchmark::State& state) {
+  CeresIteration(state, LinearSolver::kCgnr, Layout::kSparse);
+}
+void BM_CeresLm_SparseNormalCholeskySparse(benchmark::State& state) {
+  CeresIteration(state, LinearSolver::kSparseNormalCholesky, Layout::kSparse);
+}
+
+}  // namespace
+
+BENCHMARK(BM_RpropEpoch)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CeresLm_DenseNormalCholesky)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CeresLm_Cgnr)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CeresLm_CgnrSparse)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CeresLm_SparseNormalCholeskySparse)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,183 @@
+#include "compare_fitters/compare_fitters.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "common/config_archive.h"
+#include "common/output.h"
+#include "common/svg_plot.h"
+#include "common/targets.h"
+#include "vfa/atomic_file.h"
+#include "vfa/random.h"
+#include "vfa/rbf_fit_objective.h"
+#include "vfa/rbf_network.h"
+#include "vfa/solvers/make_trainer.h"
+#include "vfa/structure_adaptation.h"
+
+namespace vfa::experiments {
+namespace {
+
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  std::string part;
+  while (std::getline(stream, part, ',')) {
+    if (!part.empty()) parts.push_back(part);
+  }
+  return parts;
+}
+
+}  // namespace
+
+std::vector<std::string> CompareFittersConfig::FitterList() const { return SplitCommas(fitters); }
+
+std::vector<double> CompareFittersConfig::RmseLevels() const {
+  std::vector<double> levels;
+  for (const std::string& part : SplitCommas(rmse_levels)) {
+    try {
+      size_t used = 0;
+      levels.push_back(std::stod(part, &used));
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw std::invalid_argument("rmse_levels: '" + part + "' is not a number");
+    }
+  }
+  return levels;
+}
+
+bool CompareFittersConfig::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& why) {
+    *error = why;
+    return false;
+  };
+  if (!IsKnownTarget(problem)) return fail("problem must be smooth_5d or bump_sine_2d, not '" + problem + "'");
+  if (train_points < 1 || test_points < 1) return fail("train_points and test_points must be >= 1");
+  if (neurons < 1 || neurons > train_points) return fail("neurons must be in [1, train_points]");
+  if (!(sigma > 0)) return fail("sigma must be > 0");
+  if (shape != "isotropic" && shape != "diagonal") return fail("shape must be isotropic or diagonal");
+  if (rprop_epochs < 0 || ceres_iterations < 0) return fail("iteration budgets must be >= 0");
+  if (!(max_seconds > 0)) return fail("max_seconds must be > 0");
+  if (threads < 1) return fail("threads must be >= 1");
+  if (FitterList().empty()) return fail("fitters is empty");
+  try {
+    for (const std::string& name : FitterList()) solvers::MakeTrainer(name, {});
+    for (double level : RmseLevels()) {
+      if (!(level > 0)) return fail("rmse_levels must be > 0");
+    }
+  } catch (const std::invalid_argument& e) {
+    return fail(e.what());
+  }
+  return true;
+}
+
+nlohmann::json RunCompareFitters(const CompareFittersConfig& config, const std::string& out_dir) {
+  std::string error;
+  if (!config.IsValid(&error)) throw std::invalid_argument("RunCompareFitters(): " + error);
+  EnsureDirectory(out_dir);
+  WriteJson(out_dir + "/config.json", {{"config", ConfigToJson(config)}, {"build", BuildInfo()}});
+
+  const int dim = TargetDim(config.problem);
+  Rng rng(config.seed);
+  const Box unit(Eigen::VectorXd::Zero(dim), Eigen::VectorXd::Ones(dim));
+  const Eigen::MatrixXd train = UniformPoints(unit, config.train_points, &rng);
+  const Eigen::MatrixXd test = UniformPoints(unit, config.test_points, &rng);
+  const Eigen::VectorXd train_v = Targets(config.problem, train);
+  const Eigen::VectorXd test_v = Targets(config.problem, test);
+
+  // The start: neurons on the first training points, mu = z, w = f(z), theta = 0.
+  RbfNetwork start(dim, config.shape == "diagonal" ? RbfNetwork::Shape::kDiagonal
+                                                   : RbfNetwork::Shape::kIsotropic);
+  NeuronPlacement placement;
+  placement.selection = NeuronPlacement::Selection::kFirst;
+  placement.count = config.neurons;
+  placement.sigma = config.sigma;
+  PlaceNeuronsOnPatterns(placement, train, train_v, &start);
+  const RbfFitObjective objective(start, train, train_v);
+  const double n_train = static_cast<double>(config.train_points);
+  auto train_rmse_of_cost = [n_train](double cost) { return std::sqrt(2 * cost / n_train); };
+
+  const std::vector<double> levels = config.RmseLevels();
+  nlohmann::json rows = nlohmann::json::array();
+  std::vector<std::vector<double>> curve_rows;
+  LineChart chart{"Training RMSE vs wall time (" + config.problem + ")", "seconds",
+                  "training RMSE", true, {}};
+  std::fprintf(stderr, "compare-fitters: %s, %d train / %d held-out points, %d neurons, %d parameters\n",
+               config.problem.c_str(), config.train_points, config.test_points, config.neurons,
+               start.num_parameters());
+  const std::vector<std::string> fitters = config.FitterList();
+  for (size_t f = 0; f < fitters.size(); ++f) {
+    const std::string& name = fitters[f];
+    solvers::TrainerSettings settings;
+    const bool is_ceres = name.rfind("ceres", 0) == 0;
+    settings.max_iterations = is_ceres ? config.ceres_iterations : config.rprop_epochs;
+    settings.max_seconds = config.max_seconds;
+    settings.num_threads = config.threads;
+    const auto trainer = solvers::MakeTrainer(name, settings);
+    Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(start);
+    const TrainerSummary summary = trainer->Train(objective, &theta);
+    RbfNetwork fitted = start;
+    const bool applied = summary.IsUsable() && objective.ApplyTheta(theta, &fitted);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double test_rmse = applied ? Rmse(fitted, test, test_v) : nan;
+    const double train_rmse = applied ? Rmse(fitted, train, train_v) : nan;
+
+    nlohmann::json reach = nlohmann::json::array();
+    LineSeries series{name, {}, {}};
+    for (const IterationRecord& record : summary.records) {
+      const double rmse = train_rmse_of_cost(record.cost);
+      series.x.push_back(std::max(record.elapsed_seconds, 1e-4));
+      series.y.push_back(rmse);
+      curve_rows.push_back({static_cast<double>(f), static_cast<double>(record.iteration),
+                            record.elapsed_seconds, rmse});
+    }
+    for (double level : levels) {
+      nlohmann::json seconds = nullptr;
+      for (const IterationRecord& record : summary.records) {
+        if (train_rmse_of_cost(record.cost) <= level) {
+          seconds = record.elapsed_seconds;
+          break;
+        }
+      }
+      reach.push_back({{"train_rmse", level}, {"seconds", seconds}});
+    }
+    chart.series.push_back(std::move(series));
+    nlohmann::json row = {{"fitter", name},
+                          {"termination", ToString(summary.termination)},
+                          {"message", summary.message},
+                          {"iterations", summary.iterations},
+                          {"seconds", summary.total_seconds},
+                          {"seconds_per_iteration",
+                           summary.iterations > 0 ? summary.total_seconds / summary.iterations : nan},
+                          {"train_rmse", train_rmse},
+                          {"test_rmse", test_rmse},
+                          {"seconds_to_train_rmse", reach}};
+    std::fprintf(stderr, "  %-36s test RMSE %.5f  train RMSE %.5f  %5d it  %7.2f s  (%s)\n",
+                 name.c_str(), test_rmse, train_rmse, summary.iterations, summary.total_seconds,
+                 ToString(summary.termination));
+    rows.push_back(std::move(row));
+  }
+
+  RbfNetwork initial = start;
+  nlohmann::json results = {{"problem", config.problem},
+                            {"parameters", start.num_parameters()},
+                            {"initial_test_rmse", Rmse(initial, test, test_v)},
+                            {"rmse_levels", levels},
+                            {"fitters", rows}};
+  WriteJson(out_dir + "/results.json", results);
+  std::vector<std::vector<double>> table;
+  for (size_t f = 0; f < rows.size(); ++f) {
+    const auto& r = rows[f];
+    table.push_back({static_cast<double>(f), r["iterations"].get<double>(), r["seconds"].get<double>(),
+                     r["train_rmse"].get<double>(), r["test_rmse"].get<double>()});
+  }
+  WriteCsv(out_dir + "/comparison.csv",
+           {"fitter_index", "iterations", "seconds", "train_rmse", "test_rmse"}, table);
+  WriteCsv(out_dir + "/curves.csv", {"fitter_index", "iteration", "seconds", "train_rmse"},
+           curve_rows);
+  WriteFileAtomically(out_dir + "/rmse_vs_time.svg", RenderLineChart(chart));
+  return results;
+}
+
+}  // namespace vfa::experiments

@@ -1,0 +1,57 @@
+#pragma once
+
+// Head-to-head comparison of the fitting backends (the solvers issue): Rprop variants and Ceres
+// LM / dogleg on identical data and identical initial networks (docs/fitter_comparison.md).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace vfa::experiments {
+
+struct CompareFittersConfig {
+  std::string problem = "smooth_5d";  ///< a target of common/targets.h
+  int train_points = 5000;
+  int test_points = 5000;
+  int neurons = 200;
+  double sigma = 0.1;
+  std::string shape = "isotropic";
+  std::string fitters =
+      "rprop+,rprop-,irprop+,irprop-,ceres-lm:dense-normal-cholesky,ceres-lm:cgnr,"
+      "ceres-dogleg:dense-normal-cholesky,ceres-lm:cgnr:sparse";
+  int rprop_epochs = 500;
+  int ceres_iterations = 100;
+  double max_seconds = 20;
+  std::string rmse_levels = "0.05,0.02,0.01";
+  int threads = 1;
+  std::uint64_t seed = 1;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("problem", &problem, "target: smooth_5d (the issue's) or bump_sine_2d");
+    a->Visit("train_points", &train_points, "training patterns, uniform in [0,1]^d");
+    a->Visit("test_points", &test_points, "held-out points, uniform in [0,1]^d");
+    a->Visit("neurons", &neurons, "neurons on the first training points (mu = z, w = f(z), theta = 0)");
+    a->Visit("sigma", &sigma, "initial width of every neuron");
+    a->Visit("shape", &shape, "isotropic or diagonal");
+    a->Visit("fitters", &fitters, "comma-separated trainer names (solvers/make_trainer.h)");
+    a->Visit("rprop_epochs", &rprop_epochs, "epoch budget of each Rprop variant");
+    a->Visit("ceres_iterations", &ceres_iterations, "iteration budget of each Ceres trainer");
+    a->Visit("max_seconds", &max_seconds, "wall-time budget of each fitter");
+    a->Visit("rmse_levels", &rmse_levels, "training-RMSE levels whose first-reach time is reported");
+    a->Visit("threads", &threads, "Ceres threads (Rprop is single-threaded)");
+    a->Visit("seed", &seed, "seed of the training and held-out points");
+  }
+  bool IsValid(std::string* error) const;
+  std::vector<std::string> FitterList() const;
+  std::vector<double> RmseLevels() const;
+};
+
+/// Runs every fitter from the same start, writes DIR/{config.json, results.json, comparison.csv,
+/// curves.csv, rmse_vs_time.svg} and returns the results. Progress on stderr.
+/// @throws std::invalid_argument on an invalid config, std::runtime_error on I/O failure.
+nlohmann::json RunCompareFitters(const CompareFittersConfig& config, const std::string& out_dir);
+
+}  // namespace vfa::experiments
