@@ -235,7 +235,11 @@ StepBackResult AircraftDynamics::EulerStepBack(CRef next_state, CRef action,
     const double high_value = f(high);
     const double piece_low_value = low_value;
     low_value = high_value;
-    if (piece_low_value != 0.0 && (piece_low_value > 0.0) == (high_value > 0.0)) continue;
+    // A piece without a sign change holds no root (an exact zero at either end is one).
+    if (piece_low_value != 0.0 && high_value != 0.0 &&
+        (piece_low_value > 0.0) == (high_value > 0.0)) {
+      continue;
+    }
     // Bracketed Newton: start from the secant point, fall back to bisection off the bracket.
     double f_low = piece_low_value;
     double s = piece_low_value == 0.0 ? low

@@ -62,6 +62,8 @@ void Dynamics::StepMany(CRef state, const Eigen::MatrixXd& actions,
   VFA_THROW_UNLESS(actions.rows() == action_size_,
                    "Dynamics::StepMany(): actions have " << actions.rows() << " rows, expected "
                                                           << action_size_);
+  // Checked here too: with zero columns the loop below checks nothing.
+  VFA_THROW_UNLESS(next_states != nullptr, "Dynamics::StepMany(): output is null");
   for (Eigen::Index j = 0; j < actions.cols(); ++j) {
     CheckArguments("StepMany", state, actions.col(j), next_states);
   }
