@@ -153,10 +153,10 @@ void ConstantController::DoAct(CRef /*state*/, std::mt19937_64* /*rng*/, Eigen::
   *action = action_;
 }
 
-std::unique_ptr<AircraftController> MakeAircraftController(std::string_view name,
-                                                           const AircraftModel& model,
-                                                           CRef constant_action) {
-  if (name == "reference") return std::make_unique<ReferenceController>(model);
+std::unique_ptr<AircraftController> MakeAircraftController(
+    std::string_view name, const AircraftModel& model, CRef constant_action,
+    const ReferenceController::Options& reference_options) {
+  if (name == "reference") return std::make_unique<ReferenceController>(model, reference_options);
   if (name == "random") return std::make_unique<RandomController>(model.ActionBounds());
   if (name == "constant") {
     return std::make_unique<ConstantController>(model.ActionBounds(), constant_action);

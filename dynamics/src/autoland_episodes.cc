@@ -69,6 +69,8 @@ bool AutolandRunOptions::IsValid(std::string* error) const {
   } else if (constant_action_paper.size() != kAircraftActionSize ||
              !constant_action_paper.allFinite()) {
     out << "constant_action_paper must be 2 finite numbers (p kN, r deg)";
+  } else if (!reference.IsValid(&detail)) {
+    out << "reference: " << detail;
   } else if (!dynamics.IsValid(&detail)) {
     out << "dynamics: " << detail;
   } else if (!task.IsValid(&detail)) {
@@ -89,7 +91,7 @@ AutolandSummary RunAutolandEpisodes(const AutolandRunOptions& options) {
   const AutolandTask task(options.task);
   const std::unique_ptr<AircraftController> controller = MakeAircraftController(
       options.controller, dynamics.model(),
-      AircraftActionFromPaperUnits(options.constant_action_paper));
+      AircraftActionFromPaperUnits(options.constant_action_paper), options.reference);
 
   AutolandSummary summary;
   summary.runs = options.runs;

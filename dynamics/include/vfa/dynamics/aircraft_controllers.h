@@ -53,7 +53,11 @@ class ReferenceController final : public AircraftController {
     double speed_gain = 0.003;        ///< Extra V_x per metre to the aim point [1/s].
     double max_speed = 200.0;         ///< Upper limit of the V_x schedule [m/s].
     double max_sink_rate = 40.0;      ///< Steepest commanded descent [m/s].
-    double flare_time_constant = 10.0; ///< Flare: V_h >= -(final_sink_rate + d_h / this) [s].
+    /// Flare: V_h >= -(final_sink_rate + d_h / this) [s]. 11 s, not 10: with 10 the flare
+    /// saturates (alpha 15 deg, full thrust) and lands only under Euler, whose position update
+    /// with the new velocity gives each flare step about a_h dt^2 / 2 of extra height; under
+    /// CVODE 26% of touchdowns were too hard (docs/dynamics.md, "closed loop").
+    double flare_time_constant = 11.0;
     double final_sink_rate = 1.0;     ///< Flare floor [m/s] (the target allows up to 6.9).
     double horizontal_time_constant = 5.0;  ///< Time to correct a V_x error [s].
     double vertical_time_constant = 2.0;    ///< Time to correct a V_h error [s].
@@ -104,10 +108,11 @@ class ConstantController final : public AircraftController {
   Eigen::VectorXd action_;
 };
 
-/// "reference", "random" or "constant" (which uses constant_action, SI units) for `model`.
-/// @throws std::invalid_argument on an unknown name or an invalid constant action.
-std::unique_ptr<AircraftController> MakeAircraftController(std::string_view name,
-                                                           const AircraftModel& model,
-                                                           CRef constant_action);
+/// "reference" (with reference_options), "random" or "constant" (which uses constant_action,
+/// SI units) for `model`.
+/// @throws std::invalid_argument on an unknown name, invalid options or an invalid constant action.
+std::unique_ptr<AircraftController> MakeAircraftController(
+    std::string_view name, const AircraftModel& model, CRef constant_action,
+    const ReferenceController::Options& reference_options = {});
 
 }  // namespace vfa::dynamics

@@ -43,6 +43,7 @@ struct AutolandRunOptions {
   int num_traces = 3;                    ///< Episodes 0..num_traces-1 keep per-step traces.
   /// The constant controller's action in PAPER units: p [kN], r [degrees per step].
   Eigen::VectorXd constant_action_paper = Eigen::VectorXd::Zero(2);
+  ReferenceController::Options reference;  ///< The reference controller's tuning.
   AircraftDynamics::Options dynamics;    ///< Model and integrator options.
   AutolandTask::Options task;            ///< Regions, state box, step limit.
 
