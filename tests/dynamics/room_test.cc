@@ -1,6 +1,9 @@
 #include "vfa/dynamics/room.h"
+#include "vfa/dynamics/room_episodes.h"
+#include "vfa/dynamics/room_policies.h"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gmock/gmock.h>
@@ -12,6 +15,12 @@ namespace {
 using dynamics::DegreesToRadians;
 using dynamics::Room;
 using dynamics::RoomOutcome;
+using dynamics::ExplorationPolicy;
+using dynamics::FunctionRoomPolicy;
+using dynamics::PotentialFieldPolicy;
+using dynamics::RoomRunOptions;
+using dynamics::StraightToGoalPolicy;
+using dynamics::RunRoomEpisodes;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
@@ -126,6 +135,112 @@ TEST(RoomTest, StraightWalkReachesGoalOrLeavesRoom) {
   room.SetState(Eigen::Vector2d(38, 10), 0.0, Eigen::Vector2d(5, 5), {}, {});
   EXPECT_EQ(room.Step(0.0, &rng), RoomOutcome::kRunning);
   EXPECT_EQ(room.Step(0.0, &rng), RoomOutcome::kLeftRoom);
+}
+
+
+TEST(RoomTest, ObstaclesRetargetWhenTheyArrive) {
+  Room::Options options;
+  options.num_obstacles = 0;
+  Room room(options);
+  const Eigen::Vector2d target(20.5, 20.0);
+  room.SetState(Eigen::Vector2d(5, 5), 0.0, Eigen::Vector2d(35, 35), {Eigen::Vector2d(20, 20)},
+                {target});
+  std::mt19937_64 rng(4);
+  room.Step(0.0, &rng);
+  EXPECT_EQ(room.obstacles()[0], target);  // arrived (0.5 m < 1 m per cycle)
+  EXPECT_NE(room.obstacle_targets()[0], target);
+  EXPECT_TRUE((room.obstacle_targets()[0].array() >= 0.5).all() &&
+              (room.obstacle_targets()[0].array() <= 39.5).all());
+  // Then it heads for the new target at 1 m per cycle.
+  const Eigen::Vector2d before = room.obstacles()[0];
+  room.Step(0.0, &rng);
+  EXPECT_NEAR((room.obstacles()[0] - before).norm(), 1.0, 1e-12);
+}
+
+TEST(RoomEpisodesTest, StraightToGoalAlwaysArrivesInAnEmptyRoom) {
+  RoomRunOptions options;
+  options.room.num_obstacles = 0;
+  options.trials = 200;
+  const dynamics::RoomSummary summary = RunRoomEpisodes(options, StraightToGoalPolicy());
+  // It may leave the room while turning round near a wall (1 m per cycle, 45 deg per cycle:
+  // a turning circle of about 2.6 m), but it never collides and never times out.
+  EXPECT_EQ(summary.outcomes.at("collision"), 0);
+  EXPECT_EQ(summary.outcomes.at("step-limit"), 0);
+  EXPECT_GE(summary.success_rate, 0.9);
+  EXPECT_EQ(summary.successes + summary.outcomes.at("left-room"), 200);
+}
+
+TEST(RoomEpisodesTest, BaselinesInThePapersRoom) {
+  // The paper: "The success rate during exploration was close to zero." 250 obstacles in
+  // 40 x 40 m leave a mean free path of about 1 / (0.156 m^-2 * 2 m) = 3.2 m, so going
+  // straight to a goal >= 10 m away almost always collides too.
+  RoomRunOptions options;
+  options.trials = 300;
+  for (bool moving : {false, true}) {
+    options.room.moving_obstacles = moving;
+    const dynamics::RoomSummary exploration = RunRoomEpisodes(options, ExplorationPolicy());
+    const dynamics::RoomSummary straight = RunRoomEpisodes(options, StraightToGoalPolicy());
+    std::printf("[ finding  ] %s obstacles, 300 trials seed 1:\n%s%s",
+                moving ? "moving" : "static", exploration.BriefReport().c_str(),
+                straight.BriefReport().c_str());
+    EXPECT_LE(exploration.success_rate, 0.02);
+    EXPECT_LE(straight.success_rate, 0.05);
+    EXPECT_GT(straight.outcomes.at("collision"), 250);
+    int total = 0;
+    for (const auto& [name, count] : straight.outcomes) total += count;
+    EXPECT_EQ(total, 300);
+  }
+}
+
+TEST(RoomEpisodesTest, SameSeedSameResultsWhateverTheThreads) {
+  RoomRunOptions options;
+  options.trials = 60;
+  options.num_traces = 3;
+  const PotentialFieldPolicy policy;
+  const dynamics::RoomSummary one = RunRoomEpisodes(options, policy);
+  options.num_threads = 2;
+  const dynamics::RoomSummary two = RunRoomEpisodes(options, policy);
+  EXPECT_EQ(one.trial_outcomes, two.trial_outcomes);
+  EXPECT_EQ(one.trial_steps, two.trial_steps);
+  ASSERT_EQ(two.traces.size(), 3u);
+  EXPECT_EQ(one.traces[2].path, two.traces[2].path);
+  EXPECT_EQ(one.traces[0].path.cols(), one.traces[0].steps + 1);
+  // The same rooms for every policy: trial k's goal and start do not depend on the policy.
+  const dynamics::RoomSummary other = RunRoomEpisodes(options, ExplorationPolicy());
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(other.traces[k].goal, one.traces[k].goal);
+    EXPECT_EQ(other.traces[k].path.col(0), one.traces[k].path.col(0));
+  }
+  options.seed = 2;
+  EXPECT_NE(RunRoomEpisodes(options, policy).traces[0].goal, one.traces[0].goal);
+}
+
+TEST(RoomEpisodesTest, PoliciesAreClampedAndBadOptionsThrow) {
+  Room room;
+  std::mt19937_64 rng(1);
+  room.Reset(&rng);
+  FunctionRoomPolicy wild("wild", [](const Room&, std::mt19937_64*) { return 3.0; });
+  EXPECT_DOUBLE_EQ(wild.Act(room, &rng), room.options().max_turn);
+  FunctionRoomPolicy broken("broken", [](const Room&, std::mt19937_64*) { return std::nan(""); });
+  EXPECT_EQ(broken.Act(room, &rng), 0.0);
+  EXPECT_THAT([&] { wild.Act(room, nullptr); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("RoomPolicy::Act(): rng is null")));
+  EXPECT_THAT([] { dynamics::MakeRoomPolicy("greedy"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("unknown policy 'greedy'")));
+  RoomRunOptions options;
+  options.trials = 0;
+  EXPECT_THAT([&] { RunRoomEpisodes(options, wild); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("trials is 0")));
+  ExplorationPolicy::Options exploration;
+  exploration.change_probability = 2.0;
+  EXPECT_THAT([&] { ExplorationPolicy unused(exploration); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("change_probability")));
+  // The turn towards a direction, wrapped.
+  EXPECT_NEAR(dynamics::TurnTowards(0.0, Eigen::Vector2d(0, 1)), dynamics::kPi / 2, 1e-15);
+  EXPECT_NEAR(dynamics::TurnTowards(3.0, Eigen::Vector2d(1, 0)), -3.0, 1e-15);
+  // Heading 3 rad, target bearing -pi + atan(0.01): raw difference -6.13 rad wraps to +0.15.
+  EXPECT_NEAR(dynamics::TurnTowards(3.0, Eigen::Vector2d(-1, -0.01)),
+              dynamics::kPi - 3.0 + std::atan(0.01), 1e-12);
 }
 
 }  // namespace

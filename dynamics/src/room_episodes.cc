@@ -1,0 +1,146 @@
+#include "vfa/dynamics/room_episodes.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <utility>
+
+#include "vfa/assert.h"
+#include "vfa/statistics.h"
+
+namespace vfa::dynamics {
+
+RoomEpisode RunRoomEpisode(Room* room, RoomPolicy* policy, std::mt19937_64* world_rng,
+                           std::mt19937_64* policy_rng, bool record_path) {
+  VFA_THROW_UNLESS(room != nullptr && policy != nullptr && world_rng != nullptr &&
+                       policy_rng != nullptr,
+                   "RunRoomEpisode(): a pointer is null");
+  VFA_THROW_LOGIC_UNLESS(room->outcome() == RoomOutcome::kRunning,
+                         "RunRoomEpisode(): the room's episode is over; Reset it first");
+  RoomEpisode episode;
+  episode.goal = room->goal();
+  episode.start_goal_distance = (room->goal() - room->robot_position()).norm();
+  std::vector<Eigen::Vector2d> path;
+  if (record_path) path.push_back(room->robot_position());
+  policy->Reset();
+  while (room->outcome() == RoomOutcome::kRunning) {
+    room->Step(policy->Act(*room, policy_rng), world_rng);
+    if (record_path) path.push_back(room->robot_position());
+  }
+  episode.outcome = room->outcome();
+  episode.steps = room->steps();
+  if (record_path) {
+    episode.path.resize(2, static_cast<Eigen::Index>(path.size()));
+    for (size_t i = 0; i < path.size(); ++i) episode.path.col(static_cast<Eigen::Index>(i)) = path[i];
+  }
+  return episode;
+}
+
+bool RoomRunOptions::IsValid(std::string* error) const {
+  std::string detail;
+  std::ostringstream out;
+  if (!room.IsValid(&detail)) {
+    out << "room: " << detail;
+  } else if (trials < 1) {
+    out << "trials is " << trials << ", expected >= 1";
+  } else if (num_threads < 1) {
+    out << "num_threads is " << num_threads << ", expected >= 1";
+  } else if (num_traces < 0) {
+    out << "num_traces is " << num_traces << ", expected >= 0";
+  } else {
+    return true;
+  }
+  if (error != nullptr) *error = out.str();
+  return false;
+}
+
+namespace {
+std::mt19937_64 TrialRng(std::uint64_t seed, int trial, std::uint32_t stream) {
+  std::seed_seq seeds{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                      static_cast<std::uint32_t>(trial), stream};
+  return std::mt19937_64(seeds);
+}
+}  // namespace
+
+RoomSummary RunRoomEpisodes(const RoomRunOptions& options, const RoomPolicy& policy) {
+  std::string error;
+  VFA_THROW_UNLESS(options.IsValid(&error), "RunRoomEpisodes(): invalid options: " << error);
+  std::vector<RoomEpisode> episodes(static_cast<size_t>(options.trials));
+  std::atomic<int> next_trial{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    Room room(options.room);
+    const std::unique_ptr<RoomPolicy> own_policy = policy.Clone();
+    for (int k = next_trial++; k < options.trials; k = next_trial++) {
+      try {
+        std::mt19937_64 world_rng = TrialRng(options.seed, k, 0);
+        std::mt19937_64 policy_rng = TrialRng(options.seed, k, 1);
+        room.Reset(&world_rng);
+        episodes[static_cast<size_t>(k)] = RunRoomEpisode(&room, own_policy.get(), &world_rng,
+                                                          &policy_rng, k < options.num_traces);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next_trial = options.trials;
+      }
+    }
+  };
+  const int num_threads = std::min(options.num_threads, options.trials);
+  if (num_threads == 1) {
+    work();
+  } else {
+    std::vector<std::thread> threads;
+    for (int t = 0; t < num_threads; ++t) threads.emplace_back(work);
+    for (std::thread& thread : threads) thread.join();
+  }
+  if (failure) std::rethrow_exception(failure);
+
+  RoomSummary summary;
+  summary.policy = policy.name();
+  summary.trials = options.trials;
+  for (RoomOutcome ending : {RoomOutcome::kReachedGoal, RoomOutcome::kCollision,
+                             RoomOutcome::kLeftRoom, RoomOutcome::kStepLimit}) {
+    summary.outcomes[ToString(ending)] = 0;
+  }
+  long total_steps = 0;
+  long success_steps = 0;
+  for (size_t k = 0; k < episodes.size(); ++k) {
+    RoomEpisode& episode = episodes[k];
+    ++summary.outcomes[ToString(episode.outcome)];
+    summary.trial_outcomes.push_back(episode.outcome);
+    summary.trial_steps.push_back(episode.steps);
+    total_steps += episode.steps;
+    if (episode.outcome == RoomOutcome::kReachedGoal) {
+      ++summary.successes;
+      success_steps += episode.steps;
+    }
+    if (static_cast<int>(k) < options.num_traces) summary.traces.push_back(std::move(episode));
+  }
+  summary.success_rate = static_cast<double>(summary.successes) / summary.trials;
+  const Interval wilson = WilsonInterval95(summary.successes, summary.trials);
+  summary.wilson_lower = wilson.lower;
+  summary.wilson_upper = wilson.upper;
+  summary.mean_steps = static_cast<double>(total_steps) / summary.trials;
+  if (summary.successes > 0) {
+    summary.mean_success_steps = static_cast<double>(success_steps) / summary.successes;
+  }
+  return summary;
+}
+
+std::string RoomSummary::BriefReport() const {
+  std::ostringstream out;
+  out.precision(4);
+  out << policy << ": success rate " << success_rate << " (" << successes << " of " << trials
+      << "), 95% Wilson interval [" << wilson_lower << ", " << wilson_upper << "]\n  outcomes:";
+  for (const auto& [name, count] : outcomes) out << " " << name << "=" << count;
+  out << "\n  steps: mean " << mean_steps;
+  if (successes > 0) out << "; reached: mean " << mean_success_steps;
+  out << "\n";
+  return out.str();
+}
+
+}  // namespace vfa::dynamics
