@@ -3,18 +3,21 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # Shared experiment plumbing: config archives, output directories, results and plots.
 add_library(vfa_experiments_common STATIC
+  common/aircraft_config.cc
   common/config_archive.cc
   common/output.cc
+  common/room_config.cc
   common/svg_plot.cc)
 target_include_directories(vfa_experiments_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vfa_experiments_common PUBLIC vfa_core nlohmann_json::nlohmann_json)
+target_link_libraries(vfa_experiments_common PUBLIC vfa_core vfa_dynamics nlohmann_json::nlohmann_json)
 set_target_properties(vfa_experiments_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vfa_set_warnings(vfa_experiments_common)
 vfa_set_codegen(vfa_experiments_common)
 
 # The experiments themselves, as a library so tests can run them without the CLI.
 add_library(vfa_experiments STATIC
-  demo/demo.cc)
+  demo/demo.cc
+  simulate/simulate_config.cc)
 target_link_libraries(vfa_experiments PUBLIC vfa_experiments_common vfa_core vfa_solvers vfa_dynamics)
 set_target_properties(vfa_experiments PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vfa_set_warnings(vfa_experiments)

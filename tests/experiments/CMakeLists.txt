@@ -18,3 +18,18 @@ add_test(NAME cli_simulate_writes_results
          COMMAND vfa_cli simulate aircraft --runs 5 --traces 1 --out ${CMAKE_CURRENT_BINARY_DIR}/sim)
 set_tests_properties(cli_simulate_writes_results PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "wrote .*results.json, config.json and 1 episode CSV")
+vfa_add_test(simulate_config_test DEPS vfa_experiments LABEL unit)
+add_test(NAME cli_simulate_aircraft_set_nested_key
+         COMMAND vfa_cli simulate aircraft --dump-config --set reference.flare_time_constant=10
+                 --integrator cvode)
+set_tests_properties(cli_simulate_aircraft_set_nested_key PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "\"aircraft.integrator\": \"cvode\".*\"reference.flare_time_constant\": 10")
+add_test(NAME cli_simulate_room_writes_results
+         COMMAND vfa_cli simulate room --policy exploration --obstacles both --trials 20 --seed 3
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/sim_room)
+set_tests_properties(cli_simulate_room_writes_results PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "dynamic obstacles: exploration: success rate.*wrote .*results.json, config.json, trials.csv")
+add_test(NAME cli_simulate_room_rejects_bad_mode
+         COMMAND vfa_cli simulate room --obstacles some --out ${CMAKE_CURRENT_BINARY_DIR}/sim_room_bad)
+set_tests_properties(cli_simulate_room_rejects_bad_mode PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "obstacles is 'some'")

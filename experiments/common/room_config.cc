@@ -1,0 +1,61 @@
+#include "common/room_config.h"
+
+#include <stdexcept>
+
+namespace vfa::experiments {
+
+using dynamics::DegreesToRadians;
+using dynamics::RadiansToDegrees;
+
+RoomConfig::RoomConfig() {
+  const dynamics::Room::Options o;
+  room_size = o.room_size;
+  robot_diameter = o.robot_diameter;
+  obstacle_diameter = o.obstacle_diameter;
+  step_length = o.step_length;
+  max_turn_deg = RadiansToDegrees(o.max_turn);
+  num_obstacles = o.num_obstacles;
+  near_range = o.near_range;
+  view_range = o.view_range;
+  view_half_angle_deg = RadiansToDegrees(o.view_half_angle);
+  goal_radius = o.goal_radius;
+  min_start_goal_distance = o.min_start_goal_distance;
+  start_clearance = o.start_clearance;
+  max_steps = o.max_steps;
+}
+
+namespace {
+dynamics::Room::Options Convert(const RoomConfig& c, bool moving) {
+  dynamics::Room::Options o;
+  o.room_size = c.room_size;
+  o.robot_diameter = c.robot_diameter;
+  o.obstacle_diameter = c.obstacle_diameter;
+  o.step_length = c.step_length;
+  o.max_turn = DegreesToRadians(c.max_turn_deg);
+  o.num_obstacles = c.num_obstacles;
+  o.moving_obstacles = moving;
+  o.near_range = c.near_range;
+  o.view_range = c.view_range;
+  o.view_half_angle = DegreesToRadians(c.view_half_angle_deg);
+  o.goal_radius = c.goal_radius;
+  o.min_start_goal_distance = c.min_start_goal_distance;
+  o.start_clearance = c.start_clearance;
+  o.max_steps = c.max_steps;
+  return o;
+}
+}  // namespace
+
+bool RoomConfig::IsValid(std::string* error) const {
+  std::string detail;
+  if (Convert(*this, true).IsValid(&detail)) return true;
+  if (error != nullptr) *error = "room: " + detail;
+  return false;
+}
+
+dynamics::Room::Options RoomConfig::ToOptions(bool moving) const {
+  std::string error;
+  if (!IsValid(&error)) throw std::invalid_argument(error);
+  return Convert(*this, moving);
+}
+
+}  // namespace vfa::experiments

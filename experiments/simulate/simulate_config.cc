@@ -1,0 +1,69 @@
+#include "simulate/simulate_config.h"
+
+#include <stdexcept>
+
+namespace vfa::experiments {
+
+bool SimulateAircraftConfig::IsValid(std::string* error) const {
+  try {
+    std::string detail;
+    if (!ToRunOptions().IsValid(&detail)) throw std::invalid_argument(detail);
+    return true;
+  } catch (const std::exception& e) {
+    if (error != nullptr) *error = e.what();
+    return false;
+  }
+}
+
+dynamics::AutolandRunOptions SimulateAircraftConfig::ToRunOptions() const {
+  dynamics::AutolandRunOptions o;
+  o.controller = controller;
+  o.runs = runs;
+  o.seed = seed;
+  o.num_traces = traces;
+  o.constant_action_paper = Eigen::Vector2d(constant_p_kn, constant_r_deg);
+  o.dynamics = aircraft.ToOptions();
+  o.integrator = aircraft.integrator;
+  o.task = task.ToOptions();
+  o.reference = reference.ToOptions();
+  std::string error;
+  if (!o.IsValid(&error)) throw std::invalid_argument(error);
+  return o;
+}
+
+bool SimulateRoomConfig::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (obstacles != "static" && obstacles != "dynamic" && obstacles != "both") {
+    return fail("obstacles is '" + obstacles + "', expected static, dynamic or both");
+  }
+  if (trials < 1) return fail("trials is " + std::to_string(trials) + ", expected >= 1");
+  if (threads < 1) return fail("threads is " + std::to_string(threads) + ", expected >= 1");
+  if (traces < 0) return fail("traces is " + std::to_string(traces) + ", expected >= 0");
+  if (!room.IsValid(error)) return false;
+  try {
+    MakePolicy();
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+  return true;
+}
+
+std::unique_ptr<dynamics::RoomPolicy> SimulateRoomConfig::MakePolicy() const {
+  if (policy == "exploration") {
+    dynamics::ExplorationPolicy::Options o;
+    o.change_probability = exploration_change_probability;
+    return std::make_unique<dynamics::ExplorationPolicy>(o);
+  }
+  if (policy == "potential-field") {
+    dynamics::PotentialFieldPolicy::Options o;
+    o.influence_range = potential_field_range;
+    o.gain = potential_field_gain;
+    return std::make_unique<dynamics::PotentialFieldPolicy>(o);
+  }
+  return dynamics::MakeRoomPolicy(policy);  // straight, or the error listing the names
+}
+
+}  // namespace vfa::experiments
