@@ -1,4 +1,5 @@
 // Costs of the dynamics: aircraft step and inverse with each integrator, room step, perception.
+#include <chrono>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -56,21 +57,27 @@ BENCHMARK(BM_AircraftDynamics_CvodeStep);
 BENCHMARK(BM_AircraftDynamics_EulerStepBack);
 BENCHMARK(BM_AircraftDynamics_CvodeStepBack);
 
+// Only Room::Step is timed (manual time): an episode in the paper's room ends after about 4
+// cycles (mostly collisions), and the Reset that follows (placing 250 obstacles and a free start
+// and goal) would otherwise dominate the figure.
 void BM_Room_Step(benchmark::State& state) {
   vfa::dynamics::Room::Options options;
   options.num_obstacles = static_cast<int>(state.range(0));
-  options.max_steps = 1 << 30;
+  options.moving_obstacles = state.range(1) != 0;
   vfa::dynamics::Room room(options);
   std::mt19937_64 rng(1);
   room.Reset(&rng);
   for (auto _ : state) {
     if (room.outcome() != vfa::dynamics::RoomOutcome::kRunning) room.Reset(&rng);
+    const auto start = std::chrono::steady_clock::now();
     const vfa::dynamics::RoomOutcome outcome = room.Step(0.1, &rng);
     benchmark::DoNotOptimize(outcome);
+    const auto end = std::chrono::steady_clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(end - start).count());
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Room_Step)->ArgNames({"obstacles"})->Arg(250);
+BENCHMARK(BM_Room_Step)->ArgNames({"obstacles", "moving"})->Args({250, 1})->Args({250, 0})->UseManualTime();
 
 void BM_Room_Perceive(benchmark::State& state) {
   vfa::dynamics::Room::Options options;
