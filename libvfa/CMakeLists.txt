@@ -25,11 +25,16 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/vfa/version.h
 # heap allocator depends on the SIMD flags of each translation unit: under AVX or AVX-512 it
 # over-allocates and offsets the pointer, under SSE2 it calls malloc directly, so a vector
 # allocated inside a -march=native libvfa and freed by a portable program corrupts the heap.
-# Pinning the assumed alignment to malloc's own 16 bytes and telling Eigen that malloc already
-# provides it makes every translation unit use plain malloc/free. Eigen then uses unaligned
-# packet loads on heap data, which cost the same as aligned ones on AVX2/AVX-512 hardware.
-# Exported, so consumers compile with the same settings.
-target_compile_definitions(vfa_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+# Two settings, exported so consumers compile with them too:
+# - EIGEN_MALLOC_ALREADY_ALIGNED=0: every translation unit uses Eigen's own aligned allocator,
+#   which stores the original pointer next to the block, so any unit frees any unit's block
+#   whatever alignment it asked for. (=1, plain malloc everywhere, looked simpler but is wrong:
+#   Eigen's matrix-product kernels still assume their work buffers have the ISA's 32/64-byte
+#   alignment and crash under AVX; found by the MLP, tests/libvfa/eigen_abi_test.cc.)
+# - EIGEN_MAX_ALIGN_BYTES=16: objects are only assumed 16-byte aligned, since a block allocated
+#   by a portable unit is; Eigen then uses unaligned packet loads on heap data, which cost the
+#   same as aligned ones on AVX2/AVX-512 hardware.
+target_compile_definitions(vfa_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
 
 # See rbf_kernel.h: contraction is explicit in the kernel, so evaluation is bit-reproducible
 # whatever the alignment of the neuron arrays.
