@@ -3,7 +3,13 @@ vfa_add_library(core
     src/action_maximizer.cc
     src/atomic_file.cc
     src/dynamics.cc
+    src/forward_exploration.cc
+    src/learned_projection.cc
     src/least_squares_objective.cc
+    src/mlp.cc
+    src/mlp_fit_objective.cc
+    src/mlp_io.cc
+    src/projection_network.cc
     src/random.cc
     src/rbf_fit_objective.cc
     src/rbf_fitter.cc
@@ -13,6 +19,7 @@ vfa_add_library(core
     src/structure_adaptation.cc
     src/text_format.cc
     src/trainer.cc
+    src/transition_dataset.cc
     src/types.cc
   PUBLIC_DEPS Eigen3::Eigen)
 

@@ -1,0 +1,97 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "vfa/mlp.h"
+#include "vfa/trainer.h"
+#include "vfa/transition_dataset.h"
+#include "vfa/types.h"
+
+namespace vfa {
+
+/// One learned state projection (paper section 2), an MLP on (from-state, action):
+/// - kForward, P+ (eq. 4): from = z_i, to = z_{i+1};
+/// - kInverse, P- (eq. 1): from = z_{i+1}, to = z_i (the predecessor under action a_i).
+/// The network predicts the state change, to = from + f([from; a]), not the raw state: one step
+/// moves the state little compared with its range, so the change is the well-scaled quantity
+/// and an untrained or weak network degrades to "stay where you are" rather than to noise.
+/// The MLP's normalisation (mlp.h) is fitted to the training data. Immutable and thread-safe.
+/// LearnedProjection (learned_projection.h) wraps a P+ and a P- as one vfa::Dynamics.
+class ProjectionNetwork {
+ public:
+  enum class Direction { kForward, kInverse };
+
+  /// The network and its training (the paper gives no architecture; docs/learned_projections.md).
+  struct TrainingOptions {
+    std::vector<int> hidden_layers = {48, 48};  ///< Hidden layer sizes (>= 1 layer, each >= 1).
+    Activation hidden_activation = Activation::kTanh;
+    std::uint64_t seed = 1;  ///< Initial weights (Glorot uniform, Mlp::Initialize).
+
+    bool IsValid(std::string* error) const;
+  };
+
+  /// @throws std::invalid_argument if mlp's sizes are not (state_size + action_size) ->
+  /// state_size, or the time step, bounds or domain are invalid.
+  ProjectionNetwork(Direction direction, double time_step, Box action_bounds, Box domain, Mlp mlp);
+
+  /// Trains a projection of `direction` on `data` with `trainer` from Glorot-initialised
+  /// weights, and writes the trainer's summary to *summary if non-null. The domain is the
+  /// bounding box of the training from-states. @throws std::invalid_argument on invalid
+  /// options or an empty data set.
+  static ProjectionNetwork Train(const TransitionDataset& data, Direction direction,
+                                 const TrainingOptions& options, const Trainer& trainer,
+                                 TrainerSummary* summary);
+  /// The MLP inputs [from; a] and targets (to - from) of `data` for `direction`.
+  static void MakeTrainingPairs(const TransitionDataset& data, Direction direction,
+                                Eigen::MatrixXd* inputs, Eigen::MatrixXd* targets);
+
+  Direction direction() const { return direction_; }
+  int state_size() const { return state_size_; }
+  int action_size() const { return action_size_; }
+  double time_step() const { return time_step_; }  ///< [s], of the model the data came from.
+  const Box& action_bounds() const { return action_bounds_; }
+  /// Bounding box of the from-states the network was trained on (information only: the
+  /// network is evaluated anywhere, but it is trustworthy only near its data).
+  const Box& domain() const { return domain_; }
+  const Mlp& mlp() const { return mlp_; }
+
+  /// `to` for one (from, action). @throws std::invalid_argument on a size mismatch.
+  Eigen::VectorXd Predict(CRef from, CRef action) const;
+  /// Column j of *to for (from.col(j), actions.col(j)). @throws on size mismatches.
+  void PredictBatch(const Eigen::MatrixXd& from, const Eigen::MatrixXd& actions,
+                    Eigen::MatrixXd* to) const;
+  /// One from-state, many actions (the greedy policy's candidates), one batched pass.
+  void PredictMany(CRef from, const Eigen::MatrixXd& actions, Eigen::MatrixXd* to) const;
+  /// `to` and d to / d action (state_size x action_size), analytic through the MLP.
+  void PredictWithActionJacobian(CRef from, CRef action, Eigen::VectorXd* to,
+                                 Eigen::MatrixXd* jacobian) const;
+
+  /// Versioned, checksummed text (docs/learned_projections.md), written atomically.
+  /// @throws std::runtime_error naming the path on an I/O failure.
+  void Save(const std::string& path) const;
+  /// @throws std::runtime_error "ProjectionNetwork::Load(): <path>: line N: <problem>" on a
+  /// missing, corrupt or unsupported file.
+  static ProjectionNetwork Load(const std::string& path);
+  std::string ToText() const;
+  static ProjectionNetwork FromText(const std::string& text, const std::string& source);
+
+ private:
+  Direction direction_;
+  int state_size_;
+  int action_size_;
+  double time_step_;
+  Box action_bounds_;
+  Box domain_;
+  Mlp mlp_;
+};
+
+std::string ToString(ProjectionNetwork::Direction direction);  ///< "forward" | "inverse"
+/// @throws std::invalid_argument on another name.
+ProjectionNetwork::Direction ProjectionDirectionFromString(std::string_view name);
+
+}  // namespace vfa
