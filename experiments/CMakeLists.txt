@@ -14,7 +14,8 @@ vfa_set_codegen(vfa_experiments_common)
 
 # The experiments themselves, as a library so tests can run them without the CLI.
 add_library(vfa_experiments STATIC
-  demo/demo.cc)
+  demo/demo.cc
+  projections/learn_projections.cc)
 target_link_libraries(vfa_experiments PUBLIC vfa_experiments_common vfa_core vfa_solvers vfa_dynamics)
 set_target_properties(vfa_experiments PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vfa_set_warnings(vfa_experiments)
@@ -23,7 +24,8 @@ vfa_set_codegen(vfa_experiments)
 add_executable(vfa_cli
   vfa_main.cc
   demo/demo_command.cc
-  simulate/simulate_command.cc)
+  simulate/simulate_command.cc
+  projections/learn_projections_command.cc)
 target_link_libraries(vfa_cli PRIVATE vfa_experiments CLI11::CLI11)
 set_target_properties(vfa_cli PROPERTIES OUTPUT_NAME vfa)
 vfa_set_warnings(vfa_cli)

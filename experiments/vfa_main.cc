@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "demo/demo_command.h"
+#include "projections/learn_projections_command.h"
 #include "simulate/simulate_command.h"
 #include "vfa/version.h"
 
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", VFA_VERSION_STRING);
   vfa::experiments::RegisterDemoCommand(&app);
   vfa::experiments::RegisterSimulateCommand(&app);
+  vfa::experiments::RegisterLearnProjectionsCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -38,6 +38,8 @@ bool ForwardExplorationOptions::IsValid(std::string* error) const {
     out << "action_noise_fraction must lie in [0, 1]";
   } else if (!state_jitter.allFinite() || (state_jitter.array() < 0).any()) {
     out << "state_jitter must be finite and >= 0";
+  } else if (explore_every < 1) {
+    out << "explore_every is " << explore_every << ", expected >= 1";
   } else if (max_episode_steps < 1) {
     out << "max_episode_steps is " << max_episode_steps << ", expected >= 1";
   } else if (max_attempts_factor < 1) {
@@ -114,7 +116,8 @@ ForwardExplorationSummary ExploreAlongEpisodes(const Dynamics& dynamics, const S
     ++summary.episodes;
     for (int step = 0; step < options.max_episode_steps && !full(); ++step) {
       policy(state, &rng, &action);
-      for (int j = 0; j < options.actions_per_state && !full(); ++j) {
+      const int tries = step % options.explore_every == 0 ? options.actions_per_state : 0;
+      for (int j = 0; j < tries && !full(); ++j) {
         if (Uniform01(&rng) < options.uniform_action_probability) {
           candidate = UniformPoints(bounds, 1, &rng).col(0);
         } else {

@@ -1,5 +1,6 @@
 #include "vfa/mlp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -11,9 +12,15 @@ namespace {
 // In place: z -> act(z).
 void Apply(Activation activation, Eigen::MatrixXd* z) {
   switch (activation) {
-    case Activation::kTanh:
-      *z = z->array().tanh().matrix();
+    case Activation::kTanh: {
+      // tanh(x) = (e^{2x} - 1) / (e^{2x} + 1) through Eigen's vectorised exp: Eigen 3.4 has no
+      // vectorised tanh for double, and libm's scalar tanh was a fifth of the training time.
+      // Clamping to +-20 avoids inf / inf; tanh(20) = 1 - 8e-18 rounds to 1 in double anyway.
+      // The absolute error is ~1e-16 (the cancellation in e^{2x} - 1 near 0).
+      const Eigen::ArrayXXd e = (2.0 * z->array().max(-20.0).min(20.0)).exp();
+      *z = ((e - 1.0) / (e + 1.0)).matrix();
       break;
+    }
     case Activation::kLogistic:
       *z = (1.0 / (1.0 + (-z->array()).exp())).matrix();
       break;
@@ -33,6 +40,25 @@ Eigen::ArrayXXd DerivativeFromOutput(Activation activation, const Eigen::MatrixX
       break;
   }
   return Eigen::ArrayXXd::Ones(a.rows(), a.cols());
+}
+
+// Every matrix product here is Eigen's coefficient-based lazyProduct, never its blocked GEMM:
+// vfa_core is built with EIGEN_MAX_ALIGN_BYTES=16 (see libvfa/CMakeLists.txt), and Eigen 3.4's
+// GEMM packs its operands with aligned 32/64-byte stores into a buffer that is then only 16-byte
+// aligned, which crashes under AVX/AVX-512 once the buffer is heap-allocated (e.g. a 48 x 2000
+// times 2000 x 48 product). The lazy product has no packing buffer, and for the MLP's layer
+// sizes (tens of neurons) it is about as fast.
+
+// sum_j lhs.col(j) rhs.col(j)^T over all columns (the weight gradient delta a^T), in chunks of
+// columns so both operands of each chunk stay in cache.
+void AccumulateOuterProducts(const Eigen::MatrixXd& lhs, const Eigen::MatrixXd& rhs,
+                             Eigen::Map<Eigen::MatrixXd>* out) {
+  constexpr Eigen::Index kChunk = 256;
+  out->setZero();
+  for (Eigen::Index c = 0; c < lhs.cols(); c += kChunk) {
+    const Eigen::Index m = std::min(kChunk, lhs.cols() - c);
+    out->noalias() += lhs.middleCols(c, m).lazyProduct(rhs.middleCols(c, m).transpose());
+  }
 }
 
 void CheckNormalization(const char* method, int size, CRef offset, CRef scale) {
@@ -186,7 +212,7 @@ void Mlp::ForwardNormalized(const Eigen::MatrixXd& normalized_inputs,
   (*activations)[0] = normalized_inputs;
   for (int l = 1; l <= num_layers(); ++l) {
     Eigen::MatrixXd& a = (*activations)[l];
-    a.noalias() = weights_[l - 1] * (*activations)[l - 1];
+    a.noalias() = weights_[l - 1].lazyProduct((*activations)[l - 1]);
     a.colwise() += biases_[l - 1];
     Apply(ActivationOf(l), &a);
   }
@@ -211,7 +237,7 @@ void Mlp::EvaluateBatch(const Eigen::MatrixXd& inputs, Eigen::MatrixXd* outputs)
       (inputs.colwise() - input_offset_).array().colwise() / input_scale_.array();
   Eigen::MatrixXd next;
   for (int l = 1; l <= num_layers(); ++l) {
-    next.noalias() = weights_[l - 1] * current;
+    next.noalias() = weights_[l - 1].lazyProduct(current);
     next.colwise() += biases_[l - 1];
     Apply(ActivationOf(l), &next);
     current.swap(next);
@@ -234,7 +260,7 @@ void Mlp::EvaluateWithInputJacobian(CRef input, Eigen::VectorXd* output,
   // Forward-mode chain rule: M = d a_l / d x (raw input), starting from d x_n / d x.
   Eigen::MatrixXd m = input_scale_.cwiseInverse().asDiagonal();
   for (int l = 1; l <= num_layers(); ++l) {
-    Eigen::MatrixXd product = weights_[l - 1] * m;
+    Eigen::MatrixXd product = weights_[l - 1].lazyProduct(m);
     const Eigen::ArrayXXd d = DerivativeFromOutput(ActivationOf(l), a[l]);
     m = (product.array().colwise() * d.col(0)).matrix();
   }
@@ -272,7 +298,7 @@ void Mlp::NormalizedResidual(CRef input, CRef target, Eigen::VectorXd* residual,
     }
     if (l > 1) {
       const Eigen::ArrayXXd d = DerivativeFromOutput(ActivationOf(l - 1), a[l - 1]);
-      Eigen::MatrixXd back = weights_[l - 1].transpose() * delta;
+      Eigen::MatrixXd back = weights_[l - 1].transpose().lazyProduct(delta);
       delta = (back.array().colwise() * d.col(0)).matrix();
     }
   }
@@ -305,9 +331,9 @@ double Mlp::SquaredError(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& t
     gradient->segment(end, rows) = delta.rowwise().sum();
     end -= rows * cols;
     Eigen::Map<Eigen::MatrixXd> weight_gradient(gradient->data() + end, rows, cols);
-    weight_gradient.noalias() = delta * a[l - 1].transpose();
+    AccumulateOuterProducts(delta, a[l - 1], &weight_gradient);
     if (l > 1) {
-      Eigen::MatrixXd back = weights_[l - 1].transpose() * delta;
+      Eigen::MatrixXd back = weights_[l - 1].transpose().lazyProduct(delta);
       back.array() *= DerivativeFromOutput(ActivationOf(l - 1), a[l - 1]);
       delta.swap(back);
     }

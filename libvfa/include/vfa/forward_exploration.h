@@ -34,6 +34,9 @@ struct ForwardExplorationOptions {
   Eigen::VectorXd state_jitter;
   /// Episodes only: the policy's own step is also recorded (it continues the episode either way).
   bool record_policy_steps = true;
+  /// Episodes only: explore (try actions_per_state actions) at every explore_every-th visited
+  /// state only, so a data set of a given size spans more episodes (more start states).
+  int explore_every = 1;
   int max_episode_steps = 2000;  ///< An episode is cut after this many steps.
   /// Give up (Summary::message says so) after this many times num_transitions attempted steps.
   int max_attempts_factor = 10;
