@@ -217,8 +217,12 @@ ProjectionNetwork ProjectionNetwork::FromText(const std::string& text, const std
   if (s < 1 || s > kMaxSize || a < 1 || a > kMaxSize) reader.Fail("sizes are out of range");
   const double time_step = reader.ExpectDoubles("time_step", 1)[0];
   const int si = static_cast<int>(s), ai = static_cast<int>(a);
-  Box bounds(ReadVector(&reader, "action_lower", ai), ReadVector(&reader, "action_upper", ai));
-  Box domain(ReadVector(&reader, "domain_lower", si), ReadVector(&reader, "domain_upper", si));
+  // One statement per line: the order of function arguments' evaluation is unspecified.
+  Box bounds, domain;
+  bounds.lower = ReadVector(&reader, "action_lower", ai);
+  bounds.upper = ReadVector(&reader, "action_upper", ai);
+  domain.lower = ReadVector(&reader, "domain_lower", si);
+  domain.upper = ReadVector(&reader, "domain_upper", si);
   Mlp mlp = internal::ReadMlpBody(&reader);
   if (mlp.input_size() != si + ai || mlp.output_size() != si) {
     reader.Fail("the network's sizes do not match state_size and action_size");

@@ -18,3 +18,12 @@ add_test(NAME cli_simulate_writes_results
          COMMAND vfa_cli simulate aircraft --runs 5 --traces 1 --out ${CMAKE_CURRENT_BINARY_DIR}/sim)
 set_tests_properties(cli_simulate_writes_results PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "wrote .*results.json, config.json and 1 episode CSV")
+add_test(NAME cli_learn_projections_smoke
+         COMMAND vfa_cli learn-projections aircraft --samples 300 --set test_samples=100
+                 --set epochs=20 --set rollout_episodes=3 --out ${CMAKE_CURRENT_BINARY_DIR}/lp)
+set_tests_properties(cli_learn_projections_smoke PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "landing agreement: .*wrote .*p_plus.txt,p_minus.txt,results.json")
+add_test(NAME cli_learn_projections_rejects_bad_samples
+         COMMAND vfa_cli learn-projections aircraft --samples 0 --out ${CMAKE_CURRENT_BINARY_DIR}/lp_bad)
+set_tests_properties(cli_learn_projections_rejects_bad_samples PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "samples is 0, expected >= 1")

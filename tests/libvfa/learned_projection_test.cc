@@ -1,0 +1,284 @@
+#include "vfa/learned_projection.h"
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "testing/gradient_check.h"
+#include "vfa/atomic_file.h"
+#include "vfa/forward_exploration.h"
+#include "vfa/solvers/rprop_trainer.h"
+#include "vfa/transition_dataset.h"
+
+namespace vfa {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+using Direction = ProjectionNetwork::Direction;
+
+// z' = A z + B a on R^2 with a in [-1, 1]; fails (as an integrator might) when z_0 > fail_above.
+class LinearDynamics final : public Dynamics {
+ public:
+  explicit LinearDynamics(double fail_above = 1e300)
+      : Dynamics(2, 1, 0.5, Box(Eigen::VectorXd::Constant(1, -1), Eigen::VectorXd::Constant(1, 1))),
+        fail_above_(fail_above) {
+    a_ << 0.9, 0.2, -0.1, 0.95;
+    b_ << 0.0, 0.5;
+  }
+  const Eigen::Matrix2d& a() const { return a_; }
+  const Eigen::Vector2d& b() const { return b_; }
+  std::unique_ptr<Dynamics> Clone() const override { return std::make_unique<LinearDynamics>(*this); }
+
+ private:
+  void DoStep(CRef state, CRef action, Eigen::VectorXd* next) const override {
+    *next = a_ * state + b_ * action(0);
+  }
+  StepStatus DoTryStep(CRef state, CRef action, Eigen::VectorXd* next) const override {
+    if (state(0) > fail_above_) return {false, "test failure"};
+    DoStep(state, action, next);
+    return {true, ""};
+  }
+  Eigen::Matrix2d a_;
+  Eigen::Vector2d b_;
+  double fail_above_;
+};
+
+const Box kUnitSquare(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
+
+TransitionDataset Explore(const Dynamics& dynamics, int count, std::uint64_t seed) {
+  TransitionDataset data(dynamics.state_size(), dynamics.action_size(), dynamics.time_step(),
+                         dynamics.action_bounds());
+  ForwardExplorationOptions options;
+  options.num_transitions = count;
+  options.seed = seed;
+  const ForwardExplorationSummary summary = ExploreBox(dynamics, kUnitSquare, options, &data);
+  EXPECT_TRUE(summary.complete) << summary.message;
+  return data;
+}
+
+solvers::RpropTrainer Rprop(int epochs) {
+  solvers::RpropTrainer::Options options;
+  options.max_iterations = epochs;
+  return solvers::RpropTrainer(options);
+}
+
+ProjectionNetwork TrainSmall(const TransitionDataset& data, Direction direction, int epochs = 1500,
+                             std::uint64_t seed = 3) {
+  ProjectionNetwork::TrainingOptions options;
+  options.hidden_layers = {8};
+  options.seed = seed;
+  TrainerSummary summary;
+  ProjectionNetwork net =
+      ProjectionNetwork::Train(data, direction, options, Rprop(epochs), &summary);
+  EXPECT_TRUE(summary.IsUsable()) << summary.BriefReport();
+  return net;
+}
+
+class LinearProjectionTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const LinearDynamics dynamics;
+    train_ = new TransitionDataset(Explore(dynamics, 400, 1));
+    test_ = new TransitionDataset(Explore(dynamics, 200, 2));
+    model_ = new LearnedProjection(TrainSmall(*train_, Direction::kForward),
+                                   TrainSmall(*train_, Direction::kInverse));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete test_;
+    delete train_;
+  }
+  static TransitionDataset* train_;
+  static TransitionDataset* test_;
+  static LearnedProjection* model_;
+};
+TransitionDataset* LinearProjectionTest::train_ = nullptr;
+TransitionDataset* LinearProjectionTest::test_ = nullptr;
+LearnedProjection* LinearProjectionTest::model_ = nullptr;
+
+TEST_F(LinearProjectionTest, RecoversTheLinearSystem) {
+  const LinearDynamics truth;
+  ASSERT_TRUE(model_->can_step_back());
+  EXPECT_EQ(model_->time_step(), truth.time_step());
+  double forward_sq = 0, inverse_sq = 0, round_trip_sq = 0;
+  Eigen::VectorXd next, back, round_trip;
+  for (int i = 0; i < test_->size(); ++i) {
+    model_->Step(test_->states().col(i), test_->actions().col(i), &next);
+    forward_sq += (next - test_->next_states().col(i)).squaredNorm();
+    ASSERT_TRUE(model_->StepBack(test_->next_states().col(i), test_->actions().col(i), &back).ok);
+    inverse_sq += (back - test_->states().col(i)).squaredNorm();
+    ASSERT_TRUE(model_->StepBack(next, test_->actions().col(i), &round_trip).ok);
+    round_trip_sq += (round_trip - test_->states().col(i)).squaredNorm();
+  }
+  const double n = test_->size();
+  // The state change (A - I) z + B a spans about +-0.6 per dimension on the unit square; the
+  // stated target is an RMSE below 1% of that (6e-3) on held-out transitions.
+  EXPECT_LT(std::sqrt(forward_sq / n), 6e-3);
+  EXPECT_LT(std::sqrt(inverse_sq / n), 6e-3);
+  EXPECT_LT(std::sqrt(round_trip_sq / n), 1.2e-2);  // Two 1% errors in sequence.
+  // The learned action Jacobian is B (the model is linear in a). A fitted network's derivative
+  // is less accurate than its values (1% above): the stated target is an RMS error over the
+  // held-out states below 5% of |B| = 0.5.
+  Eigen::VectorXd successor;
+  Eigen::MatrixXd jacobian;
+  double jacobian_sq = 0;
+  for (int i = 0; i < test_->size(); ++i) {
+    ASSERT_TRUE(model_->StepWithActionJacobian(test_->states().col(i), test_->actions().col(i),
+                                               &successor, &jacobian).ok);
+    jacobian_sq += (jacobian - truth.b()).squaredNorm();
+  }
+  EXPECT_LT(std::sqrt(jacobian_sq / n), 0.05 * truth.b().norm());
+}
+
+TEST_F(LinearProjectionTest, ActionJacobianMatchesCentralDifferencesOfStep) {
+  const Eigen::Vector2d state(0.4, 0.7);
+  const Eigen::VectorXd action = Eigen::VectorXd::Constant(1, -0.2);
+  Eigen::VectorXd next;
+  Eigen::MatrixXd jacobian;
+  ASSERT_TRUE(model_->StepWithActionJacobian(state, action, &next, &jacobian).ok);
+  EXPECT_EQ(jacobian.rows(), 2);
+  EXPECT_EQ(jacobian.cols(), 1);
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::VectorXd numeric = testing::CentralDifferenceGradient(
+        [&](const Eigen::VectorXd& a) {
+          Eigen::VectorXd out;
+          model_->Step(state, a, &out);
+          return out(k);
+        },
+        action);
+    EXPECT_LT(testing::MaxRelativeError(jacobian.row(k).transpose(), numeric), 1e-7);
+  }
+  Eigen::VectorXd stepped;
+  model_->Step(state, action, &stepped);
+  EXPECT_LT((next - stepped).norm(), 1e-15);
+}
+
+TEST_F(LinearProjectionTest, StepManyEqualsStepPerColumn) {
+  const Eigen::Vector2d state(-0.5, 0.1);
+  Eigen::MatrixXd actions(1, 40);
+  for (int j = 0; j < 40; ++j) actions(0, j) = -1.0 + 2.0 * j / 39.0;
+  Eigen::MatrixXd many;
+  model_->StepMany(state, actions, &many);
+  ASSERT_EQ(many.cols(), 40);
+  Eigen::VectorXd one;
+  for (int j = 0; j < 40; ++j) {
+    model_->Step(state, actions.col(j), &one);
+    // Only the vectorised vs scalar tail of exp() may differ: a few ulps.
+    EXPECT_LT((many.col(j) - one).norm(), 1e-14) << j;
+  }
+}
+
+TEST_F(LinearProjectionTest, SaveLoadRoundTripIsExactAndCorruptionIsReported) {
+  const std::string dir = ::testing::TempDir();
+  model_->forward().Save(dir + "/p_plus.txt");
+  model_->inverse().Save(dir + "/p_minus.txt");
+  const LearnedProjection loaded = LearnedProjection::Load(dir + "/p_plus.txt", dir + "/p_minus.txt");
+  EXPECT_EQ(loaded.forward().ToText(), model_->forward().ToText());
+  EXPECT_EQ(loaded.inverse().mlp().parameters(), model_->inverse().mlp().parameters());
+  EXPECT_EQ(loaded.forward().domain().lower, model_->forward().domain().lower);
+  Eigen::VectorXd a, b;
+  model_->Step(Eigen::Vector2d(0.1, 0.2), Eigen::VectorXd::Constant(1, 0.3), &a);
+  loaded.Step(Eigen::Vector2d(0.1, 0.2), Eigen::VectorXd::Constant(1, 0.3), &b);
+  EXPECT_EQ(a, b);  // Bitwise.
+  EXPECT_FALSE(LearnedProjection::Load(dir + "/p_plus.txt").can_step_back());
+
+  std::string text = ReadFile(dir + "/p_plus.txt");
+  const std::size_t pos = text.find("layer ") + 7;
+  text[pos] = text[pos] == '3' ? '4' : '3';
+  WriteFileAtomically(dir + "/corrupt.txt", text);
+  EXPECT_THAT([&] { ProjectionNetwork::Load(dir + "/corrupt.txt"); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("checksum mismatch")));
+  WriteFileAtomically(dir + "/truncated.txt", ReadFile(dir + "/p_plus.txt").substr(0, 200));
+  EXPECT_THAT([&] { ProjectionNetwork::Load(dir + "/truncated.txt"); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("truncated.txt: line")));
+  EXPECT_THAT([&] { LearnedProjection::Load(dir + "/p_minus.txt"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("not a forward projection")));
+}
+
+TEST(ProjectionNetworkTest, SameSeedGivesTheSameModel) {
+  const LinearDynamics dynamics;
+  const TransitionDataset data = Explore(dynamics, 100, 5);
+  const ProjectionNetwork a = TrainSmall(data, Direction::kForward, 30, 9);
+  const ProjectionNetwork b = TrainSmall(data, Direction::kForward, 30, 9);
+  const ProjectionNetwork c = TrainSmall(data, Direction::kForward, 30, 10);
+  EXPECT_EQ(a.ToText(), b.ToText());
+  EXPECT_NE(a.mlp().parameters(), c.mlp().parameters());
+  EXPECT_EQ(Explore(dynamics, 50, 5).ToCsv(), Explore(dynamics, 50, 5).ToCsv());
+}
+
+TEST(ForwardExplorationTest, DropsAndCountsFailedSteps) {
+  const LinearDynamics dynamics(/*fail_above=*/0.5);  // A quarter of the square fails.
+  TransitionDataset data(2, 1, 0.5, dynamics.action_bounds());
+  ForwardExplorationOptions options;
+  options.num_transitions = 300;
+  const ForwardExplorationSummary summary = ExploreBox(dynamics, kUnitSquare, options, &data);
+  EXPECT_TRUE(summary.complete);
+  EXPECT_EQ(data.size(), 300);
+  EXPECT_EQ(summary.attempted_steps, summary.recorded + summary.failed_steps);
+  EXPECT_GT(summary.failed_steps, 50);   // Expect ~100 (1/4 of ~400 attempts).
+  EXPECT_LT(summary.failed_steps, 160);
+  EXPECT_LE(data.states().row(0).maxCoeff(), 0.5);
+  EXPECT_THAT(summary.message, HasSubstr("failed and dropped"));
+}
+
+TEST(ForwardExplorationTest, EpisodesFollowThePolicyAndExploreAroundIt) {
+  const LinearDynamics dynamics;
+  TransitionDataset data(2, 1, 0.5, dynamics.action_bounds());
+  ForwardExplorationOptions options;
+  options.num_transitions = 200;
+  options.actions_per_state = 1;
+  options.uniform_action_probability = 0.0;
+  options.action_noise_fraction = 0.05;  // +-0.1 around the policy's action.
+  int starts = 0;
+  const ForwardExplorationSummary summary = ExploreAlongEpisodes(
+      dynamics,
+      [&](Rng*) {
+        ++starts;
+        return Eigen::Vector2d(0.8, -0.8);
+      },
+      [](CRef, Rng*, Eigen::VectorXd* action) { *action = Eigen::VectorXd::Constant(1, 0.5); },
+      [](CRef, int steps) { return steps >= 10; }, options, &data);
+  EXPECT_EQ(data.size(), 200);
+  EXPECT_EQ(summary.episodes, starts);
+  EXPECT_EQ(summary.episodes, 10);  // 10 steps x (1 explored + 1 policy) per episode.
+  EXPECT_LE((data.actions().array() - 0.5).abs().maxCoeff(), 0.1);
+  // Each episode starts at (0.8, -0.8): that state is among the sources.
+  EXPECT_EQ(data.states().col(0), Eigen::Vector2d(0.8, -0.8));
+}
+
+TEST(TransitionDatasetTest, CsvRoundTripIsExactAndBadFilesGiveClearErrors) {
+  const LinearDynamics dynamics;
+  const TransitionDataset data = Explore(dynamics, 20, 3);
+  const std::string path = ::testing::TempDir() + "/transitions.csv";
+  data.Save(path);
+  const TransitionDataset loaded = TransitionDataset::Load(path);
+  EXPECT_EQ(loaded.size(), 20);
+  EXPECT_EQ(loaded.states(), data.states());
+  EXPECT_EQ(loaded.next_states(), data.next_states());
+  EXPECT_EQ(loaded.action_bounds().upper, data.action_bounds().upper);
+  EXPECT_EQ(loaded.time_step(), 0.5);
+  const std::string csv = data.ToCsv();
+  EXPECT_THAT(csv, HasSubstr("z0,z1,a0,next_z0,next_z1\n"));
+
+  auto load = [](const std::string& text) { TransitionDataset::FromCsv(text, "t.csv"); };
+  EXPECT_THAT([&] { load("z0,z1\n"); }, ThrowsMessage<std::runtime_error>(HasSubstr("line 1: not a vfa")));
+  const std::string meta = csv.substr(0, csv.find('\n') + 1);
+  EXPECT_THAT([&] { load(meta + "z0,a0\n"); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("line 2: the header row does not match")));
+  const std::string head = csv.substr(0, csv.find('\n', meta.size()) + 1);
+  EXPECT_THAT([&] { load(head + "1,2,3,4\n"); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("line 3: 4 fields, expected 5")));
+  EXPECT_THAT([&] { load(head + "1,2,x,4,5\n"); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("line 3: field 3 ('x') is not a number")));
+  EXPECT_THAT([&] { load(head + "1,2,nan,4,5\n"); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("not finite")));
+  EXPECT_THAT([] { TransitionDataset::Load("/nonexistent/t.csv"); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("TransitionDataset::Load()")));
+}
+
+}  // namespace
+}  // namespace vfa
