@@ -19,6 +19,7 @@ vfa_set_codegen(vfa_experiments_common)
 add_library(vfa_experiments STATIC
   compare_fitters/compare_fitters.cc
   demo/demo.cc
+  projections/learn_projections.cc
   simulate/simulate_config.cc)
 target_link_libraries(vfa_experiments PUBLIC vfa_experiments_common vfa_core vfa_solvers vfa_dynamics)
 set_target_properties(vfa_experiments PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -29,7 +30,8 @@ add_executable(vfa_cli
   vfa_main.cc
   compare_fitters/compare_fitters_command.cc
   demo/demo_command.cc
-  simulate/simulate_command.cc)
+  simulate/simulate_command.cc
+  projections/learn_projections_command.cc)
 target_link_libraries(vfa_cli PRIVATE vfa_experiments CLI11::CLI11)
 set_target_properties(vfa_cli PROPERTIES OUTPUT_NAME vfa)
 vfa_set_warnings(vfa_cli)

@@ -7,6 +7,7 @@
 
 #include "compare_fitters/compare_fitters_command.h"
 #include "demo/demo_command.h"
+#include "projections/learn_projections_command.h"
 #include "simulate/simulate_command.h"
 #include "vfa/version.h"
 
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   vfa::experiments::RegisterDemoCommand(&app);
   vfa::experiments::RegisterCompareFittersCommand(&app);
   vfa::experiments::RegisterSimulateCommand(&app);
+  vfa::experiments::RegisterLearnProjectionsCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
