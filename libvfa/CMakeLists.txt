@@ -4,6 +4,7 @@ vfa_add_library(core
     src/atomic_file.cc
     src/dynamics.cc
     src/least_squares_objective.cc
+    src/projected_value.cc
     src/random.cc
     src/rbf_fit_objective.cc
     src/rbf_fitter.cc

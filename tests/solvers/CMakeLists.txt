@@ -1,1 +1,2 @@
 vfa_add_test(rprop_trainer_test DEPS vfa_solvers)
+vfa_add_test(action_maximizer_test DEPS vfa_solvers)

@@ -56,6 +56,10 @@ class Dynamics {
   /// unspecified. @throws std::invalid_argument as Step, or if either output is null.
   StepStatus StepWithActionJacobian(CRef state, CRef action, Eigen::VectorXd* next_state,
                                     Eigen::MatrixXd* jacobian) const;
+  /// True if StepWithActionJacobian is exact (a model-provided derivative) rather than the
+  /// default finite-difference estimate. Gradient-based action maximisers use it to decide
+  /// whether the chain rule through P+ is trustworthy (vfa::ProjectedValue::has_gradient()).
+  bool has_analytic_action_jacobian() const { return DoHasAnalyticActionJacobian(); }
 
   /// True if StepBack is available.
   bool can_step_back() const { return DoCanStepBack(); }
@@ -78,6 +82,8 @@ class Dynamics {
   virtual StepStatus DoStepWithActionJacobian(CRef state, CRef action,
                                               Eigen::VectorXd* next_state,
                                               Eigen::MatrixXd* jacobian) const;
+  // Overridden together with DoStepWithActionJacobian by models with an exact derivative.
+  virtual bool DoHasAnalyticActionJacobian() const { return false; }
   virtual bool DoCanStepBack() const { return false; }
   virtual StepBackResult DoStepBack(CRef next_state, CRef action, Eigen::VectorXd* state) const;
 

@@ -7,6 +7,7 @@
 #include "vfa/assert.h"
 #include "vfa/atomic_file.h"
 #include "vfa/least_squares_objective.h"
+#include "vfa/projected_value.h"
 #include "vfa/random.h"
 #include "vfa/statistics.h"
 #include "vfa/rbf_fit_objective.h"

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "vfa/action_maximizer.h"
+#include "vfa/dynamics.h"
+#include "vfa/rbf_network.h"
+#include "vfa/types.h"
+
+namespace vfa {
+
+/// The paper's q for the greedy policy (eq. 3): q(a) = V(P+(z, a)) for one state z, a forward
+/// projection P+ (any vfa::Dynamics: the true model or a learned one) and a value function V
+/// (an RbfNetwork over the state). The action bounds are the model's.
+///
+/// - Values: one StepMany for the whole batch, then one RbfNetwork::EvaluateBatch over the
+///   successors that could be computed; a failed step (NaN successor) gives kUndefined.
+/// - ValueAndGradient: the chain rule dq/da = (dP+/da)^T dV/dz, with dP+/da from
+///   Dynamics::StepWithActionJacobian and dV/dz from RbfNetwork::Gradient.
+/// - has_gradient() is true only if the model's action Jacobian is exact
+///   (Dynamics::has_analytic_action_jacobian()); with the default finite-difference Jacobian the
+///   gradient is still returned, but is an estimate (about 1e-6 relative accuracy at best, and
+///   a one-sided difference on the bounds).
+///
+/// The model and the network are referenced, not copied: both must outlive this object.
+/// Thread safety: as the model's (AircraftDynamics with CVODE is not thread-safe; Clone() it).
+class ProjectedValue final : public ActionValue {
+ public:
+  /// @throws std::invalid_argument if value_function.dim() != dynamics.state_size(), or if the
+  /// state has the wrong size or is not finite.
+  ProjectedValue(const Dynamics& dynamics, const RbfNetwork& value_function,
+                 const Eigen::VectorXd& state);
+
+  const Box& action_bounds() const override { return dynamics_.action_bounds(); }
+  const Eigen::VectorXd& state() const { return state_; }
+  /// Moves to the next decision's state. @throws std::invalid_argument as the constructor.
+  void set_state(const Eigen::VectorXd& state);
+
+ private:
+  void DoValues(const Eigen::MatrixXd& actions, Eigen::VectorXd* values) const override;
+  bool DoHasGradient() const override { return dynamics_.has_analytic_action_jacobian(); }
+  bool DoValueAndGradient(CRef action, double* value, Eigen::VectorXd* gradient) const override;
+
+  const Dynamics& dynamics_;
+  const RbfNetwork& value_function_;
+  Eigen::VectorXd state_;
+};
+
+}  // namespace vfa
