@@ -2,3 +2,4 @@ find_package(benchmark REQUIRED)
 
 vfa_add_benchmark(rbf_network_benchmark DEPS vfa_core vfa_solvers)
 vfa_add_benchmark(dynamics_benchmark DEPS vfa_dynamics)
+vfa_add_benchmark(action_maximizer_benchmark DEPS vfa_core vfa_dynamics vfa_solvers)
