@@ -10,6 +10,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 #include <utility>
@@ -23,6 +24,7 @@ namespace {
 struct AlgorithmInfo {
   const char* name;
   nlopt_algorithm algorithm;
+  bool stochastic = false;  // Draws from NLopt's random number generator.
 };
 
 // Box-constrained algorithms that need neither constraints nor a subsidiary local optimiser
@@ -30,17 +32,17 @@ struct AlgorithmInfo {
 constexpr AlgorithmInfo kAlgorithms[] = {
     {"GN_DIRECT", NLOPT_GN_DIRECT},
     {"GN_DIRECT_L", NLOPT_GN_DIRECT_L},
-    {"GN_DIRECT_L_RAND", NLOPT_GN_DIRECT_L_RAND},
+    {"GN_DIRECT_L_RAND", NLOPT_GN_DIRECT_L_RAND, true},
     {"GN_ORIG_DIRECT_L", NLOPT_GN_ORIG_DIRECT_L},
-    {"GN_CRS2_LM", NLOPT_GN_CRS2_LM},
-    {"GN_ISRES", NLOPT_GN_ISRES},
-    {"GN_ESCH", NLOPT_GN_ESCH},
+    {"GN_CRS2_LM", NLOPT_GN_CRS2_LM, true},
+    {"GN_ISRES", NLOPT_GN_ISRES, true},
+    {"GN_ESCH", NLOPT_GN_ESCH, true},
     {"LN_BOBYQA", NLOPT_LN_BOBYQA},
     {"LN_COBYLA", NLOPT_LN_COBYLA},
     {"LN_NEWUOA_BOUND", NLOPT_LN_NEWUOA_BOUND},
     {"LN_NELDERMEAD", NLOPT_LN_NELDERMEAD},
     {"LN_SBPLX", NLOPT_LN_SBPLX},
-    {"LN_PRAXIS", NLOPT_LN_PRAXIS},
+    {"LN_PRAXIS", NLOPT_LN_PRAXIS, true},
     {"LD_SLSQP", NLOPT_LD_SLSQP},
     {"LD_MMA", NLOPT_LD_MMA},
     {"LD_CCSAQ", NLOPT_LD_CCSAQ},
@@ -162,6 +164,14 @@ double Objective(unsigned n, const double* u, double* grad, void* data) {
   }
 }
 
+// NLopt's random number generator is one process-wide state (Debian's libnlopt is built without
+// thread-local storage), so runs of stochastic algorithms reseed and use it under this lock;
+// deterministic algorithms never touch it and run concurrently.
+std::mutex& RandomStateMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 struct OptDeleter {
   void operator()(nlopt_opt opt) const { nlopt_destroy(opt); }
 };
@@ -170,7 +180,7 @@ using OptPtr = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, OptDeleter>;
 }  // namespace
 
 struct NloptActionMaximizer::Impl {
-  nlopt_algorithm algorithm;
+  const AlgorithmInfo* info;
   bool global;
   bool gradient;
   const AlgorithmInfo* polish;  // Null: no polish.
@@ -240,7 +250,7 @@ NloptActionMaximizer::NloptActionMaximizer(Options options)
   name_ = std::string("nlopt:") + info->name;
   const AlgorithmInfo* polish = options_.polish == "none" ? nullptr : FindAlgorithm(options_.polish);
   if (polish != nullptr) options_.polish = polish->name;
-  impl_ = std::make_unique<Impl>(Impl{info->algorithm, info->name[0] == 'G', info->name[1] == 'D',
+  impl_ = std::make_unique<Impl>(Impl{info, info->name[0] == 'G', info->name[1] == 'D',
                                       polish, polish != nullptr && polish->name[1] == 'D'});
 }
 
@@ -323,9 +333,9 @@ ActionChoice NloptActionMaximizer::DoMaximize(const ActionValue& q,
       step[i] = std::min(0.25, 0.5 / std::max(1, counts[decision.free_dims[i]] - 1));
     }
     // One NLopt run from `start` (an action); returns its result code.
-    auto run = [&](nlopt_algorithm algorithm, bool global, bool gradient,
-                   const Eigen::VectorXd& start) {
-      OptPtr opt(nlopt_create(algorithm, static_cast<unsigned>(m)));
+    auto run = [&](const AlgorithmInfo& info, const Eigen::VectorXd& start) {
+      const bool global = info.name[0] == 'G', gradient = info.name[1] == 'D';
+      OptPtr opt(nlopt_create(info.algorithm, static_cast<unsigned>(m)));
       if (!opt) return NLOPT_OUT_OF_MEMORY;
       decision.opt = opt.get();
       nlopt_set_lower_bounds(opt.get(), lb.data());
@@ -336,26 +346,32 @@ ActionChoice NloptActionMaximizer::DoMaximize(const ActionValue& q,
       nlopt_set_ftol_rel(opt.get(), options_.ftol_rel);
       nlopt_set_maxeval(opt.get(), options_.max_evaluations);
       if (!global && !gradient) nlopt_set_initial_step(opt.get(), step.data());
-      nlopt_srand(static_cast<unsigned long>(options_.seed));
       for (int i = 0; i < m; ++i) {
         const int k = decision.free_dims[i];
         u[i] = std::clamp((start(k) - decision.lower(k)) / decision.width(k), 0.0, 1.0);
       }
       double f = 0.0;
-      const nlopt_result result = nlopt_optimize(opt.get(), u.data(), &f);
+      nlopt_result result;
+      if (info.stochastic) {
+        const std::lock_guard<std::mutex> lock(RandomStateMutex());
+        nlopt_srand(static_cast<unsigned long>(options_.seed));
+        result = nlopt_optimize(opt.get(), u.data(), &f);
+      } else {
+        result = nlopt_optimize(opt.get(), u.data(), &f);
+      }
       decision.opt = nullptr;
       return result;
     };
     message << start_points.size() << (start_points.size() == 1 ? " run" : " runs") << " (";
     for (size_t r = 0; r < start_points.size() && !decision.error; ++r) {
       message << (r > 0 ? ", " : "")
-              << ResultName(run(impl_->algorithm, impl_->global, impl_->gradient, start_points[r]));
+              << ResultName(run(*impl_->info, start_points[r]));
     }
     message << ")";
     if (impl_->global && impl_->polish && !decision.error && std::isfinite(decision.best_value)) {
       const Eigen::VectorXd best = decision.best_action;
       message << ", polish " << options_.polish << " ("
-              << ResultName(run(impl_->polish->algorithm, false, impl_->polish_gradient, best))
+              << ResultName(run(*impl_->polish, best))
               << ")";
     }
   }

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -16,6 +17,7 @@ namespace vfa::solvers {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::ThrowsMessage;
 using testing::Bump;
 using testing::BumpGradient;
@@ -313,6 +315,49 @@ TEST(NloptActionMaximizerTest, HoldsFixedDimensions) {
   ASSERT_TRUE(choice.ok) << choice.message;
   EXPECT_EQ(choice.action(1), 0.25);
   EXPECT_NEAR(choice.action(0), 0.6, 1e-4);
+}
+
+TEST(NloptActionMaximizerTest, PolishTakesDirectOntoABoundMaximum) {
+  // DIRECT samples cell centres only: without the polish it stays short of a0 = 1.
+  const FunctionValue q = BoundValue();
+  const ActionChoice raw = MakeActionMaximizer("nlopt:GN_DIRECT_L,polish=none")->Maximize(q);
+  const ActionChoice polished = MakeActionMaximizer("nlopt:GN_DIRECT_L")->Maximize(q);
+  ASSERT_TRUE(raw.ok && polished.ok);
+  EXPECT_LT(raw.action(0), 1.0);
+  EXPECT_THAT(raw.message, Not(HasSubstr("polish")));
+  EXPECT_THAT(polished.message, HasSubstr("polish LN_BOBYQA (NLOPT_"));
+  EXPECT_GT(polished.value, raw.value);
+  EXPECT_NEAR(polished.action(0), 1.0, 1e-6);
+  // A gradient-based polish needs the gradient like any LD_ algorithm.
+  const FunctionValue no_gradient = BumpValue(/*with_gradient=*/false);
+  EXPECT_THAT([&] { MakeActionMaximizer("nlopt:GN_DIRECT_L,polish=LD_SLSQP")->Maximize(no_gradient); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("polish LD_SLSQP")));
+  EXPECT_THAT([] { MakeActionMaximizer("nlopt:GN_DIRECT_L,polish=GN_DIRECT"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("polish")));
+}
+
+TEST(NloptActionMaximizerTest, ConcurrentDecisionsEqualSerialOnes) {
+  // Maximize is const and thread-safe, including the stochastic algorithms that share NLopt's
+  // process-wide generator (run under a lock, reseeded each run).
+  const std::vector<std::string> names = {"nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:LN_PRAXIS",
+                                          "nlopt:LN_BOBYQA", "grid-40"};
+  for (const std::string& name : names) {
+    const auto maximizer = MakeActionMaximizer(name);
+    const FunctionValue serial_q = TwoBumpValue();
+    const ActionChoice serial = maximizer->Maximize(serial_q);
+    std::vector<ActionChoice> results(4);
+    std::vector<FunctionValue> qs(4, TwoBumpValue());  // FunctionValue counts: one per thread
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t) {
+      threads.emplace_back([&, t] { results[t] = maximizer->Maximize(qs[t]); });
+    }
+    for (std::thread& thread : threads) thread.join();
+    for (const ActionChoice& result : results) {
+      ASSERT_TRUE(result.ok) << name;
+      EXPECT_EQ(result.action, serial.action) << name;
+      EXPECT_EQ(result.evaluations, serial.evaluations) << name;
+    }
+  }
 }
 
 TEST(NloptActionMaximizerTest, PreviousActionMustBeAdmissible) {

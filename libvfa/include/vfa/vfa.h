@@ -18,5 +18,8 @@
 #include "vfa/types.h"
 #include "vfa/version.h"
 
+#include "vfa/solvers/candidate_set_maximizer.h"
+#include "vfa/solvers/make_action_maximizer.h"
+#include "vfa/solvers/nlopt_action_maximizer.h"
 #include "vfa/solvers/rprop_trainer.h"
 #include "vfa/dynamics.h"

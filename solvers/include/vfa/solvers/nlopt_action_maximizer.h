@@ -27,8 +27,10 @@ namespace vfa::solvers {
 /// stop NLopt (nlopt_force_stop) and come back as ActionChoice::message with ok = false.
 ///
 /// Thread safety: Maximize is const and may run concurrently; each call creates its own NLopt
-/// object. Stochastic algorithms reseed NLopt's generator (nlopt_srand, thread-local in NLopt
-/// builds with thread-local storage, as Debian's) with `seed` before each run.
+/// objects. NLopt's random number generator is process-wide (Debian's build has no thread-local
+/// storage), so the runs of stochastic algorithms (GN_CRS2_LM, GN_ISRES, GN_ESCH,
+/// GN_DIRECT_L_RAND, LN_PRAXIS) reseed it with `seed` and run under one process-wide lock:
+/// deterministic per decision, but serialised across threads.
 class NloptActionMaximizer final : public ActionMaximizer {
  public:
   /// What to do when a gradient-based algorithm (LD_*) meets a q with has_gradient() false.
@@ -60,7 +62,7 @@ class NloptActionMaximizer final : public ActionMaximizer {
     /// maximum on a bound is missed by about a third of the finest cell.
     std::string polish = "LN_BOBYQA";
     GradientFallback gradient_fallback = GradientFallback::kFail;
-    /// For stochastic algorithms (GN_CRS2_LM, GN_ISRES, GN_DIRECT_L_RAND, GN_ESCH).
+    /// For stochastic algorithms (GN_CRS2_LM, GN_ISRES, GN_DIRECT_L_RAND, GN_ESCH, LN_PRAXIS).
     std::uint64_t seed = 1;
 
     /// False (reason in *error) on an unknown algorithm name, num_starts < 1, a negative or
