@@ -37,14 +37,14 @@ using vfa::ActionChoice;
 using vfa::ActionValue;
 using vfa::Box;
 
-// q from plain functions (the benchmark's own copy; benchmarks do not depend on tests/).
+// q from plain functions with their exact gradients (the benchmark's own copy; benchmarks do
+// not depend on tests/).
 class FunctionValue final : public ActionValue {
  public:
   using Value = std::function<double(const Eigen::VectorXd&)>;
-  FunctionValue(Box bounds, Value value, Value unused = nullptr)
-      : bounds_(std::move(bounds)), value_(std::move(value)) {
-    (void)unused;
-  }
+  using Gradient = std::function<Eigen::VectorXd(const Eigen::VectorXd&)>;
+  FunctionValue(Box bounds, Value value, Gradient gradient)
+      : bounds_(std::move(bounds)), value_(std::move(value)), gradient_(std::move(gradient)) {}
   const Box& action_bounds() const override { return bounds_; }
 
  private:
@@ -52,22 +52,15 @@ class FunctionValue final : public ActionValue {
     for (Eigen::Index j = 0; j < actions.cols(); ++j) (*values)(j) = value_(actions.col(j));
   }
   bool DoHasGradient() const override { return true; }
-  // Central differences to round-off level would need care; these q are smooth and cheap, and
-  // their exact gradients are one line each.
   bool DoValueAndGradient(vfa::CRef action, double* value, Eigen::VectorXd* gradient) const override {
     const Eigen::VectorXd a = action;
     *value = value_(a);
-    for (Eigen::Index k = 0; k < a.size(); ++k) {
-      const double h = 1e-7 * (bounds_.upper(k) - bounds_.lower(k));
-      Eigen::VectorXd plus = a, minus = a;
-      plus(k) = std::min(a(k) + h, bounds_.upper(k));
-      minus(k) = std::max(a(k) - h, bounds_.lower(k));
-      (*gradient)(k) = (value_(plus) - value_(minus)) / (plus(k) - minus(k));
-    }
+    *gradient = gradient_(a);
     return true;
   }
   Box bounds_;
   Value value_;
+  Gradient gradient_;
 };
 
 Eigen::VectorXd Vec2(double x, double y) {
@@ -78,6 +71,9 @@ Eigen::VectorXd Vec2(double x, double y) {
 
 double Bump(const Eigen::VectorXd& a, const Eigen::VectorXd& c, double s, double h) {
   return h * std::exp(-(a - c).squaredNorm() / (2 * s * s));
+}
+Eigen::VectorXd BumpGradient(const Eigen::VectorXd& a, const Eigen::VectorXd& c, double s, double h) {
+  return -Bump(a, c, s, h) * (a - c) / (s * s);
 }
 
 // A problem: q plus its reference maximum.
@@ -120,17 +116,21 @@ Problem MakeProblem(const std::string& name) {
   Problem p;
   if (name == "bump2d") {
     const Eigen::VectorXd c = Vec2(0.37, 1.61);
-    p.q = std::make_unique<FunctionValue>(Box(Vec2(-1, 0), Vec2(2, 3)),
-                                          [c](const Eigen::VectorXd& a) { return Bump(a, c, 0.3, 1); });
+    p.q = std::make_unique<FunctionValue>(
+        Box(Vec2(-1, 0), Vec2(2, 3)), [c](const Eigen::VectorXd& a) { return Bump(a, c, 0.3, 1); },
+        [c](const Eigen::VectorXd& a) { return BumpGradient(a, c, 0.3, 1); });
     p.reference = 1.0;
   } else if (name == "bound2d") {
     p.q = std::make_unique<FunctionValue>(Box(Vec2(0, 0), Vec2(1, 1)), [](const Eigen::VectorXd& a) {
       return -(a(0) - 3) * (a(0) - 3) - (a(1) - 0.37) * (a(1) - 0.37);
-    });
+    }, [](const Eigen::VectorXd& a) { return Vec2(-2 * (a(0) - 3), -2 * (a(1) - 0.37)); });
     p.reference = -4.0;
   } else if (name == "twobumps") {
     p.q = std::make_unique<FunctionValue>(Box(Vec2(0, 0), Vec2(1, 1)), [](const Eigen::VectorXd& a) {
       return Bump(a, Vec2(0.2, 0.2), 0.3, 0.6) + Bump(a, Vec2(0.83, 0.71), 0.06, 1.0);
+    }, [](const Eigen::VectorXd& a) {
+      return Eigen::VectorXd(BumpGradient(a, Vec2(0.2, 0.2), 0.3, 0.6) +
+                             BumpGradient(a, Vec2(0.83, 0.71), 0.06, 1.0));
     });
     p.reference = Polish(*p.q, Vec2(0.83, 0.71));
   } else {
