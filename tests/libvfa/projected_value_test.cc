@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "testing/gradient_check.h"
+#include "vfa/dynamics/aircraft_dynamics.h"
+#include "vfa/dynamics/autoland.h"
+#include "vfa/random.h"
 #include "vfa/solvers/make_action_maximizer.h"
 
 namespace vfa {
@@ -197,6 +200,68 @@ TEST(ProjectedValueTest, MaximisersSteerTheSuccessorOntoTheValuePeak) {
   ASSERT_TRUE(grid.ok);
   EXPECT_LT(grid.value, 1.0);
   EXPECT_LE((grid.action - target_action).lpNorm<Eigen::Infinity>(), 0.2 + 1e-12);  // half-spacing
+}
+
+TEST(ProjectedValueTest, AircraftChainRuleThroughTheFiniteDifferenceJacobian) {
+  // The real model: Euler aircraft, no analytic action Jacobian, so has_gradient() is false but
+  // the estimate must still agree with differences of q itself.
+  const dynamics::AircraftDynamics model;
+  Eigen::VectorXd state(5);
+  state << 25000.0, 7000.0, 0.05, 180.0, -20.0;
+  RbfNetwork v(5);
+  v.set_input_scaling(dynamics::AutolandTask::DefaultStateBox());
+  Rng rng(3);
+  const Eigen::MatrixXd actions = UniformPoints(model.action_bounds(), 8, &rng);
+  Eigen::MatrixXd successors;
+  model.StepMany(state, actions, &successors);
+  for (Eigen::Index j = 0; j < actions.cols(); ++j) {
+    v.AddNeuron(v.ToFeatureSpace(successors.col(j)), Eigen::VectorXd::Constant(1, 0.05),
+                Uniform(0.2, 1.0, &rng), 0.0);
+  }
+  const ProjectedValue q(model, v, state);
+  EXPECT_FALSE(q.has_gradient());
+  const Box& bounds = q.action_bounds();
+  // Differences of q with a step of 1e-5 of each action's range (thrust ~1e6 N, pitch rate
+  // ~0.35 rad).
+  auto reference_gradient = [&](const Eigen::VectorXd& a) {
+    Eigen::VectorXd g(2);
+    for (int k = 0; k < 2; ++k) {
+      const double h = 1e-5 * (bounds.upper(k) - bounds.lower(k));
+      Eigen::MatrixXd pm(2, 2);
+      pm.col(0) = a;
+      pm.col(1) = a;
+      pm(k, 0) += h;
+      pm(k, 1) -= h;
+      Eigen::VectorXd values;
+      q.Values(pm, &values);
+      g(k) = (values(0) - values(1)) / (2 * h);
+    }
+    return g;
+  };
+  for (Eigen::Index j = 0; j < 3; ++j) {
+    const Eigen::VectorXd a =
+        bounds.Clamp(0.8 * actions.col(j) + 0.1 * (bounds.lower + bounds.upper));
+    double value = 0;
+    Eigen::VectorXd gradient;
+    ASSERT_TRUE(q.ValueAndGradient(a, &value, &gradient));
+    // Componentwise, because dq/dthrust (per N) is ~1e-9 and dq/dpitch_rate (per rad) ~10: a
+    // norm-relative check would not see the thrust component. Both sides are central
+    // differences (steps 1e-6 and 1e-5 of the range) of a smooth q, with truncation and
+    // round-off errors near 1e-8 relative; 1e-4 per component leaves a wide margin.
+    const Eigen::VectorXd reference = reference_gradient(a);
+    for (int k = 0; k < 2; ++k) {
+      ASSERT_NE(reference(k), 0.0);
+      EXPECT_LT(std::abs(gradient(k) - reference(k)) / std::abs(reference(k)), 1e-4)
+          << "component " << k << ": " << gradient(k) << " vs " << reference(k);
+    }
+  }
+  const ActionChoice grid = solvers::MakeActionMaximizer("grid-40")->Maximize(q);
+  const ActionChoice refined =
+      solvers::MakeActionMaximizer("nlopt:LD_SLSQP,gradient=inexact")->Maximize(q);
+  ASSERT_TRUE(grid.ok && refined.ok) << refined.message;
+  EXPECT_TRUE(bounds.Contains(refined.action));
+  EXPECT_GE(refined.value, grid.value);
+  EXPECT_THROW(solvers::MakeActionMaximizer("nlopt:LD_SLSQP")->Maximize(q), std::invalid_argument);
 }
 
 }  // namespace
