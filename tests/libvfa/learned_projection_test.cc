@@ -140,6 +140,7 @@ TEST_F(LinearProjectionTest, ActionJacobianMatchesCentralDifferencesOfStep) {
   Eigen::VectorXd next;
   Eigen::MatrixXd jacobian;
   ASSERT_TRUE(model_->StepWithActionJacobian(state, action, &next, &jacobian).ok);
+  EXPECT_TRUE(model_->has_analytic_action_jacobian());  // so ProjectedValue offers the gradient
   EXPECT_EQ(jacobian.rows(), 2);
   EXPECT_EQ(jacobian.cols(), 1);
   for (int k = 0; k < 2; ++k) {

@@ -1,2 +1,3 @@
 vfa_add_test(rprop_trainer_test DEPS vfa_solvers)
 vfa_add_test(ceres_trainer_test DEPS vfa_solvers)
+vfa_add_test(action_maximizer_test DEPS vfa_solvers)

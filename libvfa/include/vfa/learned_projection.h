@@ -43,6 +43,7 @@ class LearnedProjection final : public Dynamics {
                   Eigen::MatrixXd* next_states) const override;
   StepStatus DoStepWithActionJacobian(CRef state, CRef action, Eigen::VectorXd* next_state,
                                       Eigen::MatrixXd* jacobian) const override;
+  bool DoHasAnalyticActionJacobian() const override { return true; }
   bool DoCanStepBack() const override { return inverse_.has_value(); }
   StepBackResult DoStepBack(CRef next_state, CRef action, Eigen::VectorXd* state) const override;
 

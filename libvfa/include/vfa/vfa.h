@@ -12,6 +12,7 @@
 #include "vfa/mlp.h"
 #include "vfa/mlp_fit_objective.h"
 #include "vfa/projection_network.h"
+#include "vfa/projected_value.h"
 #include "vfa/random.h"
 #include "vfa/statistics.h"
 #include "vfa/rbf_fit_objective.h"
@@ -23,5 +24,10 @@
 #include "vfa/types.h"
 #include "vfa/version.h"
 
+#include "vfa/solvers/candidate_set_maximizer.h"
+#include "vfa/solvers/ceres_trainer.h"
+#include "vfa/solvers/make_action_maximizer.h"
+#include "vfa/solvers/make_trainer.h"
+#include "vfa/solvers/nlopt_action_maximizer.h"
 #include "vfa/solvers/rprop_trainer.h"
 #include "vfa/dynamics.h"
