@@ -8,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "testing/problems.h"
+#include "vfa/mlp.h"
+#include "vfa/mlp_fit_objective.h"
+#include "vfa/random.h"
 #include "vfa/rbf_fit_objective.h"
 #include "vfa/solvers/make_trainer.h"
 #include "vfa/solvers/rprop_trainer.h"
@@ -152,6 +155,41 @@ TEST(CeresTrainerTest, ReachesTheSameMinimumAsRprop) {
     EXPECT_NEAR(by_ceres.weight(i), by_rprop.weight(i), 1e-2) << "neuron " << i;
   }
   EXPECT_LE(ceres_summary.final_cost, rprop_summary.final_cost);
+}
+
+TEST(CeresTrainerTest, TrainsTheProjectionMlp) {
+  // The MLP test's rotation-plus-sine map (tests/libvfa/mlp_test.cc), two outputs per sample, so
+  // residual blocks have two rows; Ceres on the MLP's analytic per-sample Jacobians.
+  const double c = std::cos(0.5), s = std::sin(0.5);
+  auto target = [&](const Eigen::MatrixXd& x) {
+    Eigen::MatrixXd y(2, x.cols());
+    y.row(0) = c * x.row(0) - s * x.row(1) + 0.3 * (2 * x.row(1)).array().sin().matrix();
+    y.row(1) = s * x.row(0) + c * x.row(1);
+    return y;
+  };
+  Rng rng(21);
+  const Box square(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
+  const Eigen::MatrixXd train_x = UniformPoints(square, 300, &rng);
+  const Eigen::MatrixXd test_x = UniformPoints(square, 300, &rng);
+  Mlp mlp(Mlp::Options{{2, 20, 2}, Activation::kTanh, Activation::kLinear});
+  mlp.FitNormalization(train_x, target(train_x));
+  mlp.Initialize(&rng);
+  const MlpFitObjective objective(mlp, train_x, target(train_x));
+  for (Layout layout : {Layout::kDenseBlock, Layout::kPerSample}) {
+    CeresTrainer::Options options;
+    options.layout = layout;
+    options.max_iterations = 100;
+    Eigen::VectorXd theta = mlp.parameters();
+    const TrainerSummary summary = CeresTrainer(options).Train(objective, &theta);
+    ASSERT_TRUE(summary.IsUsable()) << summary.BriefReport();
+    Mlp fitted = mlp;
+    fitted.set_parameters(theta);
+    Eigen::MatrixXd predicted;
+    fitted.EvaluateBatch(test_x, &predicted);
+    const double rmse = std::sqrt((predicted - target(test_x)).squaredNorm() / test_x.cols());
+    // The MLP test asks 1e-2 of 3000 Rprop epochs; LM gets there in 100 iterations.
+    EXPECT_LT(rmse, 1e-2) << ToString(layout) << ": " << summary.BriefReport();
+  }
 }
 
 TEST(CeresTrainerTest, LayoutsGiveTheSameIterates) {
