@@ -66,7 +66,8 @@ void BM_RpropEpoch(benchmark::State& state) {
 void CeresIteration(benchmark::State& state, vfa::solvers::CeresTrainer::LinearSolver solver,
                     vfa::solvers::CeresTrainer::Layout layout) {
   const Problem& p = GetProblem(static_cast<int>(state.range(0)));
-  const vfa::RbfFitObjective objective(p.start, p.points, p.targets);
+  vfa::RbfFitObjective objective(p.start, p.points, p.targets);
+  objective.set_separate_thresholds(layout == vfa::solvers::CeresTrainer::Layout::kSparse);
   vfa::solvers::CeresTrainer::Options options;
   options.max_iterations = 1;
   options.linear_solver = solver;

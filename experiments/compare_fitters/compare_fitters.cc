@@ -60,6 +60,9 @@ bool CompareFittersConfig::IsValid(std::string* error) const {
   if (rprop_epochs < 0 || ceres_iterations < 0) return fail("iteration budgets must be >= 0");
   if (!(max_seconds > 0)) return fail("max_seconds must be > 0");
   if (threads < 1) return fail("threads must be >= 1");
+  if (!(ceres_initial_radius > 0)) return fail("ceres_initial_radius must be > 0");
+  if (ceres_max_cg_iterations < 1) return fail("ceres_max_cg_iterations must be >= 1");
+  if (ceres_structure_update < 1) return fail("ceres_structure_update must be >= 1");
   if (FitterList().empty()) return fail("fitters is empty");
   try {
     for (const std::string& name : FitterList()) solvers::MakeTrainer(name, {});
@@ -95,6 +98,9 @@ nlohmann::json RunCompareFitters(const CompareFittersConfig& config, const std::
   placement.sigma = config.sigma;
   PlaceNeuronsOnPatterns(placement, train, train_v, &start);
   const RbfFitObjective objective(start, train, train_v);
+  // The sparse layout needs the thresholds (which touch every residual) in their own block.
+  RbfFitObjective sparse_objective(start, train, train_v);
+  sparse_objective.set_separate_thresholds(true);
   const double n_train = static_cast<double>(config.train_points);
   auto train_rmse_of_cost = [n_train](double cost) { return std::sqrt(2 * cost / n_train); };
 
@@ -114,9 +120,13 @@ nlohmann::json RunCompareFitters(const CompareFittersConfig& config, const std::
     settings.max_iterations = is_ceres ? config.ceres_iterations : config.rprop_epochs;
     settings.max_seconds = config.max_seconds;
     settings.num_threads = config.threads;
+    settings.ceres_initial_trust_region_radius = config.ceres_initial_radius;
+    settings.ceres_max_linear_solver_iterations = config.ceres_max_cg_iterations;
+    settings.ceres_structure_update_iterations = config.ceres_structure_update;
     const auto trainer = solvers::MakeTrainer(name, settings);
+    const bool sparse = name.size() > 7 && name.compare(name.size() - 7, 7, ":sparse") == 0;
     Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(start);
-    const TrainerSummary summary = trainer->Train(objective, &theta);
+    const TrainerSummary summary = trainer->Train(sparse ? sparse_objective : objective, &theta);
     RbfNetwork fitted = start;
     const bool applied = summary.IsUsable() && objective.ApplyTheta(theta, &fitted);
     const double nan = std::numeric_limits<double>::quiet_NaN();

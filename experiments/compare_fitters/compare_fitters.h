@@ -26,6 +26,9 @@ struct CompareFittersConfig {
   double max_seconds = 20;
   std::string rmse_levels = "0.05,0.02,0.01";
   int threads = 1;
+  double ceres_initial_radius = 1e4;
+  int ceres_max_cg_iterations = 50;
+  int ceres_structure_update = 10;
   std::uint64_t seed = 1;
 
   template <class Archive>
@@ -42,6 +45,11 @@ struct CompareFittersConfig {
     a->Visit("max_seconds", &max_seconds, "wall-time budget of each fitter");
     a->Visit("rmse_levels", &rmse_levels, "training-RMSE levels whose first-reach time is reported");
     a->Visit("threads", &threads, "Ceres threads (Rprop is single-threaded)");
+    a->Visit("ceres_initial_radius", &ceres_initial_radius, "Ceres' initial trust-region radius");
+    a->Visit("ceres_max_cg_iterations", &ceres_max_cg_iterations,
+             "CGNR iterations per Ceres step (max_linear_solver_iterations)");
+    a->Visit("ceres_structure_update", &ceres_structure_update,
+             "sparse layout: Ceres iterations between rebuilds of the supports");
     a->Visit("seed", &seed, "seed of the training and held-out points");
   }
   bool IsValid(std::string* error) const;

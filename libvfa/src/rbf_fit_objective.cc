@@ -1,5 +1,6 @@
 #include "vfa/rbf_fit_objective.h"
 
+#include <atomic>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -18,11 +19,19 @@ Eigen::ArrayXd SigmaMask(const RbfNetwork& network) {
   return mask;
 }
 
+std::uint64_t NextObjectiveId() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1);
+}
+
 }  // namespace
 
 RbfFitObjective::RbfFitObjective(const RbfNetwork& network, Eigen::MatrixXd points,
                                  Eigen::VectorXd targets)
-    : network_(network), points_(std::move(points)), targets_(std::move(targets)) {
+    : network_(network),
+      id_(NextObjectiveId()),
+      points_(std::move(points)),
+      targets_(std::move(targets)) {
   VFA_THROW_UNLESS(points_.rows() == network_.dim(),
                    "RbfFitObjective::RbfFitObjective(): points have "
                        << points_.rows() << " rows, the network has dimension " << network_.dim());
@@ -64,23 +73,49 @@ bool RbfFitObjective::EvaluateCostAndGradient(CRef theta, double* cost,
   return std::isfinite(*cost);
 }
 
+const RbfNetwork* RbfFitObjective::NetworkAt(CRef theta) const {
+  // Solvers evaluate every sample at one theta before moving on, so each thread keeps the
+  // network of the last theta it saw (per objective) instead of rebuilding it per sample.
+  struct Cache {
+    std::uint64_t owner = 0;
+    Eigen::VectorXd theta;
+    RbfNetwork network{1};
+    bool ok = false;
+  };
+  thread_local Cache cache;
+  if (cache.owner != id_ || cache.theta.size() != theta.size() || cache.theta != theta) {
+    cache.owner = id_;
+    cache.theta = theta;
+    cache.network = network_;
+    cache.ok = ApplyTheta(theta, &cache.network);
+  }
+  return cache.ok ? &cache.network : nullptr;
+}
+
 bool RbfFitObjective::EvaluateSample(int i, CRef theta, Eigen::Ref<Eigen::VectorXd> residual,
                                      Eigen::MatrixXd* jacobian) const {
   if (i < 0 || i >= num_samples() || residual.size() != 1) return false;
-  RbfNetwork network = network_;
-  if (!ApplyTheta(theta, &network)) return false;
-  residual(0) = network.Evaluate(points_.col(i)) - targets_(i);
+  const RbfNetwork* network = NetworkAt(theta);
+  if (network == nullptr) return false;
+  residual(0) = network->Evaluate(points_.col(i)) - targets_(i);
   if (jacobian != nullptr) {
-    const Eigen::ArrayXd params = network.parameters().array();
-    Eigen::ArrayXd row = network.ParameterGradient(points_.col(i)).array();
-    row = (is_sigma_ > 0).select(row * params, row);
-    *jacobian = row.matrix().transpose();
+    LeastSquaresObjective::RowMajorMatrix row(1, num_parameters());
+    network->ParameterJacobian(points_.col(i), row);
+    const Eigen::ArrayXd params = network->parameters().array();
+    *jacobian = (is_sigma_.transpose() > 0).select(row.array() * params.transpose(), row.array()).matrix();
   }
   return std::isfinite(residual(0));
 }
 
 std::vector<std::vector<int>> RbfFitObjective::ParameterBlocks() const {
   const int block = network_.parameters_per_neuron();
+  if (!separate_thresholds_) {
+    std::vector<std::vector<int>> blocks(network_.num_neurons());
+    for (int i = 0; i < network_.num_neurons(); ++i) {
+      for (int k = 0; k < block; ++k) blocks[i].push_back(i * block + k);
+    }
+    return blocks;
+  }
   const int local = block - 1;  // centre, widths, weight
   std::vector<std::vector<int>> blocks(network_.num_neurons() + 1);
   for (int i = 0; i < network_.num_neurons(); ++i) {
@@ -97,14 +132,15 @@ void RbfFitObjective::set_support_cutoff(double cutoff) {
 }
 
 std::vector<int> RbfFitObjective::SampleSupport(int i, CRef theta) const {
+  if (!separate_thresholds_) return LeastSquaresObjective::SampleSupport(i, theta);
   const int n = network_.num_neurons();
   std::vector<int> support;
-  RbfNetwork network = network_;
-  if (i < 0 || i >= num_samples() || !ApplyTheta(theta, &network)) {
+  const RbfNetwork* network = NetworkAt(theta);
+  if (i < 0 || i >= num_samples() || network == nullptr) {
     for (int k = 0; k <= n; ++k) support.push_back(k);
     return support;
   }
-  const Eigen::VectorXd g = network.GaussianFactors(points_.col(i));
+  const Eigen::VectorXd g = network->GaussianFactors(points_.col(i));
   for (int k = 0; k < n; ++k) {
     if (g(k) >= support_cutoff_) support.push_back(k);
   }
@@ -124,13 +160,21 @@ bool RbfFitObjective::EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> 
     if (jacobian->rows() != num_samples() || jacobian->cols() != num_parameters()) {
       return false;
     }
-    // d/dlog(sigma) = sigma d/dsigma, as a per-column scale.
-    const Eigen::RowVectorXd scale =
-        (is_sigma_ > 0).select(network.parameters().array(), 1.0).matrix().transpose();
-    for (int i = 0; i < num_samples(); ++i) {
-      jacobian->row(i) = network.ParameterGradient(points_.col(i)).transpose().cwiseProduct(scale);
+    network.ParameterJacobian(points_, *jacobian);
+    // d/dlog(sigma) = sigma d/dsigma: scale the sigma columns, row by row (a column of the
+    // row-major Jacobian is one cache miss per entry).
+    const Eigen::VectorXd params = network.parameters();
+    std::vector<Eigen::Index> sigma_columns;
+    for (Eigen::Index j = 0; j < params.size(); ++j) {
+      if (is_sigma_(j) > 0) sigma_columns.push_back(j);
     }
-    if (!jacobian->allFinite()) return false;
+    // Eigen's allFinite on a strided Ref walks it column-wise; check each contiguous row.
+    const Eigen::Index cols = jacobian->cols();
+    for (Eigen::Index r = 0; r < jacobian->rows(); ++r) {
+      double* row = &(*jacobian)(r, 0);
+      for (Eigen::Index j : sigma_columns) row[j] *= params(j);
+      if (!Eigen::Map<const Eigen::VectorXd>(row, cols).allFinite()) return false;
+    }
   }
   return residuals.allFinite();
 }

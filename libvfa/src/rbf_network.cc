@@ -241,6 +241,58 @@ Eigen::VectorXd RbfNetwork::Gradient(const Eigen::VectorXd& z) const {
   return grad;
 }
 
+void RbfNetwork::ParameterJacobian(
+    const Eigen::Ref<const Eigen::MatrixXd>& points,
+    Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jacobian)
+    const {
+  VFA_THROW_UNLESS(points.rows() == dim_, "RbfNetwork::ParameterJacobian(): points have "
+                                              << points.rows() << " rows, expected " << dim_);
+  VFA_THROW_UNLESS(jacobian.rows() == points.cols() && jacobian.cols() == num_parameters(),
+                   "RbfNetwork::ParameterJacobian(): jacobian is "
+                       << jacobian.rows() << " x " << jacobian.cols() << ", expected "
+                       << points.cols() << " x " << num_parameters());
+  VFA_THROW_UNLESS(points.allFinite(), "RbfNetwork::ParameterJacobian(): points are not finite");
+  const int n = num_neurons_;
+  const int s = sigma_size();
+  const int block = parameters_per_neuron();
+  // Per-neuron constants: 1 / sigma^2 and 1 / sigma^3 for each width entry.
+  const Eigen::ArrayXXd sig = sigmas_.topRows(n).array();
+  const Eigen::ArrayXXd inv_s2 = sig.square().inverse();
+  const Eigen::ArrayXXd inv_s3 = inv_s2 / sig;
+  Eigen::ArrayXXd diff(n, dim_);
+  Eigen::ArrayXd q(n), g(n), e(n);
+  Eigen::VectorXd u(dim_);
+  for (Eigen::Index p = 0; p < points.cols(); ++p) {
+    u = ((points.col(p) - input_offset_).array() * input_scale_.array()).matrix();
+    q.setZero();
+    for (int k = 0; k < dim_; ++k) {
+      diff.col(k) = u(k) - centers_.col(k).head(n).array();
+      q += diff.col(k).square() * precision_.col(shape_ == Shape::kIsotropic ? 0 : k).head(n).array();
+    }
+    g = (-q).exp();
+    e = weights_.head(n).array() * g;
+    double* row = &jacobian(p, 0);
+    for (int i = 0; i < n; ++i) {
+      double* out = row + static_cast<std::ptrdiff_t>(i) * block;
+      if (shape_ == Shape::kIsotropic) {
+        double r2 = 0.0;
+        for (int k = 0; k < dim_; ++k) {
+          out[k] = e(i) * diff(i, k) * inv_s2(i, 0);  // eq. 19
+          r2 += diff(i, k) * diff(i, k);
+        }
+        out[dim_] = e(i) * r2 * inv_s3(i, 0);  // eq. 20 (see ParameterGradient)
+      } else {
+        for (int k = 0; k < dim_; ++k) {
+          out[k] = e(i) * diff(i, k) * inv_s2(i, k);
+          out[dim_ + k] = e(i) * diff(i, k) * diff(i, k) * inv_s3(i, k);
+        }
+      }
+      out[dim_ + s] = g(i);       // eq. 21
+      out[dim_ + s + 1] = -1.0;  // eq. 22
+    }
+  }
+}
+
 Eigen::VectorXd RbfNetwork::GaussianFactors(const Eigen::VectorXd& z) const {
   VFA_THROW_UNLESS(z.size() == dim_, "RbfNetwork::GaussianFactors(): z has size "
                                          << z.size() << ", expected " << dim_);

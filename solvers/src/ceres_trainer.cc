@@ -176,6 +176,7 @@ class CallbackAdapter final : public ceres::IterationCallback {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     // On a rejected step Ceres reports the trial point's cost; vfa's records hold the iterate's.
     if (s.iteration == 0 || s.step_is_successful) accepted_cost_ = s.cost;
+    trust_region_radius_ = s.trust_region_radius;
     if (s.iteration == 0) {
       if (first_round_) summary_->records.push_back({0, s.cost, s.gradient_max_norm, elapsed});
       return ceres::SOLVER_CONTINUE;
@@ -202,6 +203,7 @@ class CallbackAdapter final : public ceres::IterationCallback {
   }
 
   bool reached_cost_tolerance() const { return reached_cost_tolerance_; }
+  double trust_region_radius() const { return trust_region_radius_; }
   const std::string& callback_error() const { return callback_error_; }
 
  private:
@@ -212,6 +214,7 @@ class CallbackAdapter final : public ceres::IterationCallback {
   double accepted_cost_ = 0.0;
   int offset_ = 0;
   bool first_round_ = true;
+  double trust_region_radius_ = 0.0;
   bool reached_cost_tolerance_ = false;
   std::string callback_error_;
 };
@@ -387,6 +390,10 @@ TrainerSummary CeresTrainer::DoTrain(const LeastSquaresObjective& objective,
     const int round_iterations =
         sparse ? std::min(iterations_left, options_.structure_update_iterations) : iterations_left;
     solver_options.max_num_iterations = round_iterations;
+    // A rebuilt problem continues with the last round's trust region, not a fresh one.
+    if (!first_round && adapter.trust_region_radius() > 0) {
+      solver_options.initial_trust_region_radius = adapter.trust_region_radius();
+    }
     solver_options.max_solver_time_in_seconds = std::max(options_.max_seconds - elapsed(), 1e-3);
     solver_options.callbacks.push_back(&adapter);
     adapter.BeginRound(summary.iterations, first_round);

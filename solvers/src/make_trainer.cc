@@ -27,6 +27,9 @@ std::unique_ptr<Trainer> MakeTrainer(const std::string& name, const TrainerSetti
     options.cost_tolerance = settings.cost_tolerance;
     options.max_seconds = settings.max_seconds;
     options.num_threads = settings.num_threads;
+    options.initial_trust_region_radius = settings.ceres_initial_trust_region_radius;
+    options.max_linear_solver_iterations = settings.ceres_max_linear_solver_iterations;
+    options.structure_update_iterations = settings.ceres_structure_update_iterations;
     options.callbacks = settings.callbacks;
     return std::make_unique<CeresTrainer>(std::move(options));
   }

@@ -142,6 +142,24 @@ TEST_P(RbfNetworkShapeTest, ParameterGradientMatchesCentralDifferences) {
   }
 }
 
+TEST_P(RbfNetworkShapeTest, ParameterJacobianRowsEqualParameterGradients) {
+  RbfNetwork network = testing::RandomNetwork(3, GetParam(), 12, 43);
+  network.set_input_scaling(Eigen::Vector3d(0.1, 0.2, -0.3), Eigen::Vector3d(1.5, 0.8, 1.2));
+  const Eigen::MatrixXd points = testing::UniformPoints(3, 9, 19);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jacobian(
+      9, network.num_parameters());
+  network.ParameterJacobian(points, jacobian);
+  for (int j = 0; j < points.cols(); ++j) {
+    // ParameterGradient is checked against central differences above.
+    EXPECT_LT(testing::MaxRelativeError(jacobian.row(j).transpose(),
+                                        network.ParameterGradient(points.col(j))),
+              1e-14)
+        << "point " << j;
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> wrong(9, 3);
+  EXPECT_THROW(network.ParameterJacobian(points, wrong), std::invalid_argument);
+}
+
 TEST_P(RbfNetworkShapeTest, SquaredErrorGradientMatchesCentralDifferences) {
   const RbfNetwork network = testing::RandomNetwork(2, GetParam(), 9, 51);
   const Eigen::MatrixXd points = testing::UniformPoints(2, 30, 6);

@@ -114,9 +114,11 @@ TEST_P(CeresConfigTest, SolvesLinearLeastSquaresAndFillsTheSummary) {
 
 TEST_P(CeresConfigTest, ReachesTheKnownOptimumOfAnRbfFit) {
   const KnownOptimumFit fit;
-  const RbfFitObjective objective(fit.truth, fit.points, fit.Targets(fit.points));
-  Eigen::VectorXd theta = fit.Start();
+  RbfFitObjective objective(fit.truth, fit.points, fit.Targets(fit.points));
   CeresTrainer::Options options = MakeOptions();
+  // The sparse layout exploits supports only with the thresholds in a block of their own.
+  objective.set_separate_thresholds(options.layout == Layout::kSparse);
+  Eigen::VectorXd theta = fit.Start();
   options.max_iterations = 200;
   const TrainerSummary summary = CeresTrainer(options).Train(objective, &theta);
   ASSERT_TRUE(summary.IsUsable()) << summary.BriefReport();
@@ -214,6 +216,11 @@ TEST(CeresTrainerTest, SparseSupportDropsFarNeuronsAndKeepsTheThresholds) {
   const KnownOptimumFit fit;
   RbfFitObjective objective(fit.truth, fit.points, fit.Targets(fit.points));
   const Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(fit.truth);
+  // By default each neuron is one contiguous block and every sample touches all of them.
+  ASSERT_EQ(objective.ParameterBlocks().size(), 4u);
+  EXPECT_EQ(objective.ParameterBlocks()[1], (std::vector<int>{5, 6, 7, 8, 9}));
+  EXPECT_EQ(objective.SampleSupport(0, theta), (std::vector<int>{0, 1, 2, 3}));
+  objective.set_separate_thresholds(true);
   const auto blocks = objective.ParameterBlocks();
   ASSERT_EQ(blocks.size(), 5u);  // 4 neurons + thresholds
   EXPECT_EQ(blocks.back(), (std::vector<int>{4, 9, 14, 19}));  // theta_i of each 5-entry neuron

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "vfa/least_squares_objective.h"
@@ -25,12 +28,17 @@ class RbfFitObjective final : public LeastSquaresObjective {
   /// One copy of the network for all samples (EvaluateSample makes one per call).
   bool EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
                          Eigen::Ref<RowMajorMatrix>* jacobian) const override;
-  /// One block per neuron (its centre, widths and weight), then one block of all thresholds:
-  /// the thresholds enter every residual (dr/dtheta_i = -1), the rest only near the centre.
+  /// By default one block per neuron, all its parameters (contiguous in theta), so CGNR's
+  /// block-Jacobi preconditioner is a set of small blocks. With separate_thresholds(), one block
+  /// per neuron of its centre, widths and weight, then one block of all thresholds: the
+  /// thresholds enter every residual (dr/dtheta_i = -1), the rest only near the centre, which
+  /// is the structure SampleSupport (and the Ceres trainer's sparse layout) needs.
   std::vector<std::vector<int>> ParameterBlocks() const override;
-  /// The neurons whose Gaussian factor at pattern i is at least support_cutoff(), and the
-  /// threshold block.
+  /// With separate_thresholds(): the neurons whose Gaussian factor at pattern i is at least
+  /// support_cutoff(), and the threshold block. Without: every block (each holds a threshold).
   std::vector<int> SampleSupport(int i, CRef theta) const override;
+  bool separate_thresholds() const { return separate_thresholds_; }
+  void set_separate_thresholds(bool separate) { separate_thresholds_ = separate; }
   double support_cutoff() const { return support_cutoff_; }
   /// @throws std::invalid_argument unless 0 <= cutoff < 1.
   void set_support_cutoff(double cutoff);
@@ -48,13 +56,18 @@ class RbfFitObjective final : public LeastSquaresObjective {
   const Eigen::VectorXd& targets() const { return targets_; }
 
  private:
+  // The network at theta (nullptr if theta is not applicable), cached per thread.
+  const RbfNetwork* NetworkAt(CRef theta) const;
+
   RbfNetwork network_;
+  std::uint64_t id_;  // Unique per constructed objective (copies share it: same data), for NetworkAt.
   Eigen::MatrixXd points_;
   Eigen::VectorXd targets_;
   Eigen::ArrayXd is_sigma_;  // 1 where theta holds a log sigma, 0 elsewhere.
   // exp(-q) below this counts as no dependence (1e-9: below double-precision noise of a sum of
   // O(1) terms, times the weight).
   double support_cutoff_ = 1e-9;
+  bool separate_thresholds_ = false;
 };
 
 }  // namespace vfa

@@ -105,6 +105,14 @@ class RbfNetwork {
   /// returns (checked against central differences in the tests).
   Eigen::VectorXd ParameterGradient(const Eigen::VectorXd& z) const;
 
+  /// ParameterGradient at every column of `points`, as the rows of *jacobian (points.cols() x
+  /// num_parameters(), row-major: the layout of a least-squares Jacobian). One pass with no
+  /// allocation per point. @throws std::invalid_argument on a size mismatch or non-finite points.
+  void ParameterJacobian(
+      const Eigen::Ref<const Eigen::MatrixXd>& points,
+      Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jacobian)
+      const;
+
   /// E = 1/2 sum_k (V(points.col(k)) - targets(k))^2 (eq. 7) and, if `gradient` is non-null,
   /// dE/dparameters (eq. 19-22 summed over the patterns), in one fused pass.
   /// @throws std::invalid_argument on a size mismatch or non-finite inputs.

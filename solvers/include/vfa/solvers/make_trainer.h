@@ -15,6 +15,11 @@ struct TrainerSettings {
   /// Wall-time budget: Ceres' own limit, a StopAfterSeconds callback for Rprop.
   double max_seconds = 1e9;
   int num_threads = 1;        ///< Ceres only.
+  /// Ceres only: CeresTrainer::Options::initial_trust_region_radius,
+  /// max_linear_solver_iterations and structure_update_iterations (their defaults).
+  double ceres_initial_trust_region_radius = 1e4;
+  int ceres_max_linear_solver_iterations = 50;
+  int ceres_structure_update_iterations = 10;
   std::vector<IterationCallback> callbacks;
 };
 
