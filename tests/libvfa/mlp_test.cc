@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "testing/gradient_check.h"
+#include "testing/problems.h"
 #include "vfa/mlp_fit_objective.h"
 #include "vfa/random.h"
 #include "vfa/solvers/rprop_trainer.h"
@@ -143,13 +144,7 @@ TEST(MlpTest, HandComputedOneNeuronNetwork) {
 
 TEST(MlpTest, FitsRotationPlusSineToStatedError) {
   // y = R(0.5 rad) x + (0.3 sin(2 x_1), 0) on [-1, 1]^2.
-  const double c = std::cos(0.5), s = std::sin(0.5);
-  auto target = [&](const Eigen::MatrixXd& x) {
-    Eigen::MatrixXd y(2, x.cols());
-    y.row(0) = c * x.row(0) - s * x.row(1) + 0.3 * (2 * x.row(1)).array().sin().matrix();
-    y.row(1) = s * x.row(0) + c * x.row(1);
-    return y;
-  };
+  const auto target = &testing::RotationPlusSine;
   Rng rng(21);
   const Box square(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
   const Eigen::MatrixXd train_x = UniformPoints(square, 300, &rng);

@@ -162,13 +162,7 @@ TEST(CeresTrainerTest, ReachesTheSameMinimumAsRprop) {
 TEST(CeresTrainerTest, TrainsTheProjectionMlp) {
   // The MLP test's rotation-plus-sine map (tests/libvfa/mlp_test.cc), two outputs per sample, so
   // residual blocks have two rows; Ceres on the MLP's analytic per-sample Jacobians.
-  const double c = std::cos(0.5), s = std::sin(0.5);
-  auto target = [&](const Eigen::MatrixXd& x) {
-    Eigen::MatrixXd y(2, x.cols());
-    y.row(0) = c * x.row(0) - s * x.row(1) + 0.3 * (2 * x.row(1)).array().sin().matrix();
-    y.row(1) = s * x.row(0) + c * x.row(1);
-    return y;
-  };
+  const auto target = &testing::RotationPlusSine;
   Rng rng(21);
   const Box square(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
   const Eigen::MatrixXd train_x = UniformPoints(square, 300, &rng);

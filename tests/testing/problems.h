@@ -35,6 +35,16 @@ inline Eigen::VectorXd EvaluateTarget(double (*f)(const Eigen::Ref<const Eigen::
   return values;
 }
 
+/// The MLP tests' smooth map R^2 -> R^2 on [-1, 1]^2: a rotation by 0.5 rad plus a sine,
+/// y = R(0.5) x + (0.3 sin(2 x_1), 0), for each column of x.
+inline Eigen::MatrixXd RotationPlusSine(const Eigen::MatrixXd& x) {
+  const double c = std::cos(0.5), s = std::sin(0.5);
+  Eigen::MatrixXd y(2, x.cols());
+  y.row(0) = c * x.row(0) - s * x.row(1) + 0.3 * (2 * x.row(1)).array().sin().matrix();
+  y.row(1) = s * x.row(0) + c * x.row(1);
+  return y;
+}
+
 /// A random network with well-conditioned parameters (centres in [0, 1], widths in
 /// [0.2, 0.6], weights in [-1, 1], thresholds in [-0.1, 0.1]).
 inline RbfNetwork RandomNetwork(int dim, RbfNetwork::Shape shape, int neurons,
