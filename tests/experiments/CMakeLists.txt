@@ -42,3 +42,15 @@ add_test(NAME cli_learn_projections_rejects_bad_samples
          COMMAND vfa_cli learn-projections aircraft --samples 0 --out ${CMAKE_CURRENT_BINARY_DIR}/lp_bad)
 set_tests_properties(cli_learn_projections_rejects_bad_samples PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "samples is 0, expected >= 1")
+add_test(NAME cli_compare_fitters_smoke
+         COMMAND vfa_cli compare-fitters --set train_points=200 --set test_points=100
+                 --set neurons=10 --set fitters=irprop+,ceres-lm:cgnr,ceres-dogleg:dense-qr
+                 --set rprop_epochs=20 --set ceres_iterations=3
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/compare_fitters)
+set_tests_properties(cli_compare_fitters_smoke PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "ceres-dogleg:dense-qr.*wrote .*results.json")
+add_test(NAME cli_compare_fitters_rejects_unknown_fitter
+         COMMAND vfa_cli compare-fitters --set fitters=irprop+,adam
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/compare_fitters_bad)
+set_tests_properties(cli_compare_fitters_rejects_unknown_fitter PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "unknown trainer 'adam'")
