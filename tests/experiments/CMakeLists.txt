@@ -54,3 +54,13 @@ add_test(NAME cli_compare_fitters_rejects_unknown_fitter
                  --out ${CMAKE_CURRENT_BINARY_DIR}/compare_fitters_bad)
 set_tests_properties(cli_compare_fitters_rejects_unknown_fitter PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "unknown trainer 'adam'")
+vfa_add_test(ablation_test DEPS vfa_experiments LABEL unit)
+add_test(NAME cli_ablate_sweep_resume_shard_merge
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ablate_cli_test.sh $<TARGET_FILE:vfa_cli>
+                 ${CMAKE_CURRENT_BINARY_DIR}/ablate)
+set_tests_properties(cli_ablate_sweep_resume_shard_merge PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "ablate CLI checks passed")
+add_test(NAME cli_ablate_rejects_unknown_key_before_running
+         COMMAND vfa_cli ablate demo --grid no_such_key=1,2 --out ${CMAKE_CURRENT_BINARY_DIR}/ablate_bad)
+set_tests_properties(cli_ablate_rejects_unknown_key_before_running PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "combination no_such_key=1 is not a valid demo config: .*unknown key 'no_such_key'")
