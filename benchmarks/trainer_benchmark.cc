@@ -15,6 +15,7 @@
 #include "vfa/rbf_fit_objective.h"
 #include "vfa/rbf_network.h"
 #include "vfa/solvers/ceres_trainer.h"
+#include "vfa/solvers/levenberg_marquardt_trainer.h"
 #include "vfa/structure_adaptation.h"
 
 namespace {
@@ -80,6 +81,20 @@ void CeresIteration(benchmark::State& state, vfa::solvers::CeresTrainer::LinearS
   state.counters["parameters"] = objective.num_parameters();
 }
 
+// vfa's own LM: one step = the sparse normal equations, a CG solve and a trial evaluation.
+void BM_VfaLm(benchmark::State& state) {
+  const Problem& p = GetProblem(static_cast<int>(state.range(0)));
+  const vfa::RbfFitObjective objective(p.start, p.points, p.targets);
+  vfa::solvers::LevenbergMarquardtTrainer::Options options;
+  options.max_iterations = 1;
+  const vfa::solvers::LevenbergMarquardtTrainer trainer(options);
+  for (auto _ : state) {
+    Eigen::VectorXd theta = vfa::RbfFitObjective::ThetaFromNetwork(p.start);
+    benchmark::DoNotOptimize(trainer.Train(objective, &theta));
+  }
+  state.counters["parameters"] = objective.num_parameters();
+}
+
 using LinearSolver = vfa::solvers::CeresTrainer::LinearSolver;
 using Layout = vfa::solvers::CeresTrainer::Layout;
 
@@ -99,6 +114,7 @@ void BM_CeresLm_SparseNormalCholeskySparse(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_RpropEpoch)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VfaLm)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CeresLm_DenseNormalCholesky)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CeresLm_Cgnr)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CeresLm_CgnrSparse)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);

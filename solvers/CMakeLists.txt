@@ -9,6 +9,7 @@ vfa_add_library(solvers
   SOURCES
     src/candidate_set_maximizer.cc
     src/ceres_trainer.cc
+    src/levenberg_marquardt_trainer.cc
     src/make_action_maximizer.cc
     src/make_trainer.cc
     src/nlopt_action_maximizer.cc

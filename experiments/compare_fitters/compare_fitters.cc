@@ -116,7 +116,7 @@ nlohmann::json RunCompareFitters(const CompareFittersConfig& config, const std::
   for (size_t f = 0; f < fitters.size(); ++f) {
     const std::string& name = fitters[f];
     solvers::TrainerSettings settings;
-    const bool is_ceres = name.rfind("ceres", 0) == 0;
+    const bool is_ceres = name.rfind("ceres", 0) == 0 || name == "lm";
     settings.max_iterations = is_ceres ? config.ceres_iterations : config.rprop_epochs;
     settings.max_seconds = config.max_seconds;
     settings.num_threads = config.threads;

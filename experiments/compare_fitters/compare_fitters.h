@@ -19,7 +19,7 @@ struct CompareFittersConfig {
   double sigma = 0.1;
   std::string shape = "isotropic";
   std::string fitters =
-      "rprop+,rprop-,irprop+,irprop-,ceres-lm:dense-normal-cholesky,ceres-lm:cgnr,"
+      "rprop+,rprop-,irprop+,irprop-,lm,ceres-lm:dense-normal-cholesky,ceres-lm:cgnr,"
       "ceres-dogleg:dense-normal-cholesky,ceres-lm:cgnr:sparse";
   int rprop_epochs = 500;
   int ceres_iterations = 100;
@@ -41,7 +41,7 @@ struct CompareFittersConfig {
     a->Visit("shape", &shape, "isotropic or diagonal");
     a->Visit("fitters", &fitters, "comma-separated trainer names (solvers/make_trainer.h)");
     a->Visit("rprop_epochs", &rprop_epochs, "epoch budget of each Rprop variant");
-    a->Visit("ceres_iterations", &ceres_iterations, "iteration budget of each Ceres trainer");
+    a->Visit("ceres_iterations", &ceres_iterations, "iteration budget of each LM / Ceres trainer");
     a->Visit("max_seconds", &max_seconds, "wall-time budget of each fitter");
     a->Visit("rmse_levels", &rmse_levels, "training-RMSE levels whose first-reach time is reported");
     a->Visit("threads", &threads, "Ceres threads (Rprop is single-threaded)");

@@ -36,6 +36,34 @@ bool LeastSquaresObjective::EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::Vect
   return residuals.allFinite();
 }
 
+void MirrorUpperToLower(Eigen::MatrixXd* matrix) {
+  for (Eigen::Index c = 0; c < matrix->cols(); ++c) {
+    for (Eigen::Index r = c + 1; r < matrix->rows(); ++r) (*matrix)(r, c) = (*matrix)(c, r);
+  }
+}
+
+void MirrorLowerToUpper(Eigen::MatrixXd* matrix) {
+  for (Eigen::Index c = 0; c < matrix->cols(); ++c) {
+    for (Eigen::Index r = 0; r < c; ++r) (*matrix)(r, c) = (*matrix)(c, r);
+  }
+}
+
+bool LeastSquaresObjective::EvaluateNormalEquations(CRef theta, double* cost,
+                                                    Eigen::VectorXd* gradient,
+                                                    Eigen::MatrixXd* normal) const {
+  const Eigen::Index rows = static_cast<Eigen::Index>(num_samples()) * residual_size();
+  Eigen::VectorXd residuals(rows);
+  RowMajorMatrix jacobian(rows, num_parameters());
+  Eigen::Ref<RowMajorMatrix> jacobian_ref(jacobian);
+  if (!EvaluateResiduals(theta, residuals, &jacobian_ref)) return false;
+  *cost = 0.5 * residuals.squaredNorm();
+  *gradient = jacobian.transpose() * residuals;
+  normal->setZero(num_parameters(), num_parameters());
+  normal->selfadjointView<Eigen::Lower>().rankUpdate(jacobian.transpose());
+  MirrorLowerToUpper(normal);
+  return std::isfinite(*cost) && gradient->allFinite();
+}
+
 std::vector<std::vector<int>> LeastSquaresObjective::ParameterBlocks() const {
   std::vector<int> all(num_parameters());
   for (int j = 0; j < num_parameters(); ++j) all[j] = j;

@@ -107,6 +107,99 @@ bool RbfFitObjective::EvaluateSample(int i, CRef theta, Eigen::Ref<Eigen::Vector
   return std::isfinite(residual(0));
 }
 
+bool RbfFitObjective::EvaluateNormalEquations(CRef theta, double* cost, Eigen::VectorXd* gradient,
+                                              Eigen::MatrixXd* normal) const {
+  if (!EvaluateCostAndGradient(theta, cost, gradient)) return false;
+  const RbfNetwork* network = NetworkAt(theta);
+  if (network == nullptr) return false;
+  const int n = network->num_neurons();
+  const int d = network->dim();
+  const int s = network->sigma_size();
+  const int block = network->parameters_per_neuron();
+  const int local = block - 1;  // centre, widths, weight; the threshold is last
+  const bool isotropic = network->shape() == RbfNetwork::Shape::kIsotropic;
+  Eigen::MatrixXd centers(n, d), sigmas(n, s);
+  Eigen::VectorXd weights(n);
+  for (int i = 0; i < n; ++i) {
+    centers.row(i) = network->center(i).transpose();
+    sigmas.row(i) = network->sigma(i).transpose();
+    weights(i) = network->weight(i);
+  }
+  const Eigen::MatrixXd inv_s2 = sigmas.array().square().inverse().matrix();
+  const int p = num_parameters();
+  // Accumulated per neuron pair as contiguous local x local blocks (upper triangle of the pair
+  // grid), then copied into *normal: a pattern touches k neurons, and writing k^2 small dense
+  // blocks is cache-friendly where scattering into the p x p matrix is not.
+  const std::size_t pair_size = static_cast<std::size_t>(local) * local;
+  std::vector<double> pairs(static_cast<std::size_t>(n) * n * pair_size, 0.0);
+  Eigen::VectorXd column_sums = Eigen::VectorXd::Zero(p);
+  std::vector<int> support;
+  std::vector<double> values;  // local entries per supported neuron, in support order
+  Eigen::VectorXd diff(d);
+  for (int k = 0; k < num_samples(); ++k) {
+    const Eigen::VectorXd u = network->ToFeatureSpace(points_.col(k));
+    support.clear();
+    values.clear();
+    for (int i = 0; i < n; ++i) {
+      double q = 0;
+      for (int c = 0; c < d; ++c) {
+        diff(c) = u(c) - centers(i, c);
+        q += diff(c) * diff(c) * 0.5 * inv_s2(i, isotropic ? 0 : c);
+      }
+      const double g = std::exp(-q);
+      if (g < support_cutoff_) continue;
+      const double e = weights(i) * g;
+      support.push_back(i);
+      double r2 = 0;
+      for (int c = 0; c < d; ++c) {  // eq. 19
+        values.push_back(e * diff(c) * inv_s2(i, isotropic ? 0 : c));
+        r2 += diff(c) * diff(c);
+      }
+      // eq. 20 times sigma (the trained variable is log sigma): e r^2 / sigma^2.
+      if (isotropic) {
+        values.push_back(e * r2 * inv_s2(i, 0));
+      } else {
+        for (int c = 0; c < d; ++c) values.push_back(e * diff(c) * diff(c) * inv_s2(i, c));
+      }
+      values.push_back(g);  // eq. 21
+    }
+    const int m = static_cast<int>(support.size());
+    for (int a = 0; a < m; ++a) {
+      const double* va = &values[static_cast<std::size_t>(a) * local];
+      for (int c = 0; c < local; ++c) column_sums(support[a] * block + c) += va[c];
+      for (int b = a; b < m; ++b) {
+        const double* vb = &values[static_cast<std::size_t>(b) * local];
+        double* out =
+            &pairs[(static_cast<std::size_t>(support[a]) * n + support[b]) * pair_size];
+        for (int r = 0; r < local; ++r) {
+          for (int c = 0; c < local; ++c) out[r * local + c] += va[r] * vb[c];
+        }
+      }
+    }
+  }
+  normal->setZero(p, p);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i; j < n; ++j) {
+      const double* block_ij = &pairs[(static_cast<std::size_t>(i) * n + j) * pair_size];
+      for (int c = 0; c < local; ++c) {
+        for (int r = 0; r < local; ++r) (*normal)(i * block + r, j * block + c) = block_ij[r * local + c];
+      }
+    }
+  }
+  // The thresholds: J's column for theta_j is -1 in every row.
+  const double patterns = num_samples();
+  for (int j = 0; j < n; ++j) {
+    const int tj = j * block + local;
+    for (int x = 0; x < p; ++x) {
+      if (x % block == local) continue;  // threshold-threshold entries: below
+      (*normal)(std::min(tj, x), std::max(tj, x)) = -column_sums(x);
+    }
+    for (int i = 0; i <= j; ++i) (*normal)(i * block + local, tj) = patterns;
+  }
+  MirrorUpperToLower(normal);
+  return normal->allFinite();
+}
+
 std::vector<std::vector<int>> RbfFitObjective::ParameterBlocks() const {
   const int block = network_.parameters_per_neuron();
   if (!separate_thresholds_) {

@@ -2,12 +2,13 @@
 
 #include "vfa/assert.h"
 #include "vfa/solvers/ceres_trainer.h"
+#include "vfa/solvers/levenberg_marquardt_trainer.h"
 #include "vfa/solvers/rprop_trainer.h"
 
 namespace vfa::solvers {
 
 std::vector<std::string> TrainerNames() {
-  return {"rprop+", "rprop-", "irprop+", "irprop-", "ceres-lm", "ceres-dogleg"};
+  return {"rprop+", "rprop-", "irprop+", "irprop-", "lm", "ceres-lm", "ceres-dogleg"};
 }
 
 std::unique_ptr<Trainer> MakeTrainer(const std::string& name, const TrainerSettings& settings) {
@@ -32,6 +33,14 @@ std::unique_ptr<Trainer> MakeTrainer(const std::string& name, const TrainerSetti
     options.structure_update_iterations = settings.ceres_structure_update_iterations;
     options.callbacks = settings.callbacks;
     return std::make_unique<CeresTrainer>(std::move(options));
+  }
+  if (name == "lm") {
+    LevenbergMarquardtTrainer::Options options;
+    options.max_iterations = settings.max_iterations;
+    options.cost_tolerance = settings.cost_tolerance;
+    options.max_seconds = settings.max_seconds;
+    options.callbacks = settings.callbacks;
+    return std::make_unique<LevenbergMarquardtTrainer>(std::move(options));
   }
   VFA_THROW_UNLESS(colon == std::string::npos,
                    "MakeTrainer(): only the ceres trainers take a linear solver, not '" << name

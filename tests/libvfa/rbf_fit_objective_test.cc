@@ -96,6 +96,28 @@ TEST_P(RbfFitObjectiveTest, BatchedResidualJacobianMatchesCentralDifferencesAndS
   }
 }
 
+TEST_P(RbfFitObjectiveTest, SparseNormalEquationsEqualTheDenseProduct) {
+  const RbfNetwork network = testing::RandomNetwork(3, GetParam(), 6, 37);
+  const Eigen::MatrixXd points = testing::UniformPoints(3, 40, 9);
+  RbfFitObjective objective(network, points, Eigen::VectorXd::LinSpaced(40, -1, 1));
+  objective.set_support_cutoff(0.0);  // nothing dropped: must equal J^T J exactly
+  const Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(network);
+  double cost, dense_cost;
+  Eigen::VectorXd gradient, dense_gradient;
+  Eigen::MatrixXd normal, dense_normal;
+  ASSERT_TRUE(objective.EvaluateNormalEquations(theta, &cost, &gradient, &normal));
+  ASSERT_TRUE(objective.LeastSquaresObjective::EvaluateNormalEquations(theta, &dense_cost,
+                                                                       &dense_gradient, &dense_normal));
+  EXPECT_NEAR(cost, dense_cost, 1e-12);
+  EXPECT_LT(testing::MaxRelativeError(gradient, dense_gradient), 1e-12);
+  EXPECT_LT((normal - dense_normal).lpNorm<Eigen::Infinity>(), 1e-10 * dense_normal.lpNorm<Eigen::Infinity>());
+  EXPECT_EQ(normal, normal.transpose());
+  // A cutoff drops only small entries.
+  objective.set_support_cutoff(1e-3);
+  ASSERT_TRUE(objective.EvaluateNormalEquations(theta, &cost, &gradient, &normal));
+  EXPECT_LT((normal - dense_normal).lpNorm<Eigen::Infinity>(), 1e-2 * dense_normal.lpNorm<Eigen::Infinity>());
+}
+
 TEST(RbfFitObjectiveTest, RejectsBadPatternsAndReportsBadTheta) {
   const RbfNetwork network = testing::RandomNetwork(2, RbfNetwork::Shape::kIsotropic, 3, 1);
   EXPECT_THAT([&] { RbfFitObjective(network, Eigen::MatrixXd::Zero(3, 5), Eigen::VectorXd::Zero(5)); },

@@ -1,3 +1,4 @@
 vfa_add_test(rprop_trainer_test DEPS vfa_solvers)
 vfa_add_test(ceres_trainer_test DEPS vfa_solvers)
 vfa_add_test(action_maximizer_test DEPS vfa_solvers)
+vfa_add_test(levenberg_marquardt_trainer_test DEPS vfa_solvers)

@@ -11,6 +11,7 @@
 
 #include "vfa/least_squares_objective.h"
 #include "vfa/random.h"
+#include "vfa/rbf_fit_objective.h"
 #include "vfa/rbf_network.h"
 
 namespace vfa::testing {
@@ -79,6 +80,45 @@ class LinearLeastSquares final : public LeastSquaresObjective {
  private:
   Eigen::MatrixXd a_;
   Eigen::VectorXd b_;
+};
+
+/// A 30 x 4 linear least-squares problem with a full-rank, non-trivial matrix.
+inline LinearLeastSquares MakeLinearProblem() {
+  Eigen::MatrixXd a(30, 4);
+  for (int i = 0; i < 30; ++i) {
+    for (int j = 0; j < 4; ++j) a(i, j) = std::sin(1.0 + i * (j + 1) * 0.37);
+  }
+  return LinearLeastSquares(a, Eigen::VectorXd::LinSpaced(30, -1, 2));
+}
+
+// A 2-D fit whose optimum is known: the targets come from a 4-neuron network, and the fit
+// starts from a perturbed copy of it (same structure), so the minimum cost is 0.
+struct KnownOptimumFit {
+  // Well-separated neurons of distinct weights and widths, so the optimum is isolated (up to
+  // the thresholds, of which only the sum is identified).
+  static RbfNetwork MakeTruth() {
+    RbfNetwork network(2);
+    const double centers[4][2] = {{0.25, 0.3}, {0.7, 0.25}, {0.3, 0.75}, {0.8, 0.7}};
+    const double weights[4] = {1.0, -0.6, 0.8, 0.5};
+    for (int i = 0; i < 4; ++i) {
+      network.AddNeuron(Eigen::Vector2d(centers[i][0], centers[i][1]),
+                        Eigen::VectorXd::Constant(1, 0.15 + 0.03 * i), weights[i], 0.02 * i);
+    }
+    return network;
+  }
+  RbfNetwork truth = MakeTruth();
+  Eigen::MatrixXd points = UniformPoints(2, 200, 3);
+  Eigen::MatrixXd held_out = UniformPoints(2, 200, 4);
+  Eigen::VectorXd Targets(const Eigen::MatrixXd& z) const {
+    Eigen::VectorXd v;
+    truth.EvaluateBatch(z, &v);
+    return v;
+  }
+  Eigen::VectorXd Start() const {
+    Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(truth);
+    for (Eigen::Index j = 0; j < theta.size(); ++j) theta(j) += 0.05 * std::sin(3.0 * j + 1.0);
+    return theta;
+  }
 };
 
 }  // namespace vfa::testing

@@ -37,6 +37,14 @@ class LeastSquaresObjective {
   virtual bool EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
                                  Eigen::Ref<RowMajorMatrix>* jacobian) const;
 
+  /// The Gauss-Newton normal equations at theta: the cost, the gradient J^T r and
+  /// *normal = J^T J (num_parameters() square, both triangles). The
+  /// default forms J^T J from EvaluateResiduals' full Jacobian; objectives with sparse
+  /// Jacobians override it to accumulate only the entries that are not negligible (documented
+  /// per objective), which is what makes a Levenberg-Marquardt step cheap for an RBF fit.
+  virtual bool EvaluateNormalEquations(CRef theta, double* cost, Eigen::VectorXd* gradient,
+                                       Eigen::MatrixXd* normal) const;
+
   /// Optional structure for trainers that exploit it (the Ceres trainer): a partition of the
   /// parameter indices into blocks. Default: one block of every parameter, in order.
   virtual std::vector<std::vector<int>> ParameterBlocks() const;
@@ -49,5 +57,10 @@ class LeastSquaresObjective {
   /// as Rprop call only this).
   virtual bool EvaluateCostAndGradient(CRef theta, double* cost, Eigen::VectorXd* gradient) const;
 };
+
+/// Copies one triangle of a square matrix onto the other (for EvaluateNormalEquations
+/// implementations; explicit loops, since a matrix assigned from its own transpose aliases).
+void MirrorUpperToLower(Eigen::MatrixXd* matrix);
+void MirrorLowerToUpper(Eigen::MatrixXd* matrix);
 
 }  // namespace vfa

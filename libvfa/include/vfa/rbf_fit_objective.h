@@ -28,6 +28,14 @@ class RbfFitObjective final : public LeastSquaresObjective {
   /// One copy of the network for all samples (EvaluateSample makes one per call).
   bool EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
                          Eigen::Ref<RowMajorMatrix>* jacobian) const override;
+  /// J^T J accumulated per pattern over only the neurons whose Gaussian factor there is at
+  /// least support_cutoff() (the others' entries are below the cutoff times |w| / sigma), plus
+  /// the threshold rows and columns in closed form (dr/dtheta_i = -1 for every pattern). The
+  /// cost and gradient are exact (the fused kernel). O(p k^2) for k neurons per pattern,
+  /// instead of O(p P^2) for the dense product.
+  bool EvaluateNormalEquations(CRef theta, double* cost, Eigen::VectorXd* gradient,
+                               Eigen::MatrixXd* normal) const override;
+
   /// By default one block per neuron, all its parameters (contiguous in theta), so CGNR's
   /// block-Jacobi preconditioner is a set of small blocks. With separate_thresholds(), one block
   /// per neuron of its centre, widths and weight, then one block of all thresholds: the

@@ -25,6 +25,7 @@ struct TrainerSettings {
 
 /// A trainer by name, as experiments select them (`--set fitter=...`):
 /// - "rprop+", "rprop-", "irprop+", "irprop-": RpropTrainer variants;
+/// - "lm": LevenbergMarquardtTrainer (vfa's own, on the objective's normal equations);
 /// - "ceres-lm", "ceres-dogleg": CeresTrainer, optionally with the linear solver and the layout
 ///   after colons, e.g. "ceres-lm:cgnr", "ceres-dogleg:dense-qr" or
 ///   "ceres-lm:sparse-normal-cholesky:sparse" (CeresLinearSolverFromString and
