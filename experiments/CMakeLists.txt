@@ -1,5 +1,6 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)  # PNG output of vfa pathplan (Debian zlib1g-dev)
 
 # Shared experiment plumbing: config archives, output directories, results and plots.
 add_library(vfa_experiments_common STATIC
@@ -19,9 +20,16 @@ vfa_set_codegen(vfa_experiments_common)
 add_library(vfa_experiments STATIC
   compare_fitters/compare_fitters.cc
   demo/demo.cc
+  pathplan/pathplan.cc
+  pathplan/pathplan_figures.cc
+  pathplan/pathplan_trials.cc
+  pathplan/planner_policy.cc
+  pathplan/raster_image.cc
+  pathplan/v1_training.cc
   projections/learn_projections.cc
   simulate/simulate_config.cc)
 target_link_libraries(vfa_experiments PUBLIC vfa_experiments_common vfa_core vfa_solvers vfa_dynamics)
+target_link_libraries(vfa_experiments PRIVATE ZLIB::ZLIB)
 set_target_properties(vfa_experiments PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vfa_set_warnings(vfa_experiments)
 vfa_set_codegen(vfa_experiments)
@@ -30,6 +38,7 @@ add_executable(vfa_cli
   vfa_main.cc
   compare_fitters/compare_fitters_command.cc
   demo/demo_command.cc
+  pathplan/pathplan_command.cc
   simulate/simulate_command.cc
   projections/learn_projections_command.cc)
 target_link_libraries(vfa_cli PRIVATE vfa_experiments CLI11::CLI11)

@@ -7,6 +7,7 @@
 
 #include "compare_fitters/compare_fitters_command.h"
 #include "demo/demo_command.h"
+#include "pathplan/pathplan_command.h"
 #include "projections/learn_projections_command.h"
 #include "simulate/simulate_command.h"
 #include "vfa/version.h"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   vfa::experiments::RegisterCompareFittersCommand(&app);
   vfa::experiments::RegisterSimulateCommand(&app);
   vfa::experiments::RegisterLearnProjectionsCommand(&app);
+  vfa::experiments::RegisterPathplanCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libceres-dev libnlopt-cxx-dev libsundials-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
+  zlib1g-dev
 )
 missing=()
 for p in "${packages[@]}"; do

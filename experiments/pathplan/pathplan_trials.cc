@@ -1,0 +1,166 @@
+#include "pathplan/pathplan_trials.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "vfa/assert.h"
+#include "vfa/statistics.h"
+
+namespace vfa::experiments::pathplan {
+
+using dynamics::Room;
+using dynamics::RoomOutcome;
+
+bool PathplanRunOptions::IsValid(std::string* error) const {
+  std::string detail;
+  std::ostringstream out;
+  if (!run.IsValid(&detail)) {
+    out << detail;
+  } else if (avoidance_candidates < 1) {
+    out << "avoidance_candidates is " << avoidance_candidates << ", expected >= 1";
+  } else if (frame_traces < 0) {
+    out << "frame_traces is " << frame_traces << ", expected >= 0";
+  } else {
+    return true;
+  }
+  if (error != nullptr) *error = out.str();
+  return false;
+}
+
+std::mt19937_64 TrialGenerator(std::uint64_t seed, int trial, std::uint32_t stream) {
+  std::seed_seq seeds{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                      static_cast<std::uint32_t>(trial), stream};
+  return std::mt19937_64(seeds);
+}
+
+namespace {
+
+struct TrialResult {
+  RoomOutcome outcome = RoomOutcome::kRunning;
+  int steps = 0;
+  bool unavoidable = false;
+  TrialTrace trace;
+};
+
+// Would any of the turns have avoided the collision of the cycle that starts at `before`?
+bool CollisionWasUnavoidable(const Room& before, const std::mt19937_64& world_rng, int count) {
+  const double max_turn = before.options().max_turn;
+  for (int i = 0; i < count; ++i) {
+    const double turn = count == 1 ? 0.0 : -max_turn + 2.0 * max_turn * i / (count - 1);
+    Room room = before;
+    std::mt19937_64 rng = world_rng;  // The obstacles' true next move (and new targets).
+    if (room.Step(turn, &rng) != RoomOutcome::kCollision) return false;
+  }
+  return true;
+}
+
+TrialResult RunTrial(const PathplanRunOptions& options, int k, Room* room,
+                     dynamics::RoomPolicy* policy) {
+  std::mt19937_64 world_rng = TrialGenerator(options.run.seed, k, 0);
+  std::mt19937_64 policy_rng = TrialGenerator(options.run.seed, k, 1);
+  room->Reset(&world_rng);
+  policy->Reset();
+  TrialResult result;
+  const bool traced = k < options.run.num_traces;
+  const bool framed = k < std::min(options.run.num_traces, options.frame_traces);
+  result.trace.trial = k;
+  result.trace.goal = room->goal();
+  if (traced) result.trace.robot.push_back(room->robot_position());
+  if (framed) result.trace.obstacles.push_back(room->obstacles());
+  while (room->outcome() == RoomOutcome::kRunning) {
+    const double turn = policy->Act(*room, &policy_rng);
+    const Room before = *room;
+    const std::mt19937_64 rng_before = world_rng;
+    room->Step(turn, &world_rng);
+    if (room->outcome() == RoomOutcome::kCollision) {
+      result.unavoidable =
+          CollisionWasUnavoidable(before, rng_before, options.avoidance_candidates);
+    }
+    if (traced) result.trace.robot.push_back(room->robot_position());
+    if (framed) result.trace.obstacles.push_back(room->obstacles());
+  }
+  result.outcome = room->outcome();
+  result.steps = room->steps();
+  result.trace.outcome = result.outcome;
+  return result;
+}
+
+}  // namespace
+
+PathplanSummary RunPathplanTrials(const PathplanRunOptions& options,
+                                  const dynamics::RoomPolicy& policy) {
+  std::string error;
+  VFA_THROW_UNLESS(options.IsValid(&error), "RunPathplanTrials(): invalid options: " << error);
+  const int trials = options.run.trials;
+  std::vector<TrialResult> results(static_cast<size_t>(trials));
+  std::atomic<int> next_trial{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    Room room(options.run.room);
+    const std::unique_ptr<dynamics::RoomPolicy> own = policy.Clone();
+    for (int k = next_trial++; k < trials; k = next_trial++) {
+      try {
+        results[static_cast<size_t>(k)] = RunTrial(options, k, &room, own.get());
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next_trial = trials;
+      }
+    }
+  };
+  const int num_threads = std::min(options.run.num_threads, trials);
+  if (num_threads == 1) {
+    work();
+  } else {
+    std::vector<std::thread> threads;
+    for (int t = 0; t < num_threads; ++t) threads.emplace_back(work);
+    for (std::thread& thread : threads) thread.join();
+  }
+  if (failure) std::rethrow_exception(failure);
+
+  PathplanSummary summary;
+  summary.policy = policy.name();
+  summary.trials = trials;
+  for (RoomOutcome ending : {RoomOutcome::kReachedGoal, RoomOutcome::kCollision,
+                             RoomOutcome::kLeftRoom, RoomOutcome::kStepLimit}) {
+    summary.outcomes[ToString(ending)] = 0;
+  }
+  long total_steps = 0;
+  for (TrialResult& r : results) {
+    ++summary.outcomes[ToString(r.outcome)];
+    summary.trial_outcomes.push_back(r.outcome);
+    summary.trial_steps.push_back(r.steps);
+    summary.trial_unavoidable.push_back(r.unavoidable ? 1 : 0);
+    total_steps += r.steps;
+    if (r.outcome == RoomOutcome::kReachedGoal) ++summary.successes;
+    if (r.outcome == RoomOutcome::kCollision) {
+      ++summary.collisions;
+      if (r.unavoidable) ++summary.unavoidable_collisions;
+    }
+    if (r.trace.trial < options.run.num_traces) summary.traces.push_back(std::move(r.trace));
+  }
+  summary.success_rate = static_cast<double>(summary.successes) / trials;
+  const Interval wilson = WilsonInterval95(summary.successes, trials);
+  summary.ci95_low = wilson.lower;
+  summary.ci95_high = wilson.upper;
+  summary.mean_steps = static_cast<double>(total_steps) / trials;
+  return summary;
+}
+
+std::string PathplanSummary::BriefReport() const {
+  std::ostringstream out;
+  out.precision(4);
+  out << policy << ": success " << success_rate << " (" << successes << "/" << trials
+      << "), 95% Wilson [" << ci95_low << ", " << ci95_high << "]; outcomes:";
+  for (const auto& [name, count] : outcomes) out << " " << name << "=" << count;
+  out << "; unavoidable collisions " << unavoidable_collisions << "/" << collisions;
+  out << "; mean steps " << mean_steps;
+  return out.str();
+}
+
+}  // namespace vfa::experiments::pathplan

@@ -1,0 +1,69 @@
+#pragma once
+
+// Seeded room trials for the path-planning experiment: the room runner's seeding (so every
+// policy meets the same rooms as `vfa simulate room`), plus the count of collisions that no
+// candidate action could have avoided.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "vfa/dynamics/room.h"
+#include "vfa/dynamics/room_episodes.h"
+#include "vfa/dynamics/room_policies.h"
+
+namespace vfa::experiments::pathplan {
+
+/// One trial's path (and, for frame traces, every obstacle at every cycle: the animation).
+struct TrialTrace {
+  int trial = 0;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> robot;                   ///< steps + 1 positions [m].
+  std::vector<std::vector<Eigen::Vector2d>> obstacles;  ///< Per cycle (frame traces only).
+  dynamics::RoomOutcome outcome = dynamics::RoomOutcome::kRunning;
+};
+
+struct PathplanRunOptions {
+  dynamics::RoomRunOptions run;  ///< Room, trials, seed, threads, num_traces (paths).
+  /// Turns tried (an even grid over [-max_turn, max_turn], endpoints included) when a trial ends
+  /// in a collision: if none of them, stepped from the state before the colliding cycle with the
+  /// obstacles' true next move, avoids a collision, the collision counts as unavoidable.
+  int avoidance_candidates = 40;
+  int frame_traces = 0;  ///< Of the traced trials, the first this many also keep the obstacles.
+  bool IsValid(std::string* error) const;
+};
+
+struct PathplanSummary {
+  std::string policy;
+  int trials = 0;
+  int successes = 0;
+  double success_rate = -1.0;
+  double ci95_low = -1.0;
+  double ci95_high = -1.0;
+  std::map<std::string, int> outcomes;  ///< reached-goal, collision, left-room, step-limit.
+  int collisions = 0;
+  int unavoidable_collisions = 0;       ///< Collisions no tried turn could have avoided.
+  double mean_steps = -1.0;
+  std::vector<dynamics::RoomOutcome> trial_outcomes;
+  std::vector<int> trial_steps;
+  std::vector<char> trial_unavoidable;  ///< 1 if the trial's collision was unavoidable.
+  std::vector<TrialTrace> traces;
+  double unavoidable_share() const {
+    return collisions > 0 ? static_cast<double>(unavoidable_collisions) / collisions : 0.0;
+  }
+  std::string BriefReport() const;
+};
+
+/// Trial k's generators: world std::seed_seq{seed, seed >> 32, k, 0}, policy {..., k, 1}, as
+/// dynamics::RunRoomEpisodes (a test checks the two runners agree trial by trial).
+std::mt19937_64 TrialGenerator(std::uint64_t seed, int trial, std::uint32_t stream);
+
+/// Runs the trials of `policy` (cloned per thread; results do not depend on the thread count).
+/// @throws std::invalid_argument on invalid options.
+PathplanSummary RunPathplanTrials(const PathplanRunOptions& options,
+                                  const dynamics::RoomPolicy& policy);
+
+}  // namespace vfa::experiments::pathplan

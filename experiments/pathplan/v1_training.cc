@@ -1,0 +1,217 @@
+#include "pathplan/v1_training.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "vfa/assert.h"
+#include "vfa/solvers/make_trainer.h"
+#include "vfa/structure_adaptation.h"
+
+namespace vfa::experiments::pathplan {
+namespace {
+
+using dynamics::kPi;
+
+double Wrap(double angle) {
+  angle = std::remainder(angle, 2.0 * kPi);
+  return angle <= -kPi ? angle + 2.0 * kPi : angle;
+}
+
+bool Perceived(const dynamics::Room::Options& room, double gap, double angle) {
+  return gap <= room.near_range ||
+         (gap <= room.view_range && std::abs(angle) <= room.view_half_angle);
+}
+
+// The robot alone with one static obstacle, in a room so large that no wall or goal is met: the
+// real room's Step (continuous collision check) and Perceive.
+class SingleObstacleWorld {
+ public:
+  explicit SingleObstacleWorld(const dynamics::Room::Options& room, int horizon) : base_(room) {
+    dynamics::Room::Options o = room;
+    o.room_size = 1000.0;
+    o.num_obstacles = 1;
+    o.moving_obstacles = false;
+    o.max_steps = horizon + 1;
+    world_ = dynamics::Room(o);
+    radii_ = 0.5 * (room.robot_diameter + room.obstacle_diameter);
+  }
+  void Start(double gap, double angle) {
+    const Eigen::Vector2d robot(500.0, 500.0);
+    const Eigen::Vector2d obstacle =
+        robot + (gap + radii_) * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    world_.SetState(robot, 0.0, Eigen::Vector2d(1.0, 1.0), {obstacle}, {obstacle});
+  }
+  // One cycle; returns the swept gap of the cycle (< 0: collision).
+  double Step(double turn, std::mt19937_64* rng) {
+    const double heading = world_.robot_heading() + turn;
+    const Eigen::Vector2d start = world_.robot_position();
+    const Eigen::Vector2d end =
+        start + base_.step_length * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    const Eigen::Vector2d obstacle = world_.obstacles()[0];
+    const double swept =
+        dynamics::ComputeClosestApproach(start, end, obstacle, obstacle).distance - radii_;
+    world_.Step(turn, rng);
+    return swept;
+  }
+  const dynamics::Room& room() const { return world_; }
+
+ private:
+  dynamics::Room::Options base_;
+  dynamics::Room world_;
+  double radii_ = 1.0;
+};
+
+}  // namespace
+
+bool V1DataOptions::IsValid(std::string* error) const {
+  std::ostringstream out;
+  if (labels != "best-of" && labels != "trajectory") {
+    out << "labels is '" << labels << "', expected best-of or trajectory";
+  } else if (start_states < 1 || rollouts < 1 || horizon < 1) {
+    out << "start_states, rollouts and horizon must be >= 1";
+  } else if (!(gamma > 0.0 && gamma < 1.0)) {
+    out << "gamma is " << gamma << ", expected in (0, 1)";
+  } else if (!std::isfinite(min_start_gap)) {
+    out << "min_start_gap must be finite";
+  } else {
+    return true;
+  }
+  if (error != nullptr) *error = out.str();
+  return false;
+}
+
+V1Data MakeV1Data(const dynamics::Room::Options& room, const V1DataOptions& options) {
+  std::string error;
+  VFA_THROW_UNLESS(options.IsValid(&error), "MakeV1Data(): invalid options: " << error);
+  VFA_THROW_UNLESS(room.IsValid(&error), "MakeV1Data(): invalid room: " << error);
+  VFA_THROW_UNLESS(options.min_start_gap < room.view_range,
+                   "MakeV1Data(): min_start_gap " << options.min_start_gap
+                                                  << " must be below view_range " << room.view_range);
+  SingleObstacleWorld world(room, options.horizon);
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> gap_dist(options.min_start_gap, room.view_range);
+  std::uniform_real_distribution<double> angle_dist(-kPi, kPi);
+  std::uniform_real_distribution<double> turn_dist(-room.max_turn, room.max_turn);
+  std::vector<Eigen::Vector2d> points;
+  std::vector<double> labels;
+  V1Data data;
+  const bool best_of = options.labels == "best-of";
+  for (int s = 0; s < options.start_states; ++s) {
+    double gap = 0.0;
+    double angle = 0.0;
+    do {
+      gap = gap_dist(rng);
+      angle = angle_dist(rng);
+    } while (!Perceived(room, gap, angle));
+    int best_k = -1;
+    bool collision_recorded = false;
+    for (int r = 0; r < options.rollouts; ++r) {
+      world.Start(gap, angle);
+      std::vector<Eigen::Vector2d> visited{Eigen::Vector2d(gap, angle)};
+      int reached_at = -1;
+      for (int k = 1; k <= options.horizon; ++k) {
+        const double swept = world.Step(turn_dist(rng), &rng);
+        if (world.room().outcome() == dynamics::RoomOutcome::kCollision) {
+          if (options.collision_patterns && (!best_of || !collision_recorded)) {
+            // A collision is worth 0 whatever the bearing: the angle is drawn at random so V1
+            // learns "negative gap -> 0" over the whole angle range.
+            points.emplace_back(swept, Wrap(angle_dist(rng)));
+            labels.push_back(0.0);
+            collision_recorded = true;
+          }
+          break;
+        }
+        const std::vector<dynamics::PerceivedObstacle> seen = world.room().Perceive();
+        if (seen.empty()) {
+          reached_at = k;
+          break;
+        }
+        visited.emplace_back(seen[0].distance, seen[0].angle);
+      }
+      ++data.rollouts;
+      if (reached_at > 0) {
+        ++data.rollouts_reaching_target;
+        if (best_k < 0 || reached_at < best_k) best_k = reached_at;
+      }
+      if (!best_of) {
+        for (size_t i = 0; i < visited.size(); ++i) {
+          points.push_back(visited[i]);
+          labels.push_back(reached_at > 0 ? std::pow(options.gamma, reached_at - static_cast<int>(i))
+                                          : 0.0);
+        }
+      }
+    }
+    if (best_of) {
+      points.emplace_back(gap, angle);
+      labels.push_back(best_k > 0 ? std::pow(options.gamma, best_k) : 0.0);
+    }
+  }
+  const size_t base = points.size();
+  const size_t total = options.mirror ? 2 * base : base;
+  data.points.resize(2, static_cast<Eigen::Index>(total));
+  data.labels.resize(static_cast<Eigen::Index>(total));
+  for (size_t i = 0; i < base; ++i) {
+    data.points.col(static_cast<Eigen::Index>(i)) = points[i];
+    data.labels(static_cast<Eigen::Index>(i)) = labels[i];
+    if (options.mirror) {
+      const auto j = static_cast<Eigen::Index>(base + i);
+      data.points(0, j) = points[i].x();
+      data.points(1, j) = Wrap(-points[i].y());
+      data.labels(j) = labels[i];
+    }
+  }
+  return data;
+}
+
+bool V1FitOptions::IsValid(std::string* error) const {
+  std::ostringstream out;
+  if (neurons < 1 || epochs < 1 || rounds < 1 || max_neurons < neurons) {
+    out << "neurons, epochs and rounds must be >= 1 and max_neurons >= neurons";
+  } else if (!(sigma > 0.0)) {
+    out << "sigma is " << sigma << ", expected > 0";
+  } else {
+    return true;
+  }
+  if (error != nullptr) *error = out.str();
+  return false;
+}
+
+Box V1InputBox(const dynamics::Room::Options& room) {
+  return Box(Eigen::Vector2d(-1.0, -kPi),
+             Eigen::Vector2d(std::max(room.near_range, room.view_range) + 0.5, kPi));
+}
+
+V1Model FitV1(const dynamics::Room::Options& room, const V1Data& data,
+              const V1FitOptions& options) {
+  std::string error;
+  VFA_THROW_UNLESS(options.IsValid(&error), "FitV1(): invalid options: " << error);
+  VFA_THROW_UNLESS(data.points.cols() > 0 && data.points.rows() == 2 &&
+                       data.labels.size() == data.points.cols(),
+                   "FitV1(): expected 2 x p points with p labels, p >= 1");
+  V1Model model;
+  model.network = RbfNetwork(2);
+  model.network.set_input_scaling(V1InputBox(room));
+  NeuronPlacement placement;
+  placement.count = std::min<int>(options.neurons, static_cast<int>(data.points.cols()));
+  placement.sigma = options.sigma;
+  PlaceNeuronsOnPatterns(placement, data.points, data.labels, &model.network);
+  solvers::TrainerSettings settings;
+  settings.max_iterations = options.epochs;
+  const std::unique_ptr<Trainer> trainer = solvers::MakeTrainer(options.trainer, settings);
+  RbfFitter::Options fit;
+  fit.max_rounds = options.rounds;
+  fit.max_neurons = options.max_neurons;
+  model.fit = RbfFitter(fit).Fit(*trainer, data.points, data.labels, &model.network);
+  model.label_mean = data.labels.mean();
+  return model;
+}
+
+double EvaluateV1(const RbfNetwork& v1, double distance, double angle) {
+  const Eigen::Vector2d z(distance, Wrap(angle));
+  return std::clamp(v1.Evaluate(z), 0.0, 1.0);
+}
+
+}  // namespace vfa::experiments::pathplan

@@ -1,0 +1,83 @@
+#pragma once
+
+// V1(d, alpha) of paper eq. 9-10: the value function for ONE perceived obstacle, learned as an RBF
+// network from single-obstacle exploration episodes with a static obstacle (docs/pathplan.md).
+
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "vfa/dynamics/room.h"
+#include "vfa/rbf_fitter.h"
+#include "vfa/rbf_network.h"
+
+namespace vfa::experiments::pathplan {
+
+/// How the patterns <zeta, V(zeta)> of eq. 2 are made from single-obstacle exploration.
+/// An episode: the robot alone with one static obstacle at a random perceived <d, alpha>; the
+/// exploration policy turns uniformly in [-max_turn, max_turn] each cycle. Target (V = +1): the
+/// obstacle is no longer perceived without a collision ("passed"). A collision never reaches the
+/// target (V = 0), nor does an episode still running after `horizon` cycles.
+struct V1DataOptions {
+  /// "best-of" (default): each start state gets max over `rollouts` exploration rollouts of
+  /// gamma^k (k = cycles to the target; 0 if none reached it): an estimate of the value under
+  /// the best explored continuation, eq. 2 with the best known successor.
+  /// "trajectory": every perceived state of every rollout gets gamma^(cycles left to the target)
+  /// of its own rollout (0 after a collision): the value of the exploration policy itself.
+  std::string labels = "best-of";
+  int start_states = 3000;   ///< Episodes' start states <d, alpha> (uniform over the perceived set).
+  int rollouts = 16;         ///< Exploration rollouts per start state.
+  int horizon = 20;          ///< Cycles before a rollout counts as not reaching the target.
+  double gamma = 0.9;        ///< Discount of eq. 2 (the paper's example value).
+  double min_start_gap = -0.0;  ///< Start gaps are uniform in [min_start_gap, view_range] [m].
+  /// Also add every pattern mirrored (alpha -> -alpha): the problem is symmetric, so this halves
+  /// the sampling noise at no exploration cost.
+  bool mirror = true;
+  /// Collision patterns: the swept gap of the colliding cycle (< 0) with label 0, so V1 learns
+  /// that negative gaps are worthless (the planner sees such gaps for colliding candidates).
+  bool collision_patterns = true;
+  std::uint64_t seed = 1001;  ///< Training seed, distinct from the evaluation seeds (docs).
+  bool IsValid(std::string* error) const;
+};
+
+/// The patterns: points 2 x p (<d [m], alpha [rad]>), labels p.
+struct V1Data {
+  Eigen::MatrixXd points;
+  Eigen::VectorXd labels;
+  int rollouts = 0;
+  int rollouts_reaching_target = 0;
+};
+
+/// Single-obstacle exploration (static obstacle, the room's own step, collision and perception).
+/// @throws std::invalid_argument on invalid options.
+V1Data MakeV1Data(const dynamics::Room::Options& room, const V1DataOptions& options);
+
+/// The RBF fit of V1.
+struct V1FitOptions {
+  int neurons = 80;             ///< Neurons placed on patterns (evenly spaced).
+  double sigma = 0.08;          ///< Their initial width (feature space, [0, 1]^2).
+  std::string trainer = "irprop+";  ///< solvers::MakeTrainer name.
+  int epochs = 300;             ///< Trainer iterations per round.
+  int rounds = 3;               ///< RbfFitter rounds (structure adaptation between them).
+  int max_neurons = 200;        ///< Cap for insertion.
+  bool IsValid(std::string* error) const;
+};
+
+struct V1Model {
+  RbfNetwork network{2};
+  RbfFitter::Summary fit;
+  double label_mean = 0.0;
+};
+
+/// The input box of V1 (its feature scaling): d in [-1, view_range + 0.5] m, alpha in [-pi, pi].
+Box V1InputBox(const dynamics::Room::Options& room);
+
+/// Fits V1 to the data. @throws std::invalid_argument on invalid options or empty data.
+V1Model FitV1(const dynamics::Room::Options& room, const V1Data& data, const V1FitOptions& options);
+
+/// V1 clamped to [0, 1] (the value range of eq. 2), alpha wrapped into (-pi, pi].
+double EvaluateV1(const RbfNetwork& v1, double distance, double angle);
+
+}  // namespace vfa::experiments::pathplan
