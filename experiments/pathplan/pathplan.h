@@ -55,6 +55,7 @@ struct PathplanConfig {
     a->Visit("v1.min_start_gap", &data.min_start_gap, "smallest start gap [m]");
     a->Visit("v1.mirror", &data.mirror, "add alpha -> -alpha mirrored patterns");
     a->Visit("v1.collision_patterns", &data.collision_patterns, "add gap < 0 patterns, label 0");
+    a->Visit("v1.target_patterns", &data.target_patterns, "add target-state patterns, label 1");
     a->Visit("v1.seed", &data.seed, "training seed (not an evaluation seed)");
     a->Visit("v1.neurons", &fit.neurons, "initial neurons on patterns");
     a->Visit("v1.sigma", &fit.sigma, "initial width (feature space)");
@@ -66,12 +67,22 @@ struct PathplanConfig {
     a->Visit("planner.generator", &planner.generator, "grid, grid+previous or random");
     a->Visit("planner.prediction", &planner.prediction,
              "obstacle motion: static, constant-velocity or oracle");
+    a->Visit("planner.unknown_velocity", &planner.unknown_velocity,
+             "constant-velocity, first sight: static, towards-robot or inflate");
+    a->Visit("planner.inflate_margin", &planner.inflate_margin,
+             "inflate: extra radius of a first-sight obstacle [m]");
     a->Visit("planner.goal_term", &planner.goal_term, "product, additive or none");
     a->Visit("planner.goal_gamma", &planner.goal_gamma, "product: factor per metre to the goal");
     a->Visit("planner.goal_weight", &planner.goal_weight, "additive: value per metre of progress");
     a->Visit("planner.avoid_walls", &planner.avoid_walls, "successors outside the room get 0");
     a->Visit("planner.successor_perception", &planner.successor_perception,
              "only obstacles perceived from the successor enter the min");
+    a->Visit("planner.depth", &planner.depth, "lookahead cycles (1: the paper's one step)");
+    a->Visit("planner.lookahead_candidates", &planner.lookahead_candidates,
+             "turns tried at each further lookahead cycle");
+    a->Visit("planner.walls_as_obstacles", &planner.walls_as_obstacles,
+             "wall points enter the min like obstacles");
+    a->Visit("planner.v1_table", &planner.v1_table, "evaluate V1 from a bilinear table");
     a->Visit("planner.extra_prediction_cycles", &planner.extra_prediction_cycles,
              "V1 sees obstacles this many cycles further along their motion");
     SerializeNested(a, "room", &room);

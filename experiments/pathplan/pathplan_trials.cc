@@ -37,17 +37,7 @@ std::mt19937_64 TrialGenerator(std::uint64_t seed, int trial, std::uint32_t stre
   return std::mt19937_64(seeds);
 }
 
-namespace {
-
-struct TrialResult {
-  RoomOutcome outcome = RoomOutcome::kRunning;
-  int steps = 0;
-  bool unavoidable = false;
-  TrialTrace trace;
-};
-
-// Would any of the turns have avoided the collision of the cycle that starts at `before`?
-bool CollisionWasUnavoidable(const Room& before, const std::mt19937_64& world_rng, int count) {
+bool CollisionUnavoidable(const Room& before, const std::mt19937_64& world_rng, int count) {
   const double max_turn = before.options().max_turn;
   for (int i = 0; i < count; ++i) {
     const double turn = count == 1 ? 0.0 : -max_turn + 2.0 * max_turn * i / (count - 1);
@@ -57,6 +47,15 @@ bool CollisionWasUnavoidable(const Room& before, const std::mt19937_64& world_rn
   }
   return true;
 }
+
+namespace {
+
+struct TrialResult {
+  RoomOutcome outcome = RoomOutcome::kRunning;
+  int steps = 0;
+  bool unavoidable = false;
+  TrialTrace trace;
+};
 
 TrialResult RunTrial(const PathplanRunOptions& options, int k, Room* room,
                      dynamics::RoomPolicy* policy) {
@@ -78,7 +77,7 @@ TrialResult RunTrial(const PathplanRunOptions& options, int k, Room* room,
     room->Step(turn, &world_rng);
     if (room->outcome() == RoomOutcome::kCollision) {
       result.unavoidable =
-          CollisionWasUnavoidable(before, rng_before, options.avoidance_candidates);
+          CollisionUnavoidable(before, rng_before, options.avoidance_candidates);
     }
     if (traced) result.trace.robot.push_back(room->robot_position());
     if (framed) result.trace.obstacles.push_back(room->obstacles());

@@ -61,6 +61,12 @@ struct PathplanSummary {
 /// dynamics::RunRoomEpisodes (a test checks the two runners agree trial by trial).
 std::mt19937_64 TrialGenerator(std::uint64_t seed, int trial, std::uint32_t stream);
 
+/// True if none of `count` turns (an even grid over [-max_turn, max_turn]) stepped from `before`
+/// with the world generator `world_rng` (the obstacles' true next move) avoids a collision.
+/// @throws std::logic_error if `before`'s episode is over.
+bool CollisionUnavoidable(const dynamics::Room& before, const std::mt19937_64& world_rng,
+                          int count);
+
 /// Runs the trials of `policy` (cloned per thread; results do not depend on the thread count).
 /// @throws std::invalid_argument on invalid options.
 PathplanSummary RunPathplanTrials(const PathplanRunOptions& options,

@@ -189,6 +189,9 @@ std::vector<std::uint8_t> GifLzwEncode(const std::vector<std::uint8_t>& indices,
     prefix = symbol;
   }
   out.Put(prefix, code_size);
+  // The decoder adds an entry on reading that last code (the one we never add), and may widen
+  // before reading the end-of-information code.
+  if (next < kMaxCodes && next + 1 > (1 << code_size) && code_size < 12) ++code_size;
   out.Put(end_of_information, code_size);
   return out.Finish();
 }

@@ -57,6 +57,12 @@ class SingleObstacleWorld {
     return swept;
   }
   const dynamics::Room& room() const { return world_; }
+  // <d, alpha> of the obstacle from the robot, perceived or not.
+  Eigen::Vector2d Relative() const {
+    const Eigen::Vector2d offset = world_.obstacles()[0] - world_.robot_position();
+    return {offset.norm() - radii_,
+            Wrap(std::atan2(offset.y(), offset.x()) - world_.robot_heading())};
+  }
 
  private:
   dynamics::Room::Options base_;
@@ -108,6 +114,7 @@ V1Data MakeV1Data(const dynamics::Room::Options& room, const V1DataOptions& opti
     } while (!Perceived(room, gap, angle));
     int best_k = -1;
     bool collision_recorded = false;
+    bool target_recorded = false;
     for (int r = 0; r < options.rollouts; ++r) {
       world.Start(gap, angle);
       std::vector<Eigen::Vector2d> visited{Eigen::Vector2d(gap, angle)};
@@ -127,6 +134,11 @@ V1Data MakeV1Data(const dynamics::Room::Options& room, const V1DataOptions& opti
         const std::vector<dynamics::PerceivedObstacle> seen = world.room().Perceive();
         if (seen.empty()) {
           reached_at = k;
+          if (options.target_patterns && (!best_of || !target_recorded)) {
+            points.push_back(world.Relative());  // The target state itself: V = +1 (eq. 2).
+            labels.push_back(1.0);
+            target_recorded = true;
+          }
           break;
         }
         visited.emplace_back(seen[0].distance, seen[0].angle);
@@ -209,9 +221,15 @@ V1Model FitV1(const dynamics::Room::Options& room, const V1Data& data,
   return model;
 }
 
+double EvaluateV1Unwrapped(const RbfNetwork& v1, double distance, double angle) {
+  const double value =
+      0.5 * (v1.Evaluate(Eigen::Vector2d(distance, angle)) +
+             v1.Evaluate(Eigen::Vector2d(distance, -angle)));
+  return std::clamp(value, 0.0, 1.0);
+}
+
 double EvaluateV1(const RbfNetwork& v1, double distance, double angle) {
-  const Eigen::Vector2d z(distance, Wrap(angle));
-  return std::clamp(v1.Evaluate(z), 0.0, 1.0);
+  return EvaluateV1Unwrapped(v1, distance, Wrap(angle));
 }
 
 }  // namespace vfa::experiments::pathplan

@@ -28,7 +28,7 @@ struct V1DataOptions {
   /// of its own rollout (0 after a collision): the value of the exploration policy itself.
   std::string labels = "best-of";
   int start_states = 3000;   ///< Episodes' start states <d, alpha> (uniform over the perceived set).
-  int rollouts = 16;         ///< Exploration rollouts per start state.
+  int rollouts = 4;          ///< Exploration rollouts per start state (4 vs 16: docs/pathplan.md).
   int horizon = 20;          ///< Cycles before a rollout counts as not reaching the target.
   double gamma = 0.9;        ///< Discount of eq. 2 (the paper's example value).
   double min_start_gap = -0.0;  ///< Start gaps are uniform in [min_start_gap, view_range] [m].
@@ -38,6 +38,10 @@ struct V1DataOptions {
   /// Collision patterns: the swept gap of the colliding cycle (< 0) with label 0, so V1 learns
   /// that negative gaps are worthless (the planner sees such gaps for colliding candidates).
   bool collision_patterns = true;
+  /// Target patterns: the state where a rollout reached the target (the obstacle just out of
+  /// perception) with label 1, so V1 is defined (and high) outside the perceived region too,
+  /// e.g. behind the robot beyond near_range.
+  bool target_patterns = true;
   std::uint64_t seed = 1001;  ///< Training seed, distinct from the evaluation seeds (docs).
   bool IsValid(std::string* error) const;
 };
@@ -77,7 +81,12 @@ Box V1InputBox(const dynamics::Room::Options& room);
 /// Fits V1 to the data. @throws std::invalid_argument on invalid options or empty data.
 V1Model FitV1(const dynamics::Room::Options& room, const V1Data& data, const V1FitOptions& options);
 
-/// V1 clamped to [0, 1] (the value range of eq. 2), alpha wrapped into (-pi, pi].
+/// V1 as the planner uses it: the network symmetrised in alpha, (V(d, a) + V(d, -a)) / 2 (the
+/// problem is mirror-symmetric, the fit is not exactly), clamped to [0, 1] (the value range of
+/// eq. 2), alpha wrapped into (-pi, pi].
 double EvaluateV1(const RbfNetwork& v1, double distance, double angle);
+/// The same without wrapping alpha (which must lie in [-pi, pi]; the network is not periodic,
+/// so -pi and +pi differ): for tabulating V1 on a grid that includes both ends.
+double EvaluateV1Unwrapped(const RbfNetwork& v1, double distance, double angle);
 
 }  // namespace vfa::experiments::pathplan

@@ -1,3 +1,4 @@
+find_package(ZLIB REQUIRED)  # pathplan_image_test inflates the PNG it writes
 vfa_add_test(demo_test DEPS vfa_experiments LABEL smoke)
 
 # The CLI's contract: a bad option exits 2 with a message, --dump-config prints the config.
@@ -42,3 +43,24 @@ add_test(NAME cli_learn_projections_rejects_bad_samples
          COMMAND vfa_cli learn-projections aircraft --samples 0 --out ${CMAKE_CURRENT_BINARY_DIR}/lp_bad)
 set_tests_properties(cli_learn_projections_rejects_bad_samples PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "samples is 0, expected >= 1")
+vfa_add_test(pathplan_image_test DEPS vfa_experiments ZLIB::ZLIB LABEL unit)
+vfa_add_test(pathplan_test DEPS vfa_experiments LABEL unit)
+add_test(NAME cli_pathplan_smoke
+         COMMAND vfa_cli pathplan --trials 8 --seed 3 --set v1.start_states=300 --set v1.rollouts=2
+                 --set v1.epochs=40 --set v1.rounds=1 --set traces=1 --set gif_frames=5
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/pathplan)
+set_tests_properties(cli_pathplan_smoke PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "dynamic obstacles .*value-function.*wrote .*results.json, config.json, trials.csv, v1.txt")
+add_test(NAME cli_pathplan_load_smoke
+         COMMAND vfa_cli pathplan --trials 4 --obstacles static --set baselines=none
+                 --load ${CMAKE_CURRENT_BINARY_DIR}/pathplan --out ${CMAKE_CURRENT_BINARY_DIR}/pathplan_load)
+set_tests_properties(cli_pathplan_load_smoke PROPERTIES LABELS smoke DEPENDS cli_pathplan_smoke
+                     PASS_REGULAR_EXPRESSION "static obstacles .*value-function")
+add_test(NAME cli_pathplan_rejects_bad_mode
+         COMMAND vfa_cli pathplan --obstacles some --out ${CMAKE_CURRENT_BINARY_DIR}/pathplan_bad)
+set_tests_properties(cli_pathplan_rejects_bad_mode PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "obstacles is 'some'")
+add_test(NAME cli_pathplan_rejects_bad_prediction
+         COMMAND vfa_cli pathplan --set planner.prediction=psychic --out ${CMAKE_CURRENT_BINARY_DIR}/pathplan_bad)
+set_tests_properties(cli_pathplan_rejects_bad_prediction PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "prediction is 'psychic'")
