@@ -20,6 +20,7 @@ namespace vfa::experiments::pathplan {
 namespace {
 
 using dynamics::kPi;
+using dynamics::RoomOutcome;
 
 // The paper's figures (section 4.1), for the summary.
 constexpr double kPaperStatic = 0.988;
@@ -170,7 +171,6 @@ void RunPathplan(const PathplanConfig& config, const std::string& out_dir,
     options.run.num_threads = config.threads;
     options.run.num_traces = config.traces;
     options.avoidance_candidates = config.avoidance_candidates;
-    options.frame_traces = dynamic ? 1 : 0;
     std::fprintf(stderr, "pathplan: %s obstacles, %d trials, seed %llu: value-function ...\n",
                  mode.c_str(), config.trials, static_cast<unsigned long long>(config.seed));
     std::vector<PathplanSummary> summaries;
@@ -223,10 +223,29 @@ void RunPathplan(const PathplanConfig& config, const std::string& out_dir,
         path_rows.push_back({static_cast<double>(t), trace.robot[t].x(), trace.robot[t].y()});
       }
       WriteCsv(name + ".csv", {"t", "x_m", "y_m"}, path_rows);
-      if (!trace.obstacles.empty()) {
-        WriteFileAtomically(out_dir + "/pathplan_dynamic.gif",
-                            RenderAnimation(trace, options.run.room, 8.0, config.gif_frames, 15));
+    }
+    if (dynamic) {
+      // The animation: the first trial that reached the goal (else trial 0), replayed with the
+      // obstacles recorded (same generators, so the same episode).
+      int shown = 0;
+      for (int k = 0; k < main.trials; ++k) {
+        if (main.trial_outcomes[static_cast<size_t>(k)] == RoomOutcome::kReachedGoal) {
+          shown = k;
+          break;
+        }
       }
+      PathplanRunOptions replay = options;
+      replay.first_trial = shown;
+      replay.run.trials = 1;
+      replay.run.num_traces = 1;
+      replay.run.num_threads = 1;
+      replay.frame_traces = 1;
+      const PathplanSummary one = RunPathplanTrials(replay, planner);
+      VFA_THROW_LOGIC_UNLESS(one.trial_outcomes[0] == main.trial_outcomes[static_cast<size_t>(shown)],
+                             "RunPathplan(): the replay of trial " << shown << " differs");
+      WriteFileAtomically(out_dir + "/pathplan_dynamic.gif",
+                          RenderAnimation(one.traces[0], options.run.room, 8.0, config.gif_frames, 15));
+      results["animation_trial"] = shown;
     }
   }
   const double evaluation_seconds = Seconds(evaluation_start);

@@ -22,6 +22,8 @@ bool PathplanRunOptions::IsValid(std::string* error) const {
     out << detail;
   } else if (avoidance_candidates < 1) {
     out << "avoidance_candidates is " << avoidance_candidates << ", expected >= 1";
+  } else if (first_trial < 0) {
+    out << "first_trial is " << first_trial << ", expected >= 0";
   } else if (frame_traces < 0) {
     out << "frame_traces is " << frame_traces << ", expected >= 0";
   } else {
@@ -57,15 +59,16 @@ struct TrialResult {
   TrialTrace trace;
 };
 
-TrialResult RunTrial(const PathplanRunOptions& options, int k, Room* room,
+TrialResult RunTrial(const PathplanRunOptions& options, int index, Room* room,
                      dynamics::RoomPolicy* policy) {
+  const int k = options.first_trial + index;
   std::mt19937_64 world_rng = TrialGenerator(options.run.seed, k, 0);
   std::mt19937_64 policy_rng = TrialGenerator(options.run.seed, k, 1);
   room->Reset(&world_rng);
   policy->Reset();
   TrialResult result;
-  const bool traced = k < options.run.num_traces;
-  const bool framed = k < std::min(options.run.num_traces, options.frame_traces);
+  const bool traced = index < options.run.num_traces;
+  const bool framed = index < std::min(options.run.num_traces, options.frame_traces);
   result.trace.trial = k;
   result.trace.goal = room->goal();
   if (traced) result.trace.robot.push_back(room->robot_position());
@@ -141,7 +144,9 @@ PathplanSummary RunPathplanTrials(const PathplanRunOptions& options,
       ++summary.collisions;
       if (r.unavoidable) ++summary.unavoidable_collisions;
     }
-    if (r.trace.trial < options.run.num_traces) summary.traces.push_back(std::move(r.trace));
+    if (r.trace.trial - options.first_trial < options.run.num_traces) {
+      summary.traces.push_back(std::move(r.trace));
+    }
   }
   summary.success_rate = static_cast<double>(summary.successes) / trials;
   const Interval wilson = WilsonInterval95(summary.successes, trials);

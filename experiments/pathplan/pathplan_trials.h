@@ -33,6 +33,9 @@ struct PathplanRunOptions {
   /// obstacles' true next move, avoids a collision, the collision counts as unavoidable.
   int avoidance_candidates = 40;
   int frame_traces = 0;  ///< Of the traced trials, the first this many also keep the obstacles.
+  /// Runs trials first_trial .. first_trial + run.trials - 1 (same generators as in a full run:
+  /// replaying one trial, e.g. for the animation). Traces count from first_trial.
+  int first_trial = 0;
   bool IsValid(std::string* error) const;
 };
 

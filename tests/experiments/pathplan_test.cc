@@ -255,6 +255,18 @@ TEST(PathplanTrialsTest, SameSeedSameResultsWhateverTheThreads) {
   EXPECT_EQ(one.trial_outcomes, three.trial_outcomes);
   EXPECT_EQ(one.trial_steps, three.trial_steps);
   EXPECT_EQ(one.trial_unavoidable, three.trial_unavoidable);
+  // Replaying one trial (the animation) gives the same episode, now with obstacle frames.
+  PathplanRunOptions replay = options;
+  replay.first_trial = 7;
+  replay.run.trials = 1;
+  replay.run.num_traces = 1;
+  replay.frame_traces = 1;
+  const PathplanSummary seven = RunPathplanTrials(replay, policy);
+  EXPECT_EQ(seven.trial_outcomes[0], one.trial_outcomes[7]);
+  EXPECT_EQ(seven.trial_steps[0], one.trial_steps[7]);
+  ASSERT_EQ(seven.traces.size(), 1u);
+  EXPECT_EQ(seven.traces[0].obstacles.size(), seven.traces[0].robot.size());
+  EXPECT_EQ(seven.traces[0].robot.size(), static_cast<size_t>(one.trial_steps[7] + 1));
   options.run.trials = 0;
   EXPECT_THROW(RunPathplanTrials(options, policy), std::invalid_argument);
 }
