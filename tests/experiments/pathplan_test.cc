@@ -2,6 +2,7 @@
 // the planner policy, the trial runner (seeding, threads, unavoidable collisions), the config.
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -285,12 +286,15 @@ TEST(PathplanTrialsTest, ReducedConfigurationSucceeds) {
   const PathplanSummary stat = RunPathplanTrials(options, policy);
   const PathplanSummary stat_straight =
       RunPathplanTrials(options, dynamics::StraightToGoalPolicy());
-  EXPECT_GE(stat.success_rate, 0.6) << stat.BriefReport();
+  std::printf("static: %s\n", stat.BriefReport().c_str());
+  // Measured (Release, this seed): 57/60 = 0.95; straight: a few percent.
+  EXPECT_GE(stat.success_rate, 0.8) << stat.BriefReport();
   EXPECT_GE(stat.success_rate, stat_straight.success_rate + 0.4);
   options.run.room.moving_obstacles = true;
   options.run.room.num_obstacles = 50;
   const PathplanSummary dyn = RunPathplanTrials(options, policy);
   const PathplanSummary dyn_straight = RunPathplanTrials(options, dynamics::StraightToGoalPolicy());
+  std::printf("dynamic, 50 obstacles: %s\n", dyn.BriefReport().c_str());
   // Measured (Release, this seed): 27/60 = 0.45 against straight 7/60 = 0.12.
   EXPECT_GE(dyn.success_rate, 0.3) << dyn.BriefReport();
   EXPECT_GE(dyn.success_rate, dyn_straight.success_rate + 0.2) << dyn_straight.BriefReport();
