@@ -18,9 +18,18 @@ std::vector<std::string> Split(const std::string& text, char separator) {
   return parts;
 }
 
-std::optional<double> Number(const nlohmann::json& object, const std::vector<const char*>& keys) {
-  for (const char* key : keys) {
-    if (object.contains(key) && object[key].is_number()) return object[key].get<double>();
+// The first of `paths` (dotted, e.g. "timing.training_seconds") that holds a number.
+std::optional<double> Number(const nlohmann::json& object, const std::vector<const char*>& paths) {
+  for (const char* path : paths) {
+    const nlohmann::json* node = &object;
+    for (const std::string& key : Split(path, '.')) {
+      if (!node->is_object() || !node->contains(key)) {
+        node = nullptr;
+        break;
+      }
+      node = &(*node)[key];
+    }
+    if (node != nullptr && node->is_number()) return node->get<double>();
   }
   return std::nullopt;
 }
@@ -164,10 +173,14 @@ RunMetrics ExtractMetrics(const std::string& experiment, const nlohmann::json& r
     }
   }
   if (m.trials > 0) m.success_rate = static_cast<double>(m.successes) / m.trials;
-  m.training_seconds = Number(results, {"training_seconds", "train_seconds"});
-  m.decision_seconds = Number(results, {"decision_seconds", "seconds_per_decision"});
-  m.neurons = Number(results, {"neurons", "neurons_final"});
-  m.fit_error = Number(results, {"fit_error", "fit_rmse"});
+  m.training_seconds = Number(results, {"training_seconds", "timing.training_seconds",
+                                         "training.seconds", "train_seconds"});
+  m.decision_seconds = Number(results, {"decision_seconds", "timing.decision_seconds",
+                                         "seconds_per_decision", "timing.seconds_per_decision"});
+  m.neurons = Number(results, {"neurons", "neurons_final", "training.neurons_final",
+                                "fit.neurons_final", "value_function.neurons"});
+  m.fit_error = Number(results, {"fit_error", "fit_rmse", "training.rmse_final", "fit.rmse_final",
+                                  "value_function.rmse"});
   return m;
 }
 

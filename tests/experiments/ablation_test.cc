@@ -85,12 +85,18 @@ TEST(AblationTest, ReadsMetricsOfEachResultsLayout) {
   EXPECT_DOUBLE_EQ(*ExtractMetrics("demo", demo).fit_error, 0.01);
   const nlohmann::json modes = {
       {"static", {{"successes", 90}, {"trials", 100}, {"outcomes", {{"collision", 10}}}}},
-      {"dynamic", {{"successes", 70}, {"trials", 100}, {"outcomes", {{"collision", 30}}}}}};
+      {"dynamic", {{"successes", 70}, {"trials", 100}, {"outcomes", {{"collision", 30}}}}},
+      {"timing", {{"training_seconds", 12.5}}},
+      {"training", {{"neurons_final", 94}, {"rmse_final", 0.1}}}};
   const RunMetrics pooled = ExtractMetrics("pathplan", modes);
   EXPECT_EQ(pooled.successes, 160);
   EXPECT_EQ(pooled.trials, 200);
   EXPECT_EQ(pooled.outcomes.at("collision"), 40);
   EXPECT_DOUBLE_EQ(*pooled.success_rate, 0.8);
+  EXPECT_DOUBLE_EQ(*pooled.training_seconds, 12.5);  // nested keys
+  EXPECT_DOUBLE_EQ(*pooled.neurons, 94);
+  EXPECT_DOUBLE_EQ(*pooled.fit_error, 0.1);
+  EXPECT_FALSE(pooled.decision_seconds.has_value());
 }
 
 }  // namespace
