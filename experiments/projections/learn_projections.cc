@@ -16,6 +16,7 @@
 #include "vfa/dynamics/autoland_episodes.h"
 #include "vfa/forward_exploration.h"
 #include "vfa/learned_projection.h"
+#include "vfa/solvers/make_trainer.h"
 #include "vfa/solvers/rprop_trainer.h"
 #include "vfa/statistics.h"
 
@@ -222,6 +223,24 @@ nlohmann::json Rollouts(const LearnProjectionsConfig& config, const Aircraft& ai
           {"learned_outcomes", learned_outcomes}};
 }
 
+// The trainer of both networks by name (LearnProjectionsConfig::fitter).
+std::unique_ptr<Trainer> MakeFitter(const LearnProjectionsConfig& config) {
+  solvers::TrainerSettings settings;
+  settings.max_iterations = config.epochs;
+  settings.callbacks.push_back(PrintProgress(std::max(1, config.epochs / 5)));
+  return solvers::MakeTrainer(config.fitter == "rprop" ? config.variant : config.fitter, settings);
+}
+
+bool FitterNameIsValid(const std::string& name, std::string* error) {
+  try {
+    solvers::MakeTrainer(name, solvers::TrainerSettings());
+    return true;
+  } catch (const std::invalid_argument& e) {
+    *error = e.what();
+    return false;
+  }
+}
+
 }  // namespace
 
 bool LearnProjectionsConfig::IsValid(std::string* error) const {
@@ -239,6 +258,8 @@ bool LearnProjectionsConfig::IsValid(std::string* error) const {
   } else if (variant != "rprop+" && variant != "rprop-" && variant != "irprop+" &&
              variant != "irprop-") {
     out << "variant is '" << variant << "', expected rprop+, rprop-, irprop+ or irprop-";
+  } else if (fitter != "rprop" && !FitterNameIsValid(fitter, &detail)) {
+    out << "fitter is '" << fitter << "': " << detail;
   } else if (epochs < 1) {
     out << "epochs is " << epochs << ", expected >= 1";
   } else if (actions_per_state < 0) {
@@ -287,11 +308,12 @@ nlohmann::json RunLearnProjections(const LearnProjectionsConfig& config, const s
   training.hidden_layers = ParseHidden(config.hidden, nullptr);
   training.hidden_activation = ActivationFromString(config.activation);
   training.seed = config.seed;
-  solvers::RpropTrainer::Options rprop;
-  rprop.variant = solvers::RpropVariantFromString(config.variant);
-  rprop.max_iterations = config.epochs;
-  rprop.callbacks.push_back(PrintProgress(std::max(1, config.epochs / 5)));
-  const solvers::RpropTrainer trainer(rprop);
+  if (config.exact_pitch_update) {
+    training.known_action_coupling = Eigen::MatrixXd::Zero(5, 2);
+    training.known_action_coupling(dynamics::kAlpha, dynamics::kPitchRate) = 1.0;  // eq. 18
+  }
+  const std::unique_ptr<Trainer> fitter = MakeFitter(config);
+  const Trainer& trainer = *fitter;
   TrainerSummary forward_summary, inverse_summary;
   Clock::time_point t0 = Clock::now();
   ProjectionNetwork forward = ProjectionNetwork::Train(
@@ -335,7 +357,9 @@ nlohmann::json RunLearnProjections(const LearnProjectionsConfig& config, const s
                   {"episodes", test_summary.episodes}, {"message", test_summary.message}}}}},
       {"training", {{"p_plus", TrainingJson(forward_summary, forward_seconds)},
                     {"p_minus", TrainingJson(inverse_summary, inverse_seconds)},
-                    {"parameters", forward.mlp().num_parameters()}}},
+                    {"parameters", forward.mlp().num_parameters()},
+                    {"fitter", std::string(trainer.name())},
+                    {"exact_pitch_update", config.exact_pitch_update}}},
       {"one_step", {{"p_plus", OneStepJson(forward_errors, target)},
                     {"p_minus", OneStepJson(inverse_errors, target)}}},
       {"consistency", ErrorStats(consistency)},

@@ -16,8 +16,16 @@ struct LearnProjectionsConfig {
   int test_samples = 5000;   ///< Held-out transitions, from episodes with other start states.
   std::string hidden = "48,48";  ///< Hidden layer sizes of both MLPs.
   std::string activation = "tanh";
-  std::string variant = "irprop+";
-  int epochs = 800;          ///< Full-batch Rprop epochs per network.
+  /// Trainer of both networks: "rprop" (the Rprop variant named by `variant`) or any
+  /// solvers::MakeTrainer name, e.g. "ceres-lm" or "ceres-lm:cgnr" (docs/learned_projections.md
+  /// compares them).
+  std::string fitter = "rprop";
+  std::string variant = "irprop+";  ///< Rprop variant when fitter is "rprop".
+  int epochs = 800;          ///< Iterations per network: Rprop epochs or Ceres iterations.
+  /// Model knowledge, off by default: alpha_{i+1} = alpha_i + r_i (eq. 18) is applied exactly
+  /// outside the networks (ProjectionNetwork::TrainingOptions::known_action_coupling), which
+  /// then learn only the rest.
+  bool exact_pitch_update = false;
   int actions_per_state = 3;
   int explore_every = 5;        ///< Explore at every 5th visited state (more episodes).
   bool record_policy_steps = false;
@@ -35,8 +43,12 @@ struct LearnProjectionsConfig {
     a->Visit("test_samples", &test_samples, "held-out transitions from other episodes");
     a->Visit("hidden", &hidden, "hidden layer sizes, comma separated");
     a->Visit("activation", &activation, "hidden activation: tanh or logistic");
-    a->Visit("variant", &variant, "Rprop variant: rprop+, rprop-, irprop+, irprop-");
-    a->Visit("epochs", &epochs, "full-batch Rprop epochs per network");
+    a->Visit("fitter", &fitter,
+             "trainer: rprop (with variant) or a MakeTrainer name such as ceres-lm, ceres-lm:cgnr");
+    a->Visit("variant", &variant, "Rprop variant when fitter=rprop: rprop+, rprop-, irprop+, irprop-");
+    a->Visit("epochs", &epochs, "iterations per network (Rprop epochs or Ceres iterations)");
+    a->Visit("exact_pitch_update", &exact_pitch_update,
+             "apply alpha' = alpha + r (eq. 18) exactly outside the networks (model knowledge)");
     a->Visit("actions_per_state", &actions_per_state, "explored actions per visited state");
     a->Visit("explore_every", &explore_every, "explore at every k-th visited state");
     a->Visit("record_policy_steps", &record_policy_steps,

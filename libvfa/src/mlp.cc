@@ -42,23 +42,15 @@ Eigen::ArrayXXd DerivativeFromOutput(Activation activation, const Eigen::MatrixX
   return Eigen::ArrayXXd::Ones(a.rows(), a.cols());
 }
 
-// Every matrix product here is Eigen's coefficient-based lazyProduct, never its blocked GEMM:
-// vfa_core is built with EIGEN_MAX_ALIGN_BYTES=16 (see libvfa/CMakeLists.txt), and Eigen 3.4's
-// GEMM packs its operands with aligned 32/64-byte stores into a buffer that is then only 16-byte
-// aligned, which crashes under AVX/AVX-512 once the buffer is heap-allocated (e.g. a 48 x 2000
-// times 2000 x 48 product). The lazy product has no packing buffer, and for the MLP's layer
-// sizes (tens of neurons) it is about as fast.
+// Matrix products are Eigen's ordinary (blocked GEMM) products. They used to be lazyProduct only:
+// vfa's exported EIGEN_MALLOC_ALREADY_ALIGNED=1 made GEMM's heap packing buffer under-aligned
+// for AVX stores and crashed; libvfa/CMakeLists.txt now sets it to 0. mlp_benchmark measures
+// the batched pass against a per-sample loop (docs/learned_projections.md).
 
-// sum_j lhs.col(j) rhs.col(j)^T over all columns (the weight gradient delta a^T), in chunks of
-// columns so both operands of each chunk stay in cache.
+// sum_j lhs.col(j) rhs.col(j)^T over all columns (the weight gradient delta a^T): one GEMM.
 void AccumulateOuterProducts(const Eigen::MatrixXd& lhs, const Eigen::MatrixXd& rhs,
                              Eigen::Map<Eigen::MatrixXd>* out) {
-  constexpr Eigen::Index kChunk = 256;
-  out->setZero();
-  for (Eigen::Index c = 0; c < lhs.cols(); c += kChunk) {
-    const Eigen::Index m = std::min(kChunk, lhs.cols() - c);
-    out->noalias() += lhs.middleCols(c, m).lazyProduct(rhs.middleCols(c, m).transpose());
-  }
+  out->noalias() = lhs * rhs.transpose();
 }
 
 void CheckNormalization(const char* method, int size, CRef offset, CRef scale) {
@@ -212,7 +204,7 @@ void Mlp::ForwardNormalized(const Eigen::MatrixXd& normalized_inputs,
   (*activations)[0] = normalized_inputs;
   for (int l = 1; l <= num_layers(); ++l) {
     Eigen::MatrixXd& a = (*activations)[l];
-    a.noalias() = weights_[l - 1].lazyProduct((*activations)[l - 1]);
+    a.noalias() = weights_[l - 1] * (*activations)[l - 1];
     a.colwise() += biases_[l - 1];
     Apply(ActivationOf(l), &a);
   }
@@ -237,7 +229,7 @@ void Mlp::EvaluateBatch(const Eigen::MatrixXd& inputs, Eigen::MatrixXd* outputs)
       (inputs.colwise() - input_offset_).array().colwise() / input_scale_.array();
   Eigen::MatrixXd next;
   for (int l = 1; l <= num_layers(); ++l) {
-    next.noalias() = weights_[l - 1].lazyProduct(current);
+    next.noalias() = weights_[l - 1] * current;
     next.colwise() += biases_[l - 1];
     Apply(ActivationOf(l), &next);
     current.swap(next);
@@ -260,7 +252,7 @@ void Mlp::EvaluateWithInputJacobian(CRef input, Eigen::VectorXd* output,
   // Forward-mode chain rule: M = d a_l / d x (raw input), starting from d x_n / d x.
   Eigen::MatrixXd m = input_scale_.cwiseInverse().asDiagonal();
   for (int l = 1; l <= num_layers(); ++l) {
-    Eigen::MatrixXd product = weights_[l - 1].lazyProduct(m);
+    Eigen::MatrixXd product = weights_[l - 1] * m;
     const Eigen::ArrayXXd d = DerivativeFromOutput(ActivationOf(l), a[l]);
     m = (product.array().colwise() * d.col(0)).matrix();
   }
@@ -298,8 +290,67 @@ void Mlp::NormalizedResidual(CRef input, CRef target, Eigen::VectorXd* residual,
     }
     if (l > 1) {
       const Eigen::ArrayXXd d = DerivativeFromOutput(ActivationOf(l - 1), a[l - 1]);
-      Eigen::MatrixXd back = weights_[l - 1].transpose().lazyProduct(delta);
+      Eigen::MatrixXd back = weights_[l - 1].transpose() * delta;
       delta = (back.array().colwise() * d.col(0)).matrix();
+    }
+  }
+}
+
+void Mlp::NormalizedResiduals(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
+                              Eigen::Ref<Eigen::VectorXd> residuals,
+                              Eigen::Ref<RowMajorMatrix>* jacobian) const {
+  const Eigen::Index n = inputs.cols();
+  const Eigen::Index m = output_size();
+  VFA_THROW_UNLESS(inputs.rows() == input_size() && targets.rows() == m && targets.cols() == n &&
+                       residuals.size() == n * m,
+                   "Mlp::NormalizedResiduals(): inputs " << inputs.rows() << " x " << n
+                       << ", targets " << targets.rows() << " x " << targets.cols()
+                       << " and " << residuals.size() << " residuals, expected " << input_size()
+                       << " x n, " << m << " x n and " << m << " * n");
+  VFA_THROW_UNLESS(jacobian == nullptr ||
+                       ((*jacobian).rows() == n * m && (*jacobian).cols() == num_parameters_),
+                   "Mlp::NormalizedResiduals(): the jacobian is " << (*jacobian).rows() << " x "
+                       << (*jacobian).cols() << ", expected " << n * m << " x "
+                       << num_parameters_);
+  std::vector<Eigen::MatrixXd> a;
+  ForwardNormalized(
+      ((inputs.colwise() - input_offset_).array().colwise() / input_scale_.array()).matrix(), &a);
+  const Eigen::MatrixXd r =
+      a.back() - ((targets.colwise() - output_offset_).array().colwise() / output_scale_.array())
+                     .matrix();
+  residuals = r.reshaped();  // column-major m x n: sample by sample
+  if (jacobian == nullptr) return;
+  // Column c = i*m + k of `delta` is d r_k(sample i) / d z_l (z_l the pre-activation of layer
+  // l): the per-sample seeds of NormalizedResidual side by side, so each layer's backward step
+  // is one matrix product over all n*m seeds.
+  const Eigen::MatrixXd out_derivative = DerivativeFromOutput(ActivationOf(num_layers()), a.back());
+  Eigen::MatrixXd delta = Eigen::MatrixXd::Zero(m, n * m);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index k = 0; k < m; ++k) delta(k, i * m + k) = out_derivative(k, i);
+  }
+  Eigen::Ref<RowMajorMatrix>& j = *jacobian;
+  Eigen::Index end = num_parameters_;
+  for (int l = num_layers(); l >= 1; --l) {
+    const Eigen::Index rows = weights_[l - 1].rows();
+    const Eigen::Index cols = weights_[l - 1].cols();
+    end -= rows;
+    const Eigen::Index bias = end;
+    end -= rows * cols;
+    const Eigen::MatrixXd& previous = a[l - 1];
+    for (Eigen::Index c = 0; c < n * m; ++c) {
+      const Eigen::Index i = c / m;
+      j.row(c).segment(bias, rows) = delta.col(c).transpose();
+      for (Eigen::Index q = 0; q < cols; ++q) {  // W_l(p, q) sits at end + p + q * rows
+        j.row(c).segment(end + q * rows, rows) = delta.col(c).transpose() * previous(q, i);
+      }
+    }
+    if (l > 1) {
+      Eigen::MatrixXd back = weights_[l - 1].transpose() * delta;
+      const Eigen::ArrayXXd d = DerivativeFromOutput(ActivationOf(l - 1), previous);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        back.middleCols(i * m, m).array().colwise() *= d.col(i);
+      }
+      delta.swap(back);
     }
   }
 }
@@ -333,7 +384,7 @@ double Mlp::SquaredError(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& t
     Eigen::Map<Eigen::MatrixXd> weight_gradient(gradient->data() + end, rows, cols);
     AccumulateOuterProducts(delta, a[l - 1], &weight_gradient);
     if (l > 1) {
-      Eigen::MatrixXd back = weights_[l - 1].transpose().lazyProduct(delta);
+      Eigen::MatrixXd back = weights_[l - 1].transpose() * delta;
       back.array() *= DerivativeFromOutput(ActivationOf(l - 1), a[l - 1]);
       delta.swap(back);
     }

@@ -54,4 +54,22 @@ bool MlpFitObjective::EvaluateCostAndGradient(CRef theta, double* cost,
   }
 }
 
+bool MlpFitObjective::EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
+                                        Eigen::Ref<RowMajorMatrix>* jacobian) const {
+  const Eigen::Index rows = static_cast<Eigen::Index>(num_samples()) * residual_size();
+  if (theta.size() != num_parameters() || !theta.allFinite() || residuals.size() != rows ||
+      (jacobian != nullptr &&
+       (jacobian->rows() != rows || jacobian->cols() != num_parameters()))) {
+    return false;
+  }
+  try {
+    Mlp mlp = mlp_;
+    mlp.set_parameters(theta);
+    mlp.NormalizedResiduals(inputs_, targets_, residuals, jacobian);
+    return residuals.allFinite() && (jacobian == nullptr || jacobian->allFinite());
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 }  // namespace vfa

@@ -14,7 +14,9 @@ namespace vfa {
 namespace {
 
 constexpr char kMagic[] = "vfa-projection";
-constexpr int kVersion = 1;
+// Version 2 adds the `action_coupling` line; a network without coupling is still written as
+// version 1, so such files read in older builds too.
+constexpr int kVersion = 2;
 constexpr long long kMaxSize = 1 << 16;  // Bounds a corrupt header's allocation.
 
 void AppendVector(std::ostringstream* out, const Eigen::VectorXd& v) {
@@ -48,6 +50,9 @@ bool ProjectionNetwork::TrainingOptions::IsValid(std::string* error) const {
       break;
     }
   }
+  if (out.str().empty() && !known_action_coupling.allFinite()) {
+    out << "known_action_coupling is not finite";
+  }
   if (out.str().empty()) return true;
   if (error != nullptr) *error = out.str();
   return false;
@@ -55,13 +60,19 @@ bool ProjectionNetwork::TrainingOptions::IsValid(std::string* error) const {
 
 ProjectionNetwork::ProjectionNetwork(Direction direction, double time_step, Box action_bounds,
                                      Box domain, Mlp mlp)
+    : ProjectionNetwork(direction, time_step, std::move(action_bounds), std::move(domain),
+                        std::move(mlp), Eigen::MatrixXd()) {}
+
+ProjectionNetwork::ProjectionNetwork(Direction direction, double time_step, Box action_bounds,
+                                     Box domain, Mlp mlp, Eigen::MatrixXd action_coupling)
     : direction_(direction),
       state_size_(mlp.output_size()),
       action_size_(mlp.input_size() - mlp.output_size()),
       time_step_(time_step),
       action_bounds_(std::move(action_bounds)),
       domain_(std::move(domain)),
-      mlp_(std::move(mlp)) {
+      mlp_(std::move(mlp)),
+      action_coupling_(std::move(action_coupling)) {
   VFA_THROW_UNLESS(action_size_ >= 1,
                    "ProjectionNetwork::ProjectionNetwork(): the MLP maps "
                        << mlp_.input_size() << " -> " << mlp_.output_size()
@@ -75,6 +86,13 @@ ProjectionNetwork::ProjectionNetwork(Direction direction, double time_step, Box 
   VFA_THROW_UNLESS(domain_.IsValid(&error) && domain_.dim() == state_size_,
                    "ProjectionNetwork::ProjectionNetwork(): the domain must be a valid box of "
                    "dimension " << state_size_ << " " << error);
+  if (action_coupling_.size() == 0) action_coupling_.setZero(state_size_, action_size_);
+  VFA_THROW_UNLESS(action_coupling_.rows() == state_size_ && action_coupling_.cols() == action_size_,
+                   "ProjectionNetwork::ProjectionNetwork(): the action coupling is "
+                       << action_coupling_.rows() << " x " << action_coupling_.cols()
+                       << ", expected " << state_size_ << " x " << action_size_ << " or empty");
+  VFA_THROW_UNLESS(action_coupling_.allFinite(),
+                   "ProjectionNetwork::ProjectionNetwork(): the action coupling is not finite");
 }
 
 void ProjectionNetwork::MakeTrainingPairs(const TransitionDataset& data, Direction direction,
@@ -99,6 +117,18 @@ ProjectionNetwork ProjectionNetwork::Train(const TransitionDataset& data, Direct
   VFA_THROW_UNLESS(data.size() >= 1, "ProjectionNetwork::Train(): the data set is empty");
   Eigen::MatrixXd inputs, targets;
   MakeTrainingPairs(data, direction, &inputs, &targets);
+  Eigen::MatrixXd coupling;
+  if (options.known_action_coupling.size() != 0) {
+    VFA_THROW_UNLESS(options.known_action_coupling.rows() == data.state_size() &&
+                         options.known_action_coupling.cols() == data.action_size(),
+                     "ProjectionNetwork::Train(): known_action_coupling is "
+                         << options.known_action_coupling.rows() << " x "
+                         << options.known_action_coupling.cols() << ", expected "
+                         << data.state_size() << " x " << data.action_size());
+    coupling = direction == Direction::kForward ? options.known_action_coupling
+                                                : Eigen::MatrixXd(-options.known_action_coupling);
+    targets -= coupling * data.actions();
+  }
   Mlp::Options mlp_options;
   mlp_options.layer_sizes = {data.state_size() + data.action_size()};
   for (int size : options.hidden_layers) mlp_options.layer_sizes.push_back(size);
@@ -124,7 +154,7 @@ ProjectionNetwork ProjectionNetwork::Train(const TransitionDataset& data, Direct
       direction == Direction::kForward ? data.states() : data.next_states();
   Box domain(from.rowwise().minCoeff(), from.rowwise().maxCoeff());
   return ProjectionNetwork(direction, data.time_step(), data.action_bounds(), std::move(domain),
-                           std::move(mlp));
+                           std::move(mlp), std::move(coupling));
 }
 
 Eigen::VectorXd ProjectionNetwork::Predict(CRef from, CRef action) const {
@@ -153,6 +183,7 @@ void ProjectionNetwork::PredictBatch(const Eigen::MatrixXd& from, const Eigen::M
   inputs.bottomRows(action_size_) = actions;
   mlp_.EvaluateBatch(inputs, to);
   *to += from;
+  if (!action_coupling_.isZero(0.0)) to->noalias() += action_coupling_ * actions;
 }
 
 void ProjectionNetwork::PredictMany(CRef from, const Eigen::MatrixXd& actions,
@@ -175,13 +206,15 @@ void ProjectionNetwork::PredictWithActionJacobian(CRef from, CRef action, Eigen:
   input << from, action;
   Eigen::MatrixXd full;
   mlp_.EvaluateWithInputJacobian(input, to, &full);
-  *to += from;
-  *jacobian = full.rightCols(action_size_);  // d(from + change)/da = d change / da.
+  *to += from + action_coupling_ * action;
+  // d(from + C a + f)/da = C + df/da.
+  *jacobian = full.rightCols(action_size_) + action_coupling_;
 }
 
 std::string ProjectionNetwork::ToText() const {
   std::ostringstream out;
-  out << kMagic << ' ' << kVersion << '\n';
+  const bool coupled = !action_coupling_.isZero(0.0);
+  out << kMagic << ' ' << (coupled ? kVersion : 1) << '\n';
   out << "direction " << ToString(direction_) << '\n';
   out << "state_size " << state_size_ << '\n';
   out << "action_size " << action_size_ << '\n';
@@ -195,6 +228,11 @@ std::string ProjectionNetwork::ToText() const {
   out << "\ndomain_upper";
   AppendVector(&out, domain_.upper);
   out << '\n';
+  if (coupled) {
+    out << "action_coupling";  // column-major, state_size x action_size
+    AppendVector(&out, action_coupling_.reshaped());
+    out << '\n';
+  }
   internal::AppendMlpBody(mlp_, &out);
   return internal::WithChecksum(out.str());
 }
@@ -202,9 +240,9 @@ std::string ProjectionNetwork::ToText() const {
 ProjectionNetwork ProjectionNetwork::FromText(const std::string& text, const std::string& source) {
   internal::LineReader reader(text, source);
   const long long version = reader.ExpectInt(kMagic);
-  if (version != kVersion) {
+  if (version != 1 && version != kVersion) {
     reader.Fail("format version " + std::to_string(version) +
-                " is not supported (this build reads version " + std::to_string(kVersion) + ")");
+                " is not supported (this build reads versions 1 to " + std::to_string(kVersion) + ")");
   }
   Direction direction = Direction::kForward;
   try {
@@ -223,6 +261,8 @@ ProjectionNetwork ProjectionNetwork::FromText(const std::string& text, const std
   bounds.upper = ReadVector(&reader, "action_upper", ai);
   domain.lower = ReadVector(&reader, "domain_lower", si);
   domain.upper = ReadVector(&reader, "domain_upper", si);
+  Eigen::MatrixXd coupling;
+  if (version >= 2) coupling = ReadVector(&reader, "action_coupling", si * ai).reshaped(si, ai);
   Mlp mlp = internal::ReadMlpBody(&reader);
   if (mlp.input_size() != si + ai || mlp.output_size() != si) {
     reader.Fail("the network's sizes do not match state_size and action_size");
@@ -230,7 +270,7 @@ ProjectionNetwork ProjectionNetwork::FromText(const std::string& text, const std
   reader.ExpectChecksumAndEnd();
   try {
     return ProjectionNetwork(direction, time_step, std::move(bounds), std::move(domain),
-                             std::move(mlp));
+                             std::move(mlp), std::move(coupling));
   } catch (const std::invalid_argument& e) {
     reader.Fail(e.what());
   }

@@ -200,6 +200,84 @@ TEST_F(LinearProjectionTest, SaveLoadRoundTripIsExactAndCorruptionIsReported) {
               ThrowsMessage<std::invalid_argument>(HasSubstr("not a forward projection")));
 }
 
+// z0' = z0 + 0.3 tanh(z1), z1' = z1 + a: the second dimension is a known increment, like the
+// aircraft's alpha_{i+1} = alpha_i + r_i (eq. 18).
+class IncrementDynamics final : public Dynamics {
+ public:
+  IncrementDynamics()
+      : Dynamics(2, 1, 1.0, Box(Eigen::VectorXd::Constant(1, -0.2), Eigen::VectorXd::Constant(1, 0.2))) {}
+  std::unique_ptr<Dynamics> Clone() const override {
+    return std::make_unique<IncrementDynamics>(*this);
+  }
+
+ private:
+  void DoStep(CRef z, CRef a, Eigen::VectorXd* next) const override {
+    *next = Eigen::Vector2d(z(0) + 0.3 * std::tanh(z(1)), z(1) + a(0));
+  }
+};
+
+TEST(ProjectionNetworkTest, KnownActionCouplingIsExactAndSaved) {
+  const IncrementDynamics dynamics;
+  const TransitionDataset train = Explore(dynamics, 300, 5);
+  const TransitionDataset test = Explore(dynamics, 100, 6);
+  ProjectionNetwork::TrainingOptions options;
+  options.hidden_layers = {6};
+  options.known_action_coupling = Eigen::Vector2d(0.0, 1.0);
+  // Deliberately undertrained (20 epochs): the known dimension must be exact regardless, the
+  // other one is not (checked below, so the test sees the difference).
+  const ProjectionNetwork forward =
+      ProjectionNetwork::Train(train, Direction::kForward, options, Rprop(20), nullptr);
+  const ProjectionNetwork inverse =
+      ProjectionNetwork::Train(train, Direction::kInverse, options, Rprop(20), nullptr);
+  EXPECT_EQ(forward.action_coupling(), Eigen::MatrixXd(Eigen::Vector2d(0.0, 1.0)));
+  EXPECT_EQ(inverse.action_coupling(), Eigen::MatrixXd(Eigen::Vector2d(0.0, -1.0)));
+  Eigen::MatrixXd next, previous;
+  forward.PredictBatch(test.states(), test.actions(), &next);
+  inverse.PredictBatch(test.next_states(), test.actions(), &previous);
+  const Eigen::MatrixXd forward_error = next - test.next_states();
+  const Eigen::MatrixXd inverse_error = previous - test.states();
+  // The known dimension's targets are zero up to rounding, so its output scale is floored at
+  // 1e-9 of the other's: what the network adds there is below ~1e-9 of the state change.
+  EXPECT_LT(forward_error.row(1).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_LT(inverse_error.row(1).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_GT(forward_error.row(0).lpNorm<Eigen::Infinity>(), 1e-6);  // the learned part is not
+  // The analytic action Jacobian includes the coupling: central differences of Predict.
+  const Eigen::Vector2d z(0.3, -0.4);
+  const Eigen::VectorXd a = Eigen::VectorXd::Constant(1, 0.1);
+  for (const ProjectionNetwork* net : {&forward, &inverse}) {
+    Eigen::VectorXd to;
+    Eigen::MatrixXd jacobian;
+    net->PredictWithActionJacobian(z, a, &to, &jacobian);
+    EXPECT_LT((to - net->Predict(z, a)).norm(), 1e-15);
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::VectorXd numeric = testing::CentralDifferenceGradient(
+          [&](const Eigen::VectorXd& x) { return net->Predict(z, x)(k); }, a);
+      EXPECT_LT(testing::MaxRelativeError(jacobian.row(k).transpose(), numeric), 1e-7);
+    }
+    EXPECT_NEAR(jacobian(1, 0), net->action_coupling()(1, 0), 1e-8);
+  }
+  // Save/Load: version 2 with the coupling line, bitwise round trip.
+  const std::string path = ::testing::TempDir() + "/coupled.txt";
+  forward.Save(path);
+  const std::string text = ReadFile(path);
+  EXPECT_EQ(text.rfind("vfa-projection 2\n", 0), 0u);
+  EXPECT_THAT(text, HasSubstr("\naction_coupling 0 1\n"));
+  const ProjectionNetwork loaded = ProjectionNetwork::Load(path);
+  EXPECT_EQ(loaded.ToText(), text);
+  EXPECT_EQ(loaded.Predict(z, a), forward.Predict(z, a));
+  // A wrong-sized coupling is a caller mistake.
+  options.known_action_coupling = Eigen::Vector3d(0, 1, 0);
+  EXPECT_THAT([&] { ProjectionNetwork::Train(train, Direction::kForward, options, Rprop(1), nullptr); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("ProjectionNetwork::Train()")));
+}
+
+TEST(ProjectionNetworkTest, UncoupledNetworksStillWriteVersionOne) {
+  const TransitionDataset data = Explore(LinearDynamics(), 50, 7);
+  const ProjectionNetwork net = TrainSmall(data, Direction::kForward, 5);
+  EXPECT_TRUE(net.action_coupling().isZero(0.0));
+  EXPECT_EQ(net.ToText().rfind("vfa-projection 1\n", 0), 0u);
+}
+
 TEST(ProjectionNetworkTest, SameSeedGivesTheSameModel) {
   const LinearDynamics dynamics;
   const TransitionDataset data = Explore(dynamics, 100, 5);

@@ -21,10 +21,12 @@ using ::testing::ThrowsMessage;
 
 // A small MLP with non-trivial normalisation and random parameters, so that every term of the
 // chain rule (scales, offsets, activations) is exercised.
-Mlp MakeTestMlp(Activation hidden, std::uint64_t seed) {
+Mlp MakeTestMlp(Activation hidden, std::uint64_t seed,
+                Activation output = Activation::kLinear) {
   Mlp::Options options;
   options.layer_sizes = {3, 5, 4, 2};
   options.hidden_activation = hidden;
+  options.output_activation = output;
   Mlp mlp(options);
   Rng rng(seed);
   Eigen::VectorXd theta(mlp.num_parameters());
@@ -97,6 +99,43 @@ TEST_P(MlpActivationTest, PerSampleJacobianMatchesCentralDifferencesAndTheBatchG
                                                                        &loop_gradient));
   EXPECT_NEAR(fused_cost, loop_cost, 1e-12 * loop_cost);  // Only summation order differs.
   EXPECT_LT(testing::MaxRelativeError(fused_gradient, loop_gradient), 1e-12);
+}
+
+// The batched EvaluateResiduals (Ceres' dense-block layout) against the base class's loop over
+// EvaluateSample, whose Jacobian the test above checks by central differences. The activation
+// parameter is the output layer's here, so its derivative's seeding is exercised too.
+TEST_P(MlpActivationTest, BatchedResidualsAndJacobianEqualThePerSampleLoop) {
+  const Mlp mlp = MakeTestMlp(Activation::kTanh, 9, GetParam());
+  Rng rng(13);
+  const int n = 6;
+  const MlpFitObjective objective(mlp, RandomMatrix(3, n, &rng), RandomMatrix(2, n, &rng));
+  const Eigen::VectorXd theta = mlp.parameters();
+  using RowMajor = LeastSquaresObjective::RowMajorMatrix;
+  Eigen::VectorXd batched(2 * n), loop(2 * n);
+  RowMajor batched_jacobian = RowMajor::Constant(2 * n, mlp.num_parameters(), 99.0);
+  RowMajor loop_jacobian(2 * n, mlp.num_parameters());
+  Eigen::Ref<RowMajor> batched_ref(batched_jacobian), loop_ref(loop_jacobian);
+  ASSERT_TRUE(objective.EvaluateResiduals(theta, batched, &batched_ref));
+  ASSERT_TRUE(objective.LeastSquaresObjective::EvaluateResiduals(theta, loop, &loop_ref));
+  // The same arithmetic up to summation order in the products: a few ulps.
+  EXPECT_LT(testing::MaxRelativeError(batched, loop), 1e-13);
+  for (int row = 0; row < 2 * n; ++row) {
+    EXPECT_LT(testing::MaxRelativeError(batched_jacobian.row(row).transpose(),
+                                        loop_jacobian.row(row).transpose()),
+              1e-13)
+        << "row " << row;
+  }
+  // Without a Jacobian only the residuals are written.
+  Eigen::VectorXd alone(2 * n);
+  ASSERT_TRUE(objective.EvaluateResiduals(theta, alone, nullptr));
+  EXPECT_LT(testing::MaxRelativeError(alone, loop), 1e-13);
+  // Wrong sizes are reported, not crashed on.
+  Eigen::VectorXd short_residuals(2 * n - 1);
+  EXPECT_FALSE(objective.EvaluateResiduals(theta, short_residuals, nullptr));
+  EXPECT_FALSE(objective.EvaluateResiduals(theta.head(3), alone, nullptr));
+  EXPECT_THAT([&] { mlp.NormalizedResiduals(objective.inputs(), objective.targets(),
+                                            short_residuals, nullptr); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("Mlp::NormalizedResiduals()")));
 }
 
 TEST_P(MlpActivationTest, InputJacobianMatchesCentralDifferences) {

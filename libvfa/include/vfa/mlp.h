@@ -96,6 +96,16 @@ class Mlp {
   void NormalizedResidual(CRef input, CRef target, Eigen::VectorXd* residual,
                           Eigen::MatrixXd* jacobian) const;
 
+  /// Row-major, as LeastSquaresObjective::RowMajorMatrix (the Ceres dense-block layout).
+  using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  /// NormalizedResidual for every column at once (one batched forward and backward pass):
+  /// residuals (output_size * n entries) stacks r_i by sample (entries i*m .. i*m+m-1, m =
+  /// output_size()), and *jacobian, if non-null, gets dr_i/dtheta in rows i*m .. i*m+m-1
+  /// (n*m x num_parameters, row-major). @throws std::invalid_argument on size mismatches.
+  void NormalizedResiduals(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
+                           Eigen::Ref<Eigen::VectorXd> residuals,
+                           Eigen::Ref<RowMajorMatrix>* jacobian) const;
+
   /// 1/2 sum_i |(f(x_i) - y_i) / output_scale|^2 over the columns of inputs / targets and, if
   /// gradient is non-null, its gradient with respect to parameters() (batched backpropagation).
   /// @throws std::invalid_argument on size mismatches.

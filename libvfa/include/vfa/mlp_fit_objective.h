@@ -11,7 +11,7 @@ namespace vfa {
 /// network's normalised output units (mlp.h), over all parameters theta = Mlp::parameters().
 /// residual_size() is the output size. EvaluateCostAndGradient is one batched forward and
 /// backward pass over all samples (what full-batch Rprop calls); EvaluateSample gives the same
-/// residual and its exact per-sample Jacobian (for per-sample trainers such as Ceres).
+/// residual and its exact per-sample Jacobian, EvaluateResiduals all of them batched (Ceres).
 /// Thread-safe (const methods do not mutate).
 class MlpFitObjective final : public LeastSquaresObjective {
  public:
@@ -26,6 +26,10 @@ class MlpFitObjective final : public LeastSquaresObjective {
   bool EvaluateSample(int i, CRef theta, Eigen::Ref<Eigen::VectorXd> residual,
                       Eigen::MatrixXd* jacobian) const override;
   bool EvaluateCostAndGradient(CRef theta, double* cost, Eigen::VectorXd* gradient) const override;
+  /// All residuals and the row-major Jacobian in one batched pass (Mlp::NormalizedResiduals);
+  /// equal to the base class's EvaluateSample loop. What the Ceres dense-block layout calls.
+  bool EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
+                         Eigen::Ref<RowMajorMatrix>* jacobian) const override;
 
   const Mlp& mlp() const { return mlp_; }
   const Eigen::MatrixXd& inputs() const { return inputs_; }

@@ -31,6 +31,13 @@ class ProjectionNetwork {
     std::vector<int> hidden_layers = {48, 48};  ///< Hidden layer sizes (>= 1 layer, each >= 1).
     Activation hidden_activation = Activation::kTanh;
     std::uint64_t seed = 1;  ///< Initial weights (Glorot uniform, Mlp::Initialize).
+    /// Known linear action structure K (state_size x action_size) of the true model, in the
+    /// forward sense z_{i+1} = z_i + K a_i + g(z_i, a_i): the network learns only g. For the
+    /// inverse direction Train uses -K (z_i = z_{i+1} - K a_i + g'). Empty (the default) means
+    /// K = 0, nothing known: a plain black-box fit as the paper describes. Model knowledge, so
+    /// never implied: e.g. the aircraft's alpha_{i+1} = alpha_i + r_i (eq. 18) is K(2, 1) = 1
+    /// (learn-projections' exact_pitch_update, docs/learned_projections.md).
+    Eigen::MatrixXd known_action_coupling;
 
     bool IsValid(std::string* error) const;
   };
@@ -38,6 +45,12 @@ class ProjectionNetwork {
   /// @throws std::invalid_argument if mlp's sizes are not (state_size + action_size) ->
   /// state_size, or the time step, bounds or domain are invalid.
   ProjectionNetwork(Direction direction, double time_step, Box action_bounds, Box domain, Mlp mlp);
+  /// The same with a known action coupling C in this network's own direction:
+  /// to = from + C a + f([from; a]) (C = K for kForward, -K for kInverse, see TrainingOptions).
+  /// An empty C means zero. @throws std::invalid_argument also if C is not state_size x
+  /// action_size or not finite.
+  ProjectionNetwork(Direction direction, double time_step, Box action_bounds, Box domain, Mlp mlp,
+                    Eigen::MatrixXd action_coupling);
 
   /// Trains a projection of `direction` on `data` with `trainer` from Glorot-initialised
   /// weights, and writes the trainer's summary to *summary if non-null. The domain is the
@@ -46,7 +59,8 @@ class ProjectionNetwork {
   static ProjectionNetwork Train(const TransitionDataset& data, Direction direction,
                                  const TrainingOptions& options, const Trainer& trainer,
                                  TrainerSummary* summary);
-  /// The MLP inputs [from; a] and targets (to - from) of `data` for `direction`.
+  /// The MLP inputs [from; a] and targets (to - from) of `data` for `direction` (what Train fits
+  /// when nothing is known; with a known coupling it subtracts C a from the targets).
   static void MakeTrainingPairs(const TransitionDataset& data, Direction direction,
                                 Eigen::MatrixXd* inputs, Eigen::MatrixXd* targets);
 
@@ -59,6 +73,9 @@ class ProjectionNetwork {
   /// network is evaluated anywhere, but it is trustworthy only near its data).
   const Box& domain() const { return domain_; }
   const Mlp& mlp() const { return mlp_; }
+  /// C of to = from + C a + f([from; a]), state_size x action_size (zero unless trained with a
+  /// known_action_coupling or constructed with one).
+  const Eigen::MatrixXd& action_coupling() const { return action_coupling_; }
 
   /// `to` for one (from, action). @throws std::invalid_argument on a size mismatch.
   Eigen::VectorXd Predict(CRef from, CRef action) const;
@@ -88,6 +105,7 @@ class ProjectionNetwork {
   Box action_bounds_;
   Box domain_;
   Mlp mlp_;
+  Eigen::MatrixXd action_coupling_;
 };
 
 std::string ToString(ProjectionNetwork::Direction direction);  ///< "forward" | "inverse"
