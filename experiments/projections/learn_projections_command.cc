@@ -25,9 +25,11 @@ void RegisterLearnProjectionsCommand(CLI::App* app) {
     if (*samples) resolved.overrides.push_back("samples=" + std::to_string(**samples));
     if (!ResolveAndValidate(resolved, &config)) return;
     const nlohmann::json results = RunLearnProjections(config, flags->out_dir);
-    std::printf("vfa learn-projections aircraft: %d training transitions, hidden %s, %d epochs, "
-                "seed %llu (%.1f s)\n",
-                config.samples, config.hidden.c_str(), config.epochs,
+    std::printf("vfa learn-projections aircraft: %d training transitions, hidden %s, fitter %s, "
+                "%s%d iterations, seed %llu (%.1f s)\n",
+                config.samples, config.hidden.c_str(),
+                results["training"]["fitter"].get<std::string>().c_str(),
+                config.exact_pitch_update ? "exact pitch update, " : "", config.epochs,
                 static_cast<unsigned long long>(config.seed), results["seconds"].get<double>());
     std::printf("%s", ProjectionErrorTable(results).c_str());
     std::printf("wrote %s/{p_plus.txt,p_minus.txt,results.json,config.json%s}\n",

@@ -16,9 +16,11 @@ void Apply(Activation activation, Eigen::MatrixXd* z) {
       // tanh(x) = (e^{2x} - 1) / (e^{2x} + 1) through Eigen's vectorised exp: Eigen 3.4 has no
       // vectorised tanh for double, and libm's scalar tanh was a fifth of the training time.
       // Clamping to +-20 avoids inf / inf; tanh(20) = 1 - 8e-18 rounds to 1 in double anyway.
-      // The absolute error is ~1e-16 (the cancellation in e^{2x} - 1 near 0).
-      const Eigen::ArrayXXd e = (2.0 * z->array().max(-20.0).min(20.0)).exp();
-      *z = ((e - 1.0) / (e + 1.0)).matrix();
+      // The absolute error is ~1e-16 (the cancellation in e^{2x} - 1 near 0). In place, no
+      // temporary: the batched forward pass was dominated by allocating and touching them.
+      auto e = z->array();  // a view: assignments write into *z (coefficient-wise, no alias)
+      e = (2.0 * e.max(-20.0).min(20.0)).exp();
+      e = (e - 1.0) / (e + 1.0);
       break;
     }
     case Activation::kLogistic:
@@ -224,18 +226,26 @@ void Mlp::EvaluateBatch(const Eigen::MatrixXd& inputs, Eigen::MatrixXd* outputs)
   VFA_THROW_UNLESS(inputs.rows() == input_size(), "Mlp::EvaluateBatch(): inputs have "
                                                       << inputs.rows() << " rows, expected "
                                                       << input_size());
-  // Two ping-pong buffers instead of storing every layer: the forward pass alone keeps nothing.
-  Eigen::MatrixXd current =
-      (inputs.colwise() - input_offset_).array().colwise() / input_scale_.array();
-  Eigen::MatrixXd next;
-  for (int l = 1; l <= num_layers(); ++l) {
-    next.noalias() = weights_[l - 1] * current;
-    next.colwise() += biases_[l - 1];
-    Apply(ActivationOf(l), &next);
-    current.swap(next);
+  // Chunks of kChunk columns through all layers, with two ping-pong buffers per chunk: every
+  // temporary stays small (cache-resident, served by malloc's fast path), while each layer is
+  // still one matrix product over the chunk. Whole-batch buffers for 256 candidate actions made
+  // the pass page-fault and spend its time in memory traffic (mlp_benchmark).
+  constexpr Eigen::Index kChunk = 64;
+  outputs->resize(output_size(), inputs.cols());
+  Eigen::MatrixXd current, next;
+  for (Eigen::Index c = 0; c < inputs.cols(); c += kChunk) {
+    const Eigen::Index width = std::min(kChunk, inputs.cols() - c);
+    current = (inputs.middleCols(c, width).colwise() - input_offset_).array().colwise() /
+              input_scale_.array();
+    for (int l = 1; l <= num_layers(); ++l) {
+      next.noalias() = weights_[l - 1] * current;
+      next.colwise() += biases_[l - 1];
+      Apply(ActivationOf(l), &next);
+      current.swap(next);
+    }
+    outputs->middleCols(c, width) =
+        (current.array().colwise() * output_scale_.array()).matrix().colwise() + output_offset_;
   }
-  *outputs = (current.array().colwise() * output_scale_.array()).matrix().colwise() +
-             output_offset_;
 }
 
 void Mlp::EvaluateWithInputJacobian(CRef input, Eigen::VectorXd* output,

@@ -38,6 +38,16 @@ add_test(NAME cli_learn_projections_smoke
                  --set epochs=20 --set rollout_episodes=3 --out ${CMAKE_CURRENT_BINARY_DIR}/lp)
 set_tests_properties(cli_learn_projections_smoke PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "landing agreement: .*wrote .*p_plus.txt,p_minus.txt,results.json")
+add_test(NAME cli_learn_projections_ceres_exact_pitch_smoke
+         COMMAND vfa_cli learn-projections aircraft --samples 300 --set test_samples=100
+                 --set fitter=ceres-lm --set hidden=6 --set epochs=5 --set exact_pitch_update=true
+                 --set rollout_episodes=2 --set save_data=false --out ${CMAKE_CURRENT_BINARY_DIR}/lp_ceres)
+set_tests_properties(cli_learn_projections_ceres_exact_pitch_smoke PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "fitter ceres-lm, exact pitch update.*landing agreement: ")
+add_test(NAME cli_learn_projections_rejects_bad_fitter
+         COMMAND vfa_cli learn-projections aircraft --set fitter=newton --out ${CMAKE_CURRENT_BINARY_DIR}/lp_bad_fitter)
+set_tests_properties(cli_learn_projections_rejects_bad_fitter PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "fitter is 'newton': MakeTrainer\\(\\): unknown trainer")
 add_test(NAME cli_learn_projections_rejects_bad_samples
          COMMAND vfa_cli learn-projections aircraft --samples 0 --out ${CMAKE_CURRENT_BINARY_DIR}/lp_bad)
 set_tests_properties(cli_learn_projections_rejects_bad_samples PROPERTIES LABELS smoke
