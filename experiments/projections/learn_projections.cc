@@ -17,7 +17,6 @@
 #include "vfa/forward_exploration.h"
 #include "vfa/learned_projection.h"
 #include "vfa/solvers/make_trainer.h"
-#include "vfa/solvers/rprop_trainer.h"
 #include "vfa/statistics.h"
 
 namespace vfa::experiments {
