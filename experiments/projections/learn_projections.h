@@ -22,7 +22,7 @@ struct LearnProjectionsConfig {
   std::string fitter = "rprop";
   std::string variant = "irprop+";  ///< Rprop variant when fitter is "rprop".
   /// Iterations per network: Rprop epochs or Ceres iterations. 2000 Rprop epochs: the cost
-  /// still falls at 800 and every one-step error drops by 25-35% (docs/learned_projections.md).
+  /// still falls at 800 and every one-step error drops by 24-35% (docs/learned_projections.md).
   int epochs = 2000;
   /// Model knowledge, off by default: alpha_{i+1} = alpha_i + r_i (eq. 18) is applied exactly
   /// outside the networks (ProjectionNetwork::TrainingOptions::known_action_coupling), which
