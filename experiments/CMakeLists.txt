@@ -17,6 +17,9 @@ vfa_set_codegen(vfa_experiments_common)
 
 # The experiments themselves, as a library so tests can run them without the CLI.
 add_library(vfa_experiments STATIC
+  autoland/autoland.cc
+  autoland/autoland_evaluation.cc
+  autoland/autoland_report.cc
   compare_fitters/compare_fitters.cc
   demo/demo.cc
   projections/learn_projections.cc
@@ -28,6 +31,7 @@ vfa_set_codegen(vfa_experiments)
 
 add_executable(vfa_cli
   vfa_main.cc
+  autoland/autoland_command.cc
   compare_fitters/compare_fitters_command.cc
   demo/demo_command.cc
   simulate/simulate_command.cc

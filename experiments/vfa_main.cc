@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "autoland/autoland_command.h"
 #include "compare_fitters/compare_fitters_command.h"
 #include "demo/demo_command.h"
 #include "projections/learn_projections_command.h"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   vfa::experiments::RegisterCompareFittersCommand(&app);
   vfa::experiments::RegisterSimulateCommand(&app);
   vfa::experiments::RegisterLearnProjectionsCommand(&app);
+  vfa::experiments::RegisterAutolandCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,7 @@ vfa_add_library(core
   SOURCES
     src/action_maximizer.cc
     src/atomic_file.cc
+    src/backward_exploration.cc
     src/dynamics.cc
     src/forward_exploration.cc
     src/learned_projection.cc

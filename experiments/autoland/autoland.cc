@@ -1,0 +1,538 @@
+#include "autoland/autoland.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include "autoland/autoland_evaluation.h"
+#include "autoland/autoland_report.h"
+#include "common/config_archive.h"
+#include "common/output.h"
+#include "vfa/atomic_file.h"
+#include "vfa/backward_exploration.h"
+#include "vfa/dynamics/aircraft_controllers.h"
+#include "vfa/dynamics/aircraft_dynamics.h"
+#include "vfa/dynamics/aircraft_model.h"
+#include "vfa/forward_exploration.h"
+#include "vfa/learned_projection.h"
+#include "vfa/rbf_fitter.h"
+#include "vfa/solvers/make_action_maximizer.h"
+#include "vfa/solvers/make_trainer.h"
+#include "vfa/solvers/rprop_trainer.h"
+#include "vfa/structure_adaptation.h"
+#include "vfa/version.h"
+
+namespace vfa::experiments {
+namespace {
+
+using dynamics::AircraftStateFromPaperUnits;
+using dynamics::AircraftStateToPaperUnits;
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+bool Exists(const std::string& path) { return fs::exists(fs::path(path)); }
+
+// The forward model the greedy policy uses and the model backward exploration steps back with.
+struct Projections {
+  std::shared_ptr<const Dynamics> forward;
+  std::shared_ptr<const Dynamics> backward;
+  std::shared_ptr<const LearnedProjection> learned;  // Null for projection=true.
+  nlohmann::json info = nlohmann::json::object();
+};
+
+// projection_data=box: states uniform in the union of table 1's start and target regions (d_h
+// from the ground) widened by 10% of each range, actions uniform in the bounds. No policy at all.
+Box ProjectionDataBox() {
+  const Box start = dynamics::AutolandTask::PaperStartRegion();
+  const Box target = dynamics::AutolandTask::PaperTargetRegion();
+  Eigen::VectorXd lower = AircraftStateToPaperUnits(start.lower.cwiseMin(target.lower));
+  Eigen::VectorXd upper = AircraftStateToPaperUnits(start.upper.cwiseMax(target.upper));
+  lower(dynamics::kDh) = 0.0;
+  const Eigen::VectorXd margin = 0.1 * (upper - lower);
+  lower -= margin;
+  upper += margin;
+  lower(dynamics::kDh) = 0.0;
+  lower(dynamics::kVx) = std::max(lower(dynamics::kVx), 0.0);
+  return Box(AircraftStateFromPaperUnits(lower), AircraftStateFromPaperUnits(upper));
+}
+
+std::vector<int> HiddenSizes(const std::string& text) {
+  std::vector<int> sizes;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) sizes.push_back(std::stoi(item));
+  return sizes;
+}
+
+// Trains P+ and P- on box data (projection_data=box) into dir, learn-projections' training setup.
+nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const std::string& dir) {
+  EnsureDirectory(dir);
+  const auto model = dynamics::MakeAircraftDynamics(c.integrator);
+  TransitionDataset train(5, 2, model->time_step(), model->action_bounds());
+  TransitionDataset test = train;
+  ForwardExplorationOptions options;
+  options.num_transitions = c.samples;
+  options.seed = c.seed;
+  options.actions_per_state = c.actions_per_state;
+  const Box box = ProjectionDataBox();
+  const ForwardExplorationSummary train_summary = ExploreBox(*model, box, options, &train);
+  options.num_transitions = c.test_samples;
+  options.seed = c.seed ^ 0x9e3779b97f4a7c15ULL;
+  ExploreBox(*model, box, options, &test);
+  ProjectionNetwork::TrainingOptions training;
+  training.hidden_layers = HiddenSizes(c.hidden);
+  training.hidden_activation = ActivationFromString(c.activation);
+  training.seed = c.seed;
+  solvers::RpropTrainer::Options rprop;
+  rprop.variant = solvers::RpropVariantFromString(c.variant);
+  rprop.max_iterations = c.epochs;
+  rprop.callbacks.push_back(PrintProgress(std::max(1, c.epochs / 5)));
+  const solvers::RpropTrainer trainer(rprop);
+  nlohmann::json rmse = nlohmann::json::object();
+  for (const auto direction :
+       {ProjectionNetwork::Direction::kForward, ProjectionNetwork::Direction::kInverse}) {
+    const bool forward = direction == ProjectionNetwork::Direction::kForward;
+    TrainerSummary summary;
+    const ProjectionNetwork net = ProjectionNetwork::Train(train, direction, training, trainer, &summary);
+    std::fprintf(stderr, "  %s (box data): %s\n", forward ? "P+" : "P-", summary.BriefReport().c_str());
+    net.Save(dir + (forward ? "/p_plus.txt" : "/p_minus.txt"));
+    Eigen::MatrixXd predicted;
+    net.PredictBatch(forward ? test.states() : test.next_states(), test.actions(), &predicted);
+    const Eigen::MatrixXd truth = forward ? test.next_states() : test.states();
+    std::vector<double> per_dim;
+    for (int k = 0; k < 5; ++k) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(5);
+      e(k) = std::sqrt((predicted.row(k) - truth.row(k)).squaredNorm() / std::max<Eigen::Index>(1, truth.cols()));
+      per_dim.push_back(AircraftStateToPaperUnits(e)(k));
+    }
+    rmse[forward ? "p_plus" : "p_minus"] = per_dim;
+  }
+  return {{"data", "box"}, {"train", train_summary.message}, {"held_out_rmse_paper_units", rmse}};
+}
+
+Projections MakeProjections(const AutolandConfig& config, const std::string& out_dir,
+                            const std::string& load_dir) {
+  Projections p;
+  if (config.projection == "true") {
+    std::shared_ptr<const Dynamics> truth(dynamics::MakeAircraftDynamics(config.integrator));
+    p.forward = truth;
+    p.backward = truth;
+    p.info = {{"source", "true model (ablation: the exact P+ and inverse)"}};
+    return p;
+  }
+  std::string dir = !load_dir.empty() ? load_dir : config.projection_dir;
+  if (dir.empty()) {
+    // Train, or reuse a cache in out_dir/projections made with the same settings.
+    dir = out_dir + "/projections";
+    const nlohmann::json key = {{"projection_data", config.projection_data},
+                                {"projections", ConfigToJson(config.projections)}};
+    const std::string key_path = dir + "/autoland_cache_key.json";
+    const bool cached = Exists(dir + "/p_plus.txt") && Exists(dir + "/p_minus.txt") &&
+                        Exists(key_path) && ReadJsonFile(key_path) == key;
+    if (cached) {
+      std::fprintf(stderr, "[1/5] projections: reusing %s (same settings)\n", dir.c_str());
+      p.info = {{"source", "cache " + dir}};
+    } else {
+      std::fprintf(stderr, "[1/5] projections: forward exploration (%s) and training P+, P-\n",
+                   config.projection_data.c_str());
+      if (config.projection_data == "box") {
+        p.info = TrainProjectionsFromBox(config.projections, dir);
+      } else {
+        const nlohmann::json r = RunLearnProjections(config.projections, dir);
+        p.info = {{"data", "episodes of the reference controller (learn-projections)"},
+                  {"one_step", r["one_step"]},
+                  {"landing_agreement", r["rollouts"]["landing_agreement"]}};
+      }
+      WriteJson(key_path, key);
+    }
+  } else {
+    std::fprintf(stderr, "[1/5] projections: loading %s/p_plus.txt, p_minus.txt\n", dir.c_str());
+    p.info = {{"source", dir}};
+  }
+  auto learned = std::make_shared<const LearnedProjection>(
+      LearnedProjection::Load(dir + "/p_plus.txt", dir + "/p_minus.txt"));
+  learned->forward().Save(out_dir + "/p_plus.txt");
+  learned->inverse().Save(out_dir + "/p_minus.txt");
+  p.learned = learned;
+  p.forward = learned;
+  p.backward = learned;
+  return p;
+}
+
+// Stage 2. Target states: uniform in table 1's target region at touchdown, d_h in
+// [V_h dt, 0] (touchdown is the first step with d_h <= 0). Predecessors must be airborne.
+LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                                  const Projections& p, nlohmann::json* info) {
+  BackwardExploration::Options o;
+  o.num_trajectories = config.trajectories;
+  o.max_steps = config.max_steps_back;
+  o.gamma = config.gamma;
+  o.action_policy = BackwardActionPolicyFromString(config.action_policy);
+  o.persistence = config.persistence;
+  o.record_every = config.record_every;
+  o.retries = config.retries;
+  o.backtrack_steps = config.backtrack_steps;
+  o.restart_probability = config.restart_probability;
+  o.restart_tournament = config.restart_tournament;
+  o.bias_probability = config.bias_probability;
+  o.bias_candidates = config.bias_candidates;
+  // The guide of restarts and biased steps: table 1's start region (the task's definition).
+  o.bias_region = task.options().start_region;
+  o.max_backtracks = config.max_backtracks;
+  o.seed = config.seed;
+  Box box = task.options().state_box;
+  box.lower(dynamics::kDh) = 0.0;
+  if (config.backward_box == "domain" && p.learned != nullptr) {
+    const Box& domain = p.learned->inverse().domain();
+    box = Box(box.lower.cwiseMax(domain.lower), box.upper.cwiseMin(domain.upper));
+  }
+  o.state_box = box;
+  if (config.keep == "start-region") {
+    o.reach_region = task.options().start_region;
+    o.stop_at_reach_region = true;
+  }
+  const Box target = task.options().target_region;
+  const double dt = p.backward->time_step();
+  auto sample = [target, dt](Rng* rng) {
+    Eigen::VectorXd z(5);
+    for (int i = 0; i < 5; ++i) z(i) = Uniform(target.lower(i), target.upper(i), rng);
+    z(dynamics::kDh) = Uniform(std::min(z(dynamics::kVh) * dt, 0.0), 0.0, rng);
+    return z;
+  };
+  auto airborne = [](CRef z) { return z(dynamics::kDh) > 0.0; };
+  LabelledPatterns patterns;
+  const BackwardExploration::Summary s =
+      BackwardExploration(o).Run(*p.backward, sample, airborne, &patterns);
+  std::fprintf(stderr, "[2/5] backward exploration: %s\n", s.message.c_str());
+  int in_start = 0;
+  for (int j = 0; j < patterns.size(); ++j) {
+    in_start += task.options().start_region.Contains(patterns.states.col(j));
+  }
+  *info = {{"message", s.message},          {"trajectories", s.trajectories},
+           {"kept_trajectories", s.kept_trajectories}, {"patterns", s.patterns},
+           {"steps", s.steps}, {"retries", s.retries}, {"backtracks", s.backtracks},
+           {"restarts", s.restarts}, {"biased_steps", s.biased_steps},              {"ended_no_predecessor", s.ended_no_predecessor},
+           {"ended_left_box", s.ended_left_box}, {"ended_max_steps", s.ended_max_steps},
+           {"ended_in_start_region", s.ended_in_reach_region},
+           {"longest_kept", s.longest_kept}, {"patterns_in_start_region", in_start}};
+  return patterns;
+}
+
+// Stage 3: neurons on patterns, RbfFitter (merge/prune/insert) with the named trainer.
+RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns& all,
+                            nlohmann::json* info) {
+  if (all.size() == 0) {
+    throw std::runtime_error("autoland: backward exploration produced no patterns");
+  }
+  // A seeded random subset of max_patterns patterns (partial Fisher-Yates).
+  std::vector<int> index(all.size());
+  for (int j = 0; j < all.size(); ++j) index[j] = j;
+  const int count = std::min(all.size(), config.max_patterns);
+  Rng rng(config.seed ^ 0xf17ULL);
+  for (int j = 0; j < count; ++j) {
+    const int pick = j + static_cast<int>(Uniform01(&rng) * (all.size() - j));
+    std::swap(index[j], index[std::min(pick, all.size() - 1)]);
+  }
+  std::sort(index.begin(), index.begin() + count);
+  Eigen::MatrixXd points(5, count);
+  Eigen::VectorXd targets(count);
+  for (int j = 0; j < count; ++j) {
+    points.col(j) = all.states.col(index[j]);
+    targets(j) = all.values(index[j]);
+  }
+  RbfNetwork network(5);
+  Eigen::VectorXd low = points.rowwise().minCoeff(), high = points.rowwise().maxCoeff();
+  const Eigen::VectorXd pad = (0.01 * (high - low)).cwiseMax(1e-6);
+  network.set_input_scaling(Box(low - pad, high + pad));
+  NeuronPlacement placement;
+  placement.count = std::min(config.neurons, count);
+  placement.sigma = config.sigma;
+  PlaceNeuronsOnPatterns(placement, points, targets, &network);
+  solvers::TrainerSettings settings;
+  settings.max_iterations = config.epochs;
+  const auto trainer = solvers::MakeTrainer(config.fitter, settings);
+  RbfFitter::Options fit;
+  fit.max_rounds = config.rounds;
+  fit.insert_sigma = config.insert_sigma;
+  fit.max_neurons = config.max_neurons;
+  const RbfFitter::Summary s = RbfFitter(fit).Fit(*trainer, points, targets, &network);
+  std::fprintf(stderr, "[3/5] value function (%s, %d patterns): %s\n", config.fitter.c_str(),
+               count, s.BriefReport().c_str());
+  *info = {{"patterns", count},          {"fitter", config.fitter},
+           {"initial_neurons", s.initial_neurons}, {"neurons", s.final_neurons},
+           {"initial_rmse", s.initial_rmse}, {"final_rmse", s.final_rmse},
+           {"rounds", s.rounds},         {"epochs", s.epochs},
+           {"merged", s.merged},         {"pruned", s.pruned},
+           {"inserted", s.inserted},     {"report", s.BriefReport()}};
+  return network;
+}
+
+// Medians of (alpha, V_x, V_h) in paper units over the patterns with steps in [lo, hi).
+Eigen::VectorXd SliceAt(const LabelledPatterns& p, int lo, int hi) {
+  Eigen::VectorXd out(3);
+  for (int d = 0; d < 3; ++d) {
+    std::vector<double> v;
+    for (int j = 0; j < p.size(); ++j) {
+      if (p.steps(j) >= lo && p.steps(j) < hi) {
+        v.push_back(AircraftStateToPaperUnits(p.states.col(j))(2 + d));
+      }
+    }
+    if (v.empty()) {
+      out(d) = (d == 0 ? 5.0 : d == 1 ? 400.0 : -50.0);
+      continue;
+    }
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    out(d) = v[v.size() / 2];
+  }
+  return out;
+}
+
+}  // namespace
+
+bool AutolandConfig::IsValid(std::string* error) const {
+  std::ostringstream out;
+  std::string detail;
+  dynamics::AircraftIntegrator unused{};
+  auto one_of = [](const std::string& v, std::initializer_list<const char*> names) {
+    for (const char* n : names) {
+      if (v == n) return true;
+    }
+    return false;
+  };
+  if (runs < 1) {
+    out << "runs is " << runs << ", expected >= 1";
+  } else if (!dynamics::FromString(integrator, &unused)) {
+    out << "integrator is '" << integrator << "', expected euler or cvode";
+  } else if (threads < 0) {
+    out << "threads is " << threads << ", expected >= 0";
+  } else if (traces < 0) {
+    out << "traces is " << traces << ", expected >= 0";
+  } else if (!one_of(projection, {"learned", "true"})) {
+    out << "projection is '" << projection << "', expected learned or true";
+  } else if (!one_of(projection_data, {"episodes", "box"})) {
+    out << "projection_data is '" << projection_data << "', expected episodes or box";
+  } else if (!projections.IsValid(&detail)) {
+    out << "projections." << detail;
+  } else if (trajectories < 1) {
+    out << "trajectories is " << trajectories << ", expected >= 1";
+  } else if (max_steps_back < 1) {
+    out << "max_steps_back is " << max_steps_back << ", expected >= 1";
+  } else if (!(gamma > 0 && gamma <= 1)) {
+    out << "gamma is " << gamma << ", expected in (0, 1]";
+  } else if (!one_of(action_policy, {"random", "persistent"})) {
+    out << "action_policy is '" << action_policy << "', expected random or persistent";
+  } else if (!(persistence >= 0 && persistence <= 1)) {
+    out << "persistence is " << persistence << ", expected in [0, 1]";
+  } else if (!one_of(backward_box, {"task", "domain"})) {
+    out << "backward_box is '" << backward_box << "', expected task or domain";
+  } else if (!one_of(keep, {"all", "start-region"})) {
+    out << "keep is '" << keep << "', expected all or start-region";
+  } else if (retries < 0 || backtrack_steps < 0 || max_backtracks < 0) {
+    out << "retries, backtrack_steps and max_backtracks must be >= 0";
+  } else if (!(restart_probability >= 0 && restart_probability <= 1) ||
+             !(bias_probability >= 0 && bias_probability <= 1)) {
+    out << "restart_probability and bias_probability must lie in [0, 1]";
+  } else if (restart_tournament < 1 || bias_candidates < 1) {
+    out << "restart_tournament and bias_candidates must be >= 1";
+  } else if (record_every < 1) {
+    out << "record_every is " << record_every << ", expected >= 1";
+  } else if (max_patterns < 1 || neurons < 1 || epochs < 1 || rounds < 1 || max_neurons < 1) {
+    out << "max_patterns, neurons, epochs, rounds and max_neurons must be >= 1";
+  } else if (!(sigma > 0) || !(insert_sigma > 0)) {
+    out << "sigma and insert_sigma must be > 0";
+  } else if (!task.IsValid(&detail)) {
+    out << "task." << detail;
+  } else {
+    try {
+      solvers::MakeTrainer(fitter, {});
+    } catch (const std::exception& e) {
+      out << "fitter: " << e.what();
+    }
+    try {
+      solvers::MakeActionMaximizer(argmax);
+    } catch (const std::exception& e) {
+      out << (out.tellp() > 0 ? "; " : "") << "argmax: " << e.what();
+    }
+    if (out.tellp() == 0) return true;
+  }
+  if (error != nullptr) *error = out.str();
+  return false;
+}
+
+nlohmann::json SavedAutolandConfig(const std::string& dir) {
+  const nlohmann::json saved = ReadJsonFile(dir + "/config.json");
+  if (!saved.contains("config") || !saved["config"].is_object()) {
+    throw std::runtime_error(dir + "/config.json has no \"config\" object");
+  }
+  return saved["config"];
+}
+
+nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_dir,
+                           const std::string& load_dir) {
+  std::string error;
+  if (!config.IsValid(&error)) throw std::invalid_argument("autoland: invalid config: " + error);
+  EnsureDirectory(out_dir);
+  const Clock::time_point begin = Clock::now();
+  nlohmann::json seconds = nlohmann::json::object();
+  const dynamics::AutolandTask task(config.task.ToOptions());
+  AutolandConfig copy = config;
+  WriteJson(out_dir + "/config.json", {{"config", ConfigToJson(copy)},
+                                       {"load", load_dir},
+                                       {"build", BuildInfo()}});
+
+  Clock::time_point t0 = Clock::now();
+  const Projections projections = MakeProjections(config, out_dir, load_dir);
+  seconds["projections"] = Seconds(t0);
+
+  nlohmann::json backward_info = nlohmann::json::object(), fit_info = nlohmann::json::object();
+  LabelledPatterns patterns;
+  std::shared_ptr<RbfNetwork> value_function;
+  if (!load_dir.empty()) {
+    std::fprintf(stderr, "[2/5] [3/5] loading %s/value_function.txt\n", load_dir.c_str());
+    value_function = std::make_shared<RbfNetwork>(RbfNetwork::Load(load_dir + "/value_function.txt"));
+    fit_info = {{"source", load_dir}, {"neurons", value_function->num_neurons()}};
+  } else {
+    t0 = Clock::now();
+    patterns = ExploreBackwards(config, task, projections, &backward_info);
+    seconds["backward_exploration"] = Seconds(t0);
+    t0 = Clock::now();
+    value_function = std::make_shared<RbfNetwork>(FitValueFunction(config, patterns, &fit_info));
+    seconds["value_fit"] = Seconds(t0);
+  }
+  value_function->Save(out_dir + "/value_function.txt");
+
+  t0 = Clock::now();
+  std::fprintf(stderr, "[4/5] [5/5] greedy policy (argmax %s, %s P+) on the true simulator (%s), "
+               "%d runs\n", config.argmax.c_str(), config.projection.c_str(),
+               config.integrator.c_str(), config.runs);
+  const std::unique_ptr<dynamics::AircraftDynamics> truth =
+      dynamics::MakeAircraftDynamics(config.integrator);
+  const std::vector<Eigen::VectorXd> starts = EvaluationStarts(task, config.runs, config.eval_seed);
+  const GreedyController greedy(projections.forward, value_function, config.argmax);
+  const std::vector<dynamics::AutolandEpisode> episodes =
+      FlyEpisodes(*truth, task, greedy, starts, config.eval_seed, config.threads, config.traces,
+                  "greedy");
+  seconds["evaluation"] = Seconds(t0);
+
+  nlohmann::json results = EpisodeStatistics(episodes);
+  results["paper_claim"] = "in more than 500 runs it always attracted the aircraft and led it "
+                           "towards the target (section 4.2)";
+  std::vector<std::string> baseline_names;
+  std::vector<std::vector<dynamics::AutolandEpisode>> baseline_episodes;
+  if (config.baselines) {
+    t0 = Clock::now();
+    const Box& bounds = truth->action_bounds();
+    std::vector<std::pair<std::string, std::unique_ptr<dynamics::AircraftController>>> policies;
+    policies.emplace_back("random", std::make_unique<dynamics::RandomController>(bounds));
+    policies.emplace_back("constant", std::make_unique<dynamics::ConstantController>(
+                                          bounds, Eigen::VectorXd::Zero(2)));
+    policies.emplace_back("reference",
+                          std::make_unique<dynamics::ReferenceController>(truth->model()));
+    nlohmann::json baselines = nlohmann::json::object();
+    for (auto& [name, policy] : policies) {
+      baseline_episodes.push_back(FlyEpisodes(*truth, task, *policy, starts, config.eval_seed,
+                                              config.threads, 0, name));
+      baseline_names.push_back(name);
+      baselines[name] = EpisodeStatistics(baseline_episodes.back());
+    }
+    results["baselines"] = baselines;
+    seconds["baselines"] = Seconds(t0);
+  }
+  results["projections"] = projections.info;
+  results["backward_exploration"] = backward_info;
+  results["value_function"] = fit_info;
+  results["neurons"] = value_function->num_neurons();
+  results["patterns"] = fit_info.value("patterns", 0);
+  results["argmax"] = config.argmax;
+  results["projection"] = config.projection;
+  results["integrator"] = config.integrator;
+  results["eval_seed"] = config.eval_seed;
+  results["seed"] = config.seed;
+
+  WriteEpisodesCsv(out_dir + "/episodes.csv", episodes, baseline_names, baseline_episodes);
+  for (int k = 0; k < std::min<int>(config.traces, static_cast<int>(episodes.size())); ++k) {
+    WriteFileAtomically(out_dir + "/episode_" + std::to_string(k) + ".csv",
+                        dynamics::AutolandEpisodeCsv(episodes[k]));
+  }
+  std::vector<Eigen::VectorXd> slices;
+  std::vector<std::string> titles;
+  auto slice_title = [](const char* what, const Eigen::VectorXd& s) {
+    char text[160];
+    std::snprintf(text, sizeof(text), "%s: alpha %.1f deg, V_x %.0f km/h, V_h %.0f km/h", what,
+                  s(0), s(1), s(2));
+    return std::string(text);
+  };
+  if (patterns.size() > 0) {
+    slices = {SliceAt(patterns, 0, 100), SliceAt(patterns, 150, 1 << 30)};
+    titles = {slice_title("near (k < 100)", slices[0]), slice_title("far (k >= 150)", slices[1])};
+  } else {
+    slices = {(Eigen::VectorXd(3) << 5.0, 300.0, -30.0).finished(),
+              (Eigen::VectorXd(3) << 0.0, 600.0, -50.0).finished()};
+    titles = {slice_title("slice", slices[0]), slice_title("slice", slices[1])};
+  }
+  WriteValueSlices(out_dir + "/value_slices.svg", *value_function, slices, titles);
+  WriteTrajectoryPlots(out_dir, episodes, patterns.size() > 0 ? &patterns : nullptr);
+  seconds["total"] = Seconds(begin);
+  results["seconds"] = seconds;
+  WriteJson(out_dir + "/results.json", results);
+  return results;
+}
+
+std::string AutolandSummaryText(const nlohmann::json& r) {
+  std::ostringstream out;
+  char line[512];
+  auto rate_line = [&line](const char* name, const nlohmann::json& s) {
+    std::snprintf(line, sizeof(line), "  %-10s %4d / %-4d = %.3f  (95%% Wilson [%.3f, %.3f])",
+                  name, s["successes"].get<int>(), s["runs"].get<int>(),
+                  s["success_rate"].get<double>(), s["ci95_low"].get<double>(),
+                  s["ci95_high"].get<double>());
+    std::string text = line;
+    text += "  outcomes:";
+    for (const auto& [k, v] : s["outcomes"].items()) {
+      if (v.get<int>() > 0) text += " " + k + " " + std::to_string(v.get<int>());
+    }
+    return text + "\n";
+  };
+  out << "vfa autoland: greedy policy a = argmax V(P+(z, a)) (" << r["projection"].get<std::string>()
+      << " P+, argmax " << r["argmax"].get<std::string>() << ") on the true simulator ("
+      << r["integrator"].get<std::string>() << "), eval seed " << r["eval_seed"].get<std::uint64_t>()
+      << "\n";
+  out << rate_line("greedy", r);
+  out << "  paper:     " << r["paper_claim"].get<std::string>() << "\n";
+  if (r.contains("baselines")) {
+    out << "baselines on the same starts:\n";
+    for (const auto& [name, s] : r["baselines"].items()) out << rate_line(name.c_str(), s);
+  }
+  const nlohmann::json& td = r["touchdown"];
+  if (td["count"].get<int>() > 0) {
+    out << "greedy touchdowns (" << td["count"].get<int>()
+        << "), mean [min, max] in km, km, deg, km/h, km/h:";
+    for (int k = 0; k < 5; ++k) {
+      std::snprintf(line, sizeof(line), " %.3g [%.3g, %.3g]", td["mean"][k].get<double>(),
+                    td["min"][k].get<double>(), td["max"][k].get<double>());
+      out << line;
+    }
+    out << "\n";
+  }
+  std::snprintf(line, sizeof(line), "mean steps %.1f, neurons %d, patterns %d\n",
+                r["mean_steps"].get<double>(), r["neurons"].get<int>(), r["patterns"].get<int>());
+  out << line;
+  out << "stage times [s]:";
+  for (const auto& [k, v] : r["seconds"].items()) {
+    std::snprintf(line, sizeof(line), " %s %.1f", k.c_str(), v.get<double>());
+    out << line;
+  }
+  out << "\n";
+  return out.str();
+}
+
+}  // namespace vfa::experiments

@@ -1,0 +1,122 @@
+#pragma once
+
+// Configuration of `vfa autoland` (docs/autoland.md): the method of the paper end to end on the
+// aircraft (section 4.2). One field list; nested keys `projections.*` (the learn-projections
+// config, reused as is) and `task.*` (table 1 regions, state box, step limit).
+
+#include <cstdint>
+#include <string>
+
+#include "common/aircraft_config.h"
+#include "common/prefixed_archive.h"
+#include "projections/learn_projections.h"
+
+namespace vfa::experiments {
+
+struct AutolandConfig {
+  // Stage 5: evaluation on the true simulator.
+  int runs = 500;                 ///< Evaluation episodes.
+  std::uint64_t eval_seed = 1;    ///< Seeds the evaluation starts only (never used in training).
+  std::string integrator = "euler";  ///< The true simulator for evaluation.
+  int threads = 0;                ///< Evaluation threads; 0 = hardware concurrency.
+  bool baselines = true;          ///< Random, constant and reference policies on the same starts.
+  int traces = 4;                 ///< Evaluation episodes (the first ones) kept for plots.
+
+  // Stage 1: the projections.
+  std::string projection = "learned";      ///< learned | true (the true P+/P-: an ablation).
+  std::string projection_data = "episodes";///< episodes (reference-controller runs) | box.
+  std::string projection_dir;     ///< Load p_plus.txt / p_minus.txt from here instead of training.
+  LearnProjectionsConfig projections = DefaultProjections();
+
+  // Stage 2: backward exploration.
+  int trajectories = 2000;        ///< Backward trajectories (restarts from target states).
+  int max_steps_back = 400;       ///< K.
+  double gamma = 0.985;           ///< Discount of eq. 2 (0.985^300 = 0.011).
+  std::string action_policy = "persistent";  ///< random | persistent.
+  double persistence = 0.95;      ///< Probability of keeping the previous backward action.
+  std::string backward_box = "task";  ///< task (the task's state box, airborne) | domain (and P-'s data box).
+  std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
+  int retries = 20;               ///< New random actions tried before a trajectory ends.
+  int backtrack_steps = 3;        ///< On a dead end, back up this many states and explore anew.
+  int max_backtracks = 300;       ///< Per trajectory.
+  double restart_probability = 0.8;  ///< Start from a labelled state (eq. 2) instead of a target.
+  int restart_tournament = 8;     ///< Labelled states compared per restart.
+  double bias_probability = 0.0;  ///< Steps that take the predecessor closest to the start region.
+  int bias_candidates = 10;
+  int record_every = 2;           ///< Keep every k-th backward state as a pattern.
+
+  // Stage 3: the value function.
+  std::string fitter = "irprop+"; ///< MakeTrainer name.
+  int max_patterns = 12000;       ///< Random subset of the patterns used for the fit.
+  int neurons = 400;              ///< Initial neurons, placed on patterns.
+  double sigma = 0.08;            ///< Initial width, feature space (the pattern box scaled to [0, 1]^5).
+  int epochs = 150;               ///< Trainer iterations per round.
+  int rounds = 4;                 ///< Train / merge / prune / insert rounds.
+  double insert_sigma = 0.05;
+  int max_neurons = 800;
+
+  // Stage 4: the greedy policy.
+  std::string argmax = "grid-40"; ///< MakeActionMaximizer name.
+
+  std::uint64_t seed = 1;         ///< Seeds projections, backward exploration and the fit.
+  AutolandTaskConfig task;
+
+  static LearnProjectionsConfig DefaultProjections() {
+    LearnProjectionsConfig c;
+    c.save_data = false;
+    return c;
+  }
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("runs", &runs, "evaluation episodes on the true simulator");
+    a->Visit("eval_seed", &eval_seed, "seed of the evaluation starts (never used in training)");
+    a->Visit("integrator", &integrator, "true simulator for evaluation: euler or cvode");
+    a->Visit("threads", &threads, "evaluation threads (0 = all cores)");
+    a->Visit("baselines", &baselines, "also fly random, constant and reference policies");
+    a->Visit("traces", &traces, "evaluation episodes kept for the trajectory plots");
+    a->Visit("projection", &projection, "P+/P- used by the method: learned or true (ablation)");
+    a->Visit("projection_data", &projection_data,
+             "forward exploration for the learned projections: episodes (along reference-"
+             "controller landings, learn-projections) or box (uniform states, random actions)");
+    a->Visit("projection_dir", &projection_dir,
+             "load p_plus.txt and p_minus.txt from this directory instead of training");
+    SerializeNested(a, "projections", &projections);
+    a->Visit("trajectories", &trajectories, "backward trajectories from target states");
+    a->Visit("max_steps_back", &max_steps_back, "K: longest backward trajectory");
+    a->Visit("gamma", &gamma, "discount of eq. 2 (V = gamma^k)");
+    a->Visit("action_policy", &action_policy, "backward exploration actions: random or persistent");
+    a->Visit("persistence", &persistence, "probability of keeping the previous backward action");
+    a->Visit("backward_box", &backward_box,
+             "predecessors must stay in: task (state box, airborne) or domain (also P-'s data box)");
+    a->Visit("keep", &keep, "backward trajectories kept: all or start-region (those entering it)");
+    a->Visit("retries", &retries,
+             "new random actions tried when a predecessor is missing or inadmissible");
+    a->Visit("backtrack_steps", &backtrack_steps,
+             "on a dead end, back up this many states (0 = end the trajectory)");
+    a->Visit("max_backtracks", &max_backtracks, "backtracks per backward trajectory");
+    a->Visit("restart_probability", &restart_probability,
+             "backward trajectories started from a labelled state (the closest to the start "
+             "region of restart_tournament) instead of a target state");
+    a->Visit("restart_tournament", &restart_tournament, "labelled states compared per restart");
+    a->Visit("bias_probability", &bias_probability,
+             "backward steps that take the predecessor closest to the start region");
+    a->Visit("bias_candidates", &bias_candidates, "actions compared by a biased step");
+    a->Visit("record_every", &record_every, "keep every k-th backward state as a pattern");
+    a->Visit("fitter", &fitter, "value function trainer: rprop+, rprop-, irprop+, irprop-, "
+                                "ceres-lm[:solver[:layout]], ceres-dogleg[...]");
+    a->Visit("max_patterns", &max_patterns, "random subset of the patterns used for the fit");
+    a->Visit("neurons", &neurons, "initial RBF neurons, placed on patterns");
+    a->Visit("sigma", &sigma, "initial RBF width (feature space, pattern box = [0, 1]^5)");
+    a->Visit("epochs", &epochs, "trainer iterations per structure-adaptation round");
+    a->Visit("rounds", &rounds, "train/merge/prune/insert rounds");
+    a->Visit("insert_sigma", &insert_sigma, "width of inserted neurons");
+    a->Visit("max_neurons", &max_neurons, "never insert beyond this many neurons");
+    a->Visit("argmax", &argmax, "action maximiser: grid-N, grid+previous-N, random-N, nlopt:ALG");
+    a->Visit("seed", &seed, "seed of projections, backward exploration and fit");
+    SerializeNested(a, "task", &task);
+  }
+  bool IsValid(std::string* error) const;
+};
+
+}  // namespace vfa::experiments

@@ -1,0 +1,169 @@
+#include "autoland/autoland_evaluation.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+
+#include "vfa/assert.h"
+#include "vfa/dynamics/aircraft_model.h"
+#include "vfa/projected_value.h"
+#include "vfa/random.h"
+#include "vfa/solvers/make_action_maximizer.h"
+#include "vfa/statistics.h"
+
+namespace vfa::experiments {
+
+GreedyController::GreedyController(std::shared_ptr<const Dynamics> projection,
+                                   std::shared_ptr<const RbfNetwork> value_function,
+                                   std::string argmax)
+    : AircraftController(projection ? projection->action_bounds() : Box()),
+      projection_(std::move(projection)),
+      value_function_(std::move(value_function)),
+      argmax_name_(std::move(argmax)) {
+  VFA_THROW_UNLESS(projection_ != nullptr && value_function_ != nullptr,
+                   "GreedyController(): null projection or value function");
+  VFA_THROW_UNLESS(value_function_->dim() == projection_->state_size(),
+                   "GreedyController(): the value function has dimension "
+                       << value_function_->dim() << ", the state has " << projection_->state_size());
+  argmax_ = solvers::MakeActionMaximizer(argmax_name_);
+}
+
+void GreedyController::Reset() {
+  has_previous_ = false;
+  failed_decisions_ = 0;
+}
+
+std::unique_ptr<dynamics::AircraftController> GreedyController::Clone() const {
+  return std::make_unique<GreedyController>(std::shared_ptr<const Dynamics>(projection_->Clone()),
+                                            value_function_, argmax_name_);
+}
+
+void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::VectorXd* action) {
+  const Box& bounds = action_bounds();
+  if (!has_previous_) previous_ = 0.5 * (bounds.lower + bounds.upper);
+  const ProjectedValue q(*projection_, *value_function_, state);
+  const ActionChoice choice = argmax_->Maximize(q, has_previous_ ? &previous_ : nullptr);
+  if (choice.ok) {
+    *action = choice.action;
+  } else {
+    *action = previous_;
+    ++failed_decisions_;
+  }
+  previous_ = *action;
+  has_previous_ = true;
+}
+
+std::vector<Eigen::VectorXd> EvaluationStarts(const dynamics::AutolandTask& task, int runs,
+                                              std::uint64_t seed) {
+  std::vector<Eigen::VectorXd> starts;
+  for (int k = 0; k < runs; ++k) {
+    std::seed_seq seeds{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                        0x5eedu, static_cast<std::uint32_t>(k)};
+    Rng rng(seeds);
+    starts.push_back(task.SampleStart(&rng));
+  }
+  return starts;
+}
+
+std::vector<dynamics::AutolandEpisode> FlyEpisodes(const Dynamics& truth,
+                                                   const dynamics::AutolandTask& task,
+                                                   const dynamics::AircraftController& controller,
+                                                   const std::vector<Eigen::VectorXd>& starts,
+                                                   std::uint64_t seed, int threads, int traces,
+                                                   const std::string& label) {
+  const int runs = static_cast<int>(starts.size());
+  int workers = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
+  workers = std::max(1, std::min(workers, runs));
+  std::vector<dynamics::AutolandEpisode> episodes(starts.size());
+  std::atomic<int> next{0}, done{0};
+  std::mutex error_mutex;
+  std::string error;
+  const int report_every = std::max(1, runs / 10);
+  auto work = [&]() {
+    try {
+      const std::unique_ptr<Dynamics> model = truth.Clone();
+      const std::unique_ptr<dynamics::AircraftController> policy = controller.Clone();
+      for (int k = next++; k < runs; k = next++) {
+        std::seed_seq seeds{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                            0xe1u, static_cast<std::uint32_t>(k)};
+        Rng rng(seeds);
+        episodes[k] = dynamics::RunAutolandEpisode(*model, task, policy.get(), starts[k], &rng,
+                                                   k < traces);
+        const int finished = ++done;
+        if (finished % report_every == 0 || finished == runs) {
+          std::fprintf(stderr, "  %s: %d/%d episodes\n", label.c_str(), finished, runs);
+        }
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (error.empty()) error = e.what();
+      next = runs;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (!error.empty()) throw std::runtime_error("FlyEpisodes(" + label + "): " + error);
+  return episodes;
+}
+
+nlohmann::json EpisodeStatistics(const std::vector<dynamics::AutolandEpisode>& episodes) {
+  const int runs = static_cast<int>(episodes.size());
+  nlohmann::json outcomes = nlohmann::json::object();
+  for (const dynamics::AutolandOutcome o : dynamics::kAutolandEndings) outcomes[ToString(o)] = 0;
+  int successes = 0;
+  double steps = 0, landed_steps = 0;
+  int min_landed = std::numeric_limits<int>::max(), max_landed = -1;
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(5);
+  Eigen::VectorXd low = Eigen::VectorXd::Constant(5, std::numeric_limits<double>::infinity());
+  Eigen::VectorXd high = -low;
+  int touchdowns = 0;
+  for (const dynamics::AutolandEpisode& e : episodes) {
+    const std::string name = ToString(e.outcome);
+    outcomes[name] = outcomes[name].get<int>() + 1;
+    steps += e.steps;
+    if (e.outcome == dynamics::AutolandOutcome::kLanded) {
+      ++successes;
+      landed_steps += e.steps;
+      min_landed = std::min(min_landed, e.steps);
+      max_landed = std::max(max_landed, e.steps);
+    }
+    if (e.outcome == dynamics::AutolandOutcome::kLanded ||
+        e.outcome == dynamics::AutolandOutcome::kCrashed) {
+      const Eigen::VectorXd paper = dynamics::AircraftStateToPaperUnits(e.final_state);
+      sum += paper;
+      low = low.cwiseMin(paper);
+      high = high.cwiseMax(paper);
+      ++touchdowns;
+    }
+  }
+  const Interval ci = WilsonInterval95(successes, std::max(runs, 1));
+  auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+  nlohmann::json touchdown = {{"count", touchdowns},
+                              {"units", {"km", "km", "deg", "km/h", "km/h"}}};
+  if (touchdowns > 0) {
+    touchdown["mean"] = vec(sum / touchdowns);
+    touchdown["min"] = vec(low);
+    touchdown["max"] = vec(high);
+  }
+  return {{"runs", runs},
+          {"successes", successes},
+          {"success_rate", runs > 0 ? static_cast<double>(successes) / runs : 0.0},
+          {"ci95_low", ci.lower},
+          {"ci95_high", ci.upper},
+          {"outcomes", outcomes},
+          {"mean_steps", runs > 0 ? steps / runs : 0.0},
+          {"mean_landed_steps", successes > 0 ? landed_steps / successes : -1.0},
+          {"min_landed_steps", successes > 0 ? min_landed : -1},
+          {"max_landed_steps", max_landed},
+          {"touchdown", touchdown}};
+}
+
+}  // namespace vfa::experiments

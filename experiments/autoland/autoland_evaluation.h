@@ -1,0 +1,68 @@
+#pragma once
+
+// Stage 4 and 5 of `vfa autoland`: the greedy policy of eq. 3 as an AircraftController, and
+// seeded, threaded episodes on the true simulator with their statistics.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "vfa/action_maximizer.h"
+#include "vfa/dynamics.h"
+#include "vfa/dynamics/aircraft_controllers.h"
+#include "vfa/dynamics/autoland.h"
+#include "vfa/dynamics/autoland_episodes.h"
+#include "vfa/rbf_network.h"
+
+namespace vfa::experiments {
+
+/// a = argmax_a V(P+(z, a)) (eq. 3) with any forward model (the learned P+ by default) and a
+/// maximiser by name. If no candidate has a finite value, it keeps the previous action (the
+/// bounds' midpoint at the first step) and counts the decision as failed.
+class GreedyController final : public dynamics::AircraftController {
+ public:
+  /// @throws std::invalid_argument on null pointers, mismatched sizes or an unknown argmax name.
+  GreedyController(std::shared_ptr<const Dynamics> projection,
+                   std::shared_ptr<const RbfNetwork> value_function, std::string argmax);
+  std::string name() const override { return "greedy"; }
+  void Reset() override;
+  std::unique_ptr<dynamics::AircraftController> Clone() const override;
+  int failed_decisions() const { return failed_decisions_; }
+
+ private:
+  void DoAct(CRef state, std::mt19937_64* rng, Eigen::VectorXd* action) override;
+
+  std::shared_ptr<const Dynamics> projection_;  // Clone()d per controller (thread safety).
+  std::shared_ptr<const RbfNetwork> value_function_;
+  std::string argmax_name_;
+  std::unique_ptr<ActionMaximizer> argmax_;
+  Eigen::VectorXd previous_;
+  bool has_previous_ = false;
+  int failed_decisions_ = 0;
+};
+
+/// Start states of the evaluation: start k is task.SampleStart(Rng(seed_seq{seed, 0x5eed, k})),
+/// so they depend on nothing but the evaluation seed.
+std::vector<Eigen::VectorXd> EvaluationStarts(const dynamics::AutolandTask& task, int runs,
+                                              std::uint64_t seed);
+
+/// Flies one episode per start with clones of `controller` and `truth` on `threads` threads
+/// (0 = hardware concurrency); episode k's controller rng is Rng(seed_seq{seed, 0xe1, k}), so the
+/// result does not depend on the thread count. The first `traces` episodes are traced.
+/// `label` names the policy in the progress lines on stderr.
+std::vector<dynamics::AutolandEpisode> FlyEpisodes(const Dynamics& truth,
+                                                   const dynamics::AutolandTask& task,
+                                                   const dynamics::AircraftController& controller,
+                                                   const std::vector<Eigen::VectorXd>& starts,
+                                                   std::uint64_t seed, int threads, int traces,
+                                                   const std::string& label);
+
+/// success_rate, successes, runs, ci95_low/high, outcomes (every ending), mean_steps, steps of
+/// landed episodes, and touchdown statistics (mean/min/max per state component, paper units).
+nlohmann::json EpisodeStatistics(const std::vector<dynamics::AutolandEpisode>& episodes);
+
+}  // namespace vfa::experiments

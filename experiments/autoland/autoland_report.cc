@@ -1,0 +1,150 @@
+#include "autoland/autoland_report.h"
+
+#include <algorithm>
+
+#include "common/output.h"
+#include "common/svg_plot.h"
+#include "vfa/assert.h"
+#include "vfa/atomic_file.h"
+#include "vfa/dynamics/aircraft_model.h"
+
+namespace vfa::experiments {
+namespace {
+
+using dynamics::AircraftActionToPaperUnits;
+using dynamics::AircraftStateToPaperUnits;
+
+const char* const kStateNames[] = {"d_x_km", "d_h_km", "alpha_deg", "v_x_kmh", "v_h_kmh"};
+
+}  // namespace
+
+int OutcomeCode(dynamics::AutolandOutcome outcome) {
+  int code = 1;
+  for (const dynamics::AutolandOutcome o : dynamics::kAutolandEndings) {
+    if (o == outcome) return code;
+    ++code;
+  }
+  return 0;  // kInFlight: never the end of an episode.
+}
+
+void WriteEpisodesCsv(const std::string& path,
+                      const std::vector<dynamics::AutolandEpisode>& greedy,
+                      const std::vector<std::string>& baseline_names,
+                      const std::vector<std::vector<dynamics::AutolandEpisode>>& baselines) {
+  VFA_THROW_UNLESS(baseline_names.size() == baselines.size(),
+                   "WriteEpisodesCsv(): " << baseline_names.size() << " names for "
+                                          << baselines.size() << " baselines");
+  std::vector<std::string> header = {"run"};
+  for (const char* name : kStateNames) header.push_back(std::string("start_") + name);
+  header.push_back("outcome");
+  header.push_back("steps");
+  for (const char* name : kStateNames) header.push_back(std::string("final_") + name);
+  for (const std::string& name : baseline_names) header.push_back(name + "_outcome");
+  std::vector<std::vector<double>> rows;
+  for (std::size_t k = 0; k < greedy.size(); ++k) {
+    const dynamics::AutolandEpisode& e = greedy[k];
+    std::vector<double> row = {static_cast<double>(k)};
+    const Eigen::VectorXd start = AircraftStateToPaperUnits(e.start_state);
+    const Eigen::VectorXd end = AircraftStateToPaperUnits(e.final_state);
+    row.insert(row.end(), start.data(), start.data() + 5);
+    row.push_back(OutcomeCode(e.outcome));
+    row.push_back(e.steps);
+    row.insert(row.end(), end.data(), end.data() + 5);
+    for (const auto& baseline : baselines) {
+      row.push_back(k < baseline.size() ? OutcomeCode(baseline[k].outcome) : 0);
+    }
+    rows.push_back(std::move(row));
+  }
+  WriteCsv(path, header, rows);
+}
+
+void WriteValueSlices(const std::string& path, const RbfNetwork& value_function,
+                      const std::vector<Eigen::VectorXd>& fixed,
+                      const std::vector<std::string>& titles) {
+  constexpr int kCells = 60;
+  const double x0 = 0.0, x1 = 32.0, y0 = 0.0, y1 = 9.0;  // km: the start region and below.
+  std::vector<Heatmap> maps;
+  for (std::size_t s = 0; s < fixed.size(); ++s) {
+    Heatmap map;
+    map.title = s < titles.size() ? titles[s] : "";
+    map.values.resize(kCells, kCells);
+    for (int i = 0; i < kCells; ++i) {    // rows: d_h
+      for (int j = 0; j < kCells; ++j) {  // cols: d_x
+        Eigen::VectorXd paper(5);
+        paper << x0 + (j + 0.5) * (x1 - x0) / kCells, y0 + (i + 0.5) * (y1 - y0) / kCells,
+            fixed[s](0), fixed[s](1), fixed[s](2);
+        map.values(i, j) = value_function.Evaluate(dynamics::AircraftStateFromPaperUnits(paper));
+      }
+    }
+    maps.push_back(std::move(map));
+  }
+  WriteFileAtomically(path, RenderHeatmaps("Value function V over (d_x, d_h)", maps, x0, x1, y0,
+                                           y1, "d_x [km]", "d_h [km]"));
+}
+
+void WriteTrajectoryPlots(const std::string& dir,
+                          const std::vector<dynamics::AutolandEpisode>& episodes,
+                          const LabelledPatterns* backward) {
+  LineChart path{"Greedy landings on the true simulator (and backward trajectories)", "d_x [km]",
+                 "d_h [km]", false, {}};
+  const dynamics::AutolandEpisode* first = nullptr;
+  for (std::size_t k = 0; k < episodes.size(); ++k) {
+    const dynamics::AutolandEpisode& e = episodes[k];
+    if (e.states.cols() == 0) continue;
+    if (first == nullptr) first = &e;
+    LineSeries series{"run " + std::to_string(k) + " (" + ToString(e.outcome) + ")", {}, {}};
+    for (Eigen::Index t = 0; t < e.states.cols(); ++t) {
+      if (!e.states.col(t).allFinite()) break;
+      const Eigen::VectorXd paper = AircraftStateToPaperUnits(e.states.col(t));
+      series.x.push_back(paper(0));
+      series.y.push_back(paper(1));
+    }
+    path.series.push_back(std::move(series));
+  }
+  if (backward != nullptr && backward->size() > 0) {
+    // The first three backward trajectories (from the target, through P-).
+    int shown = 0;
+    for (int j = 0; j < backward->size() && shown < 3;) {
+      const int t = backward->trajectory(j);
+      LineSeries series{"backward trajectory " + std::to_string(t), {}, {}};
+      for (; j < backward->size() && backward->trajectory(j) == t; ++j) {
+        const Eigen::VectorXd paper = AircraftStateToPaperUnits(backward->states.col(j));
+        series.x.push_back(paper(0));
+        series.y.push_back(paper(1));
+      }
+      if (series.x.size() > 1) {
+        path.series.push_back(std::move(series));
+        ++shown;
+      }
+    }
+  }
+  WriteFileAtomically(dir + "/trajectories.svg", RenderLineChart(path));
+  if (first == nullptr) return;
+  LineChart states{"First traced episode (" + ToString(first->outcome) + "): state over time",
+                   "t [s]", "paper units / scale", false, {}};
+  const double scales[] = {1.0, 1.0, 1.0, 100.0, 10.0};
+  const char* labels[] = {"d_x [km]", "d_h [km]", "alpha [deg]", "V_x [100 km/h]",
+                          "V_h [10 km/h]"};
+  for (int i = 0; i < 5; ++i) {
+    LineSeries series{labels[i], {}, {}};
+    for (Eigen::Index t = 0; t < first->states.cols(); ++t) {
+      if (!first->states.col(t).allFinite()) break;
+      series.x.push_back(static_cast<double>(t));
+      series.y.push_back(AircraftStateToPaperUnits(first->states.col(t))(i) / scales[i]);
+    }
+    states.series.push_back(std::move(series));
+  }
+  WriteFileAtomically(dir + "/landing_states.svg", RenderLineChart(states));
+  LineChart actions{"First traced episode: actions over time", "t [s]", "p [100 kN], r [deg]",
+                    false, {{"p [100 kN]", {}, {}}, {"r [deg per step]", {}, {}}}};
+  for (Eigen::Index t = 0; t < first->actions.cols(); ++t) {
+    const Eigen::VectorXd paper = AircraftActionToPaperUnits(first->actions.col(t));
+    actions.series[0].x.push_back(static_cast<double>(t));
+    actions.series[0].y.push_back(paper(0) / 100.0);
+    actions.series[1].x.push_back(static_cast<double>(t));
+    actions.series[1].y.push_back(paper(1));
+  }
+  WriteFileAtomically(dir + "/landing_actions.svg", RenderLineChart(actions));
+}
+
+}  // namespace vfa::experiments

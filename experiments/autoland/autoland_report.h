@@ -1,0 +1,39 @@
+#pragma once
+
+// Outputs of `vfa autoland` besides the JSON: the per-episode CSV and the SVG figures.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "vfa/backward_exploration.h"
+#include "vfa/dynamics/autoland_episodes.h"
+#include "vfa/rbf_network.h"
+
+namespace vfa::experiments {
+
+/// Outcome codes of episodes.csv: 1 + the index in dynamics::kAutolandEndings
+/// (1 landed, 2 crashed, 3 overshoot, 4 left-state-box, 5 non-finite, 6 step-failed, 7 step-limit).
+int OutcomeCode(dynamics::AutolandOutcome outcome);
+
+/// episodes.csv: run, start (paper units), greedy outcome code, steps, final state (paper units),
+/// then the outcome code of each baseline (columns named by `baseline_names`).
+void WriteEpisodesCsv(const std::string& path,
+                      const std::vector<dynamics::AutolandEpisode>& greedy,
+                      const std::vector<std::string>& baseline_names,
+                      const std::vector<std::vector<dynamics::AutolandEpisode>>& baselines);
+
+/// value_slices.svg: V over (d_x, d_h) with (alpha, V_x, V_h) fixed at each row of `fixed`
+/// (paper units), like the paper's figure 5. `titles` name the slices.
+void WriteValueSlices(const std::string& path, const RbfNetwork& value_function,
+                      const std::vector<Eigen::VectorXd>& fixed,
+                      const std::vector<std::string>& titles);
+
+/// trajectories.svg (d_h over d_x) and landing_states.svg / landing_actions.svg (the first
+/// traced episode's state and actions over time, like figure 6). Traced episodes only.
+void WriteTrajectoryPlots(const std::string& dir,
+                          const std::vector<dynamics::AutolandEpisode>& episodes,
+                          const LabelledPatterns* backward_patterns);
+
+}  // namespace vfa::experiments

@@ -1,0 +1,288 @@
+#include "vfa/backward_exploration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "vfa/assert.h"
+
+namespace vfa {
+namespace {
+
+void DrawUniformAction(const Box& bounds, Rng* rng, Eigen::VectorXd* action) {
+  for (int i = 0; i < bounds.dim(); ++i) {
+    (*action)(i) = Uniform(bounds.lower(i), bounds.upper(i), rng);
+  }
+  // Uniform() is half-open; clamp protects against round-off at a degenerate bound.
+  *action = bounds.Clamp(*action);
+}
+
+// Squared distance of z to the box, each dimension in units of the box's width there.
+double ScaledDistanceSquared(const Box& box, CRef z) {
+  double sum = 0.0;
+  for (int i = 0; i < box.dim(); ++i) {
+    const double width = std::max(box.upper(i) - box.lower(i), 1e-12);
+    const double outside = std::max({box.lower(i) - z(i), 0.0, z(i) - box.upper(i)}) / width;
+    sum += outside * outside;
+  }
+  return sum;
+}
+
+}  // namespace
+
+bool BackwardExploration::Options::IsValid(std::string* error) const {
+  std::ostringstream out;
+  std::string detail;
+  if (num_trajectories < 1) {
+    out << "num_trajectories is " << num_trajectories << ", expected >= 1";
+  } else if (max_steps < 1) {
+    out << "max_steps is " << max_steps << ", expected >= 1";
+  } else if (!(gamma > 0.0 && gamma <= 1.0)) {
+    out << "gamma is " << gamma << ", expected in (0, 1]";
+  } else if (!(persistence >= 0.0 && persistence <= 1.0)) {
+    out << "persistence is " << persistence << ", expected in [0, 1]";
+  } else if (state_box.dim() > 0 && !state_box.IsValid(&detail)) {
+    out << "state_box: " << detail;
+  } else if (reach_region.dim() > 0 && !reach_region.IsValid(&detail)) {
+    out << "reach_region: " << detail;
+  } else if (retries < 0) {
+    out << "retries is " << retries << ", expected >= 0";
+  } else if (backtrack_steps < 0 || max_backtracks < 0) {
+    out << "backtrack_steps and max_backtracks must be >= 0";
+  } else if (bias_region.dim() > 0 && !bias_region.IsValid(&detail)) {
+    out << "bias_region: " << detail;
+  } else if (!(bias_probability >= 0.0 && bias_probability <= 1.0)) {
+    out << "bias_probability is " << bias_probability << ", expected in [0, 1]";
+  } else if (!(restart_probability >= 0.0 && restart_probability <= 1.0)) {
+    out << "restart_probability is " << restart_probability << ", expected in [0, 1]";
+  } else if (restart_tournament < 1) {
+    out << "restart_tournament is " << restart_tournament << ", expected >= 1";
+  } else if (bias_candidates < 1) {
+    out << "bias_candidates is " << bias_candidates << ", expected >= 1";
+  } else if (record_every < 1) {
+    out << "record_every is " << record_every << ", expected >= 1";
+  } else {
+    return true;
+  }
+  if (error != nullptr) *error = out.str();
+  return false;
+}
+
+BackwardExploration::BackwardExploration() : BackwardExploration(Options()) {}
+
+BackwardExploration::BackwardExploration(Options options) : options_(std::move(options)) {
+  std::string error;
+  VFA_THROW_UNLESS(options_.IsValid(&error), "BackwardExploration(): " << error);
+}
+
+BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
+                                                      const TargetSampler& sample_target,
+                                                      const StateFilter& accept,
+                                                      LabelledPatterns* patterns) const {
+  VFA_THROW_UNLESS(patterns != nullptr, "BackwardExploration::Run(): patterns is null");
+  VFA_THROW_UNLESS(static_cast<bool>(sample_target),
+                   "BackwardExploration::Run(): sample_target is empty");
+  VFA_THROW_UNLESS(dynamics.can_step_back(),
+                   "BackwardExploration::Run(): the dynamics cannot step back (no P-)");
+  const int n = dynamics.state_size();
+  const Options& o = options_;
+  VFA_THROW_UNLESS(o.state_box.dim() == 0 || o.state_box.dim() == n,
+                   "BackwardExploration::Run(): state_box has " << o.state_box.dim()
+                       << " dimensions, the dynamics' state has " << n);
+  VFA_THROW_UNLESS(o.reach_region.dim() == 0 || o.reach_region.dim() == n,
+                   "BackwardExploration::Run(): reach_region has " << o.reach_region.dim()
+                       << " dimensions, the dynamics' state has " << n);
+  VFA_THROW_UNLESS(o.bias_region.dim() == 0 || o.bias_region.dim() == n,
+                   "BackwardExploration::Run(): bias_region has " << o.bias_region.dim()
+                       << " dimensions, the dynamics' state has " << n);
+  const bool use_reach = o.reach_region.dim() > 0;
+  const bool use_bias = o.bias_region.dim() > 0 && o.bias_probability > 0.0;
+  auto admissible = [&](const StepBackResult& result, const Eigen::VectorXd& z, bool* left_box) {
+    if (!result.ok || !z.allFinite()) {
+      *left_box = false;
+      return false;
+    }
+    if ((o.state_box.dim() > 0 && !o.state_box.Contains(z)) || (accept && !accept(z))) {
+      *left_box = true;
+      return false;
+    }
+    return true;
+  };
+  Eigen::VectorXd candidate_action(dynamics.action_size()), candidate(n);
+  const Box& bounds = dynamics.action_bounds();
+
+  Summary summary;
+  std::vector<Eigen::VectorXd> states;
+  std::vector<double> values;
+  std::vector<int> steps, trajectories;
+  std::vector<Eigen::VectorXd> path;
+  const bool use_restart = o.restart_probability > 0.0;
+  std::vector<Eigen::VectorXd> pool_states;  // Every state of the kept trajectories, for restarts.
+  std::vector<int> pool_steps;
+  Eigen::VectorXd action(dynamics.action_size()), previous(n);
+  for (int t = 0; t < o.num_trajectories; ++t) {
+    std::seed_seq seeds{static_cast<std::uint32_t>(o.seed), static_cast<std::uint32_t>(o.seed >> 32),
+                        static_cast<std::uint32_t>(t)};
+    Rng rng(seeds);
+    // Eq. 2's "states from which the value is already known": with restart_probability, start
+    // from a labelled state of an earlier trajectory instead of a target (the closest to
+    // bias_region among restart_tournament random ones, if a bias region is given).
+    int k0 = 0;
+    Eigen::VectorXd state;
+    if (use_restart && !pool_states.empty() && Uniform01(&rng) < o.restart_probability) {
+      std::size_t pick = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < o.restart_tournament; ++c) {
+        const std::size_t i =
+            std::min(pool_states.size() - 1,
+                     static_cast<std::size_t>(Uniform01(&rng) * static_cast<double>(pool_states.size())));
+        const double d = o.bias_region.dim() > 0 ? ScaledDistanceSquared(o.bias_region, pool_states[i]) : 0.0;
+        if (d < best) {
+          best = d;
+          pick = i;
+        }
+      }
+      if (pool_steps[pick] < o.max_steps) {
+        state = pool_states[pick];
+        k0 = pool_steps[pick];
+        ++summary.restarts;
+      }
+    }
+    if (state.size() == 0) {
+      state = sample_target(&rng);
+      VFA_THROW_UNLESS(state.size() == n && state.allFinite(),
+                       "BackwardExploration::Run(): the target sampler returned a state of size "
+                           << state.size() << " (expected " << n << ") or a non-finite one");
+    }
+    ++summary.trajectories;
+    path.assign(1, state);
+    bool reached = use_reach && o.reach_region.Contains(state);
+    DrawUniformAction(bounds, &rng, &action);
+    int backtracks = 0;
+    while (k0 + static_cast<int>(path.size()) - 1 < o.max_steps) {
+      if (reached && o.stop_at_reach_region) break;
+      if (path.size() > 1 &&
+          (o.action_policy == ActionPolicy::kRandom || Uniform01(&rng) >= o.persistence)) {
+        DrawUniformAction(bounds, &rng, &action);
+      }
+      bool stepped = false, left_box = false;
+      if (use_bias && Uniform01(&rng) < o.bias_probability) {
+        // A biased step: of bias_candidates uniform actions, the admissible predecessor closest
+        // to bias_region (the action is then kept as a persistent one would be).
+        double best = std::numeric_limits<double>::infinity();
+        for (int c = 0; c < o.bias_candidates; ++c) {
+          DrawUniformAction(bounds, &rng, &candidate_action);
+          bool unused = false;
+          const StepBackResult result = dynamics.StepBack(state, candidate_action, &candidate);
+          if (!admissible(result, candidate, &unused)) continue;
+          const double d = ScaledDistanceSquared(o.bias_region, candidate);
+          if (d < best) {
+            best = d;
+            action = candidate_action;
+            previous = candidate;
+            stepped = true;
+          }
+        }
+        if (stepped) ++summary.biased_steps;
+      }
+      // The action, then up to `retries` new uniform ones while the predecessor is missing or
+      // inadmissible.
+      for (int attempt = 0; attempt <= o.retries && !stepped; ++attempt) {
+        if (attempt > 0) {
+          DrawUniformAction(bounds, &rng, &action);
+          ++summary.retries;
+        }
+        const StepBackResult result = dynamics.StepBack(state, action, &previous);
+        stepped = admissible(result, previous, &left_box);
+      }
+      if (!stepped) {
+        // A dead end often comes from an earlier step (e.g. a velocity that makes every
+        // predecessor inadmissible): go back backtrack_steps states and explore anew.
+        if (o.backtrack_steps > 0 && backtracks < o.max_backtracks && path.size() > 1) {
+          ++backtracks;
+          ++summary.backtracks;
+          const std::size_t pop =
+              std::min<std::size_t>(static_cast<std::size_t>(o.backtrack_steps), path.size() - 1);
+          path.resize(path.size() - pop);
+          state = path.back();
+          reached = false;
+          for (const Eigen::VectorXd& z : path) reached = reached || (use_reach && o.reach_region.Contains(z));
+          DrawUniformAction(bounds, &rng, &action);
+          continue;
+        }
+        ++(left_box ? summary.ended_left_box : summary.ended_no_predecessor);
+        break;
+      }
+      ++summary.steps;
+      state = previous;
+      path.push_back(state);
+      reached = reached || (use_reach && o.reach_region.Contains(state));
+      if (reached && o.stop_at_reach_region) {
+        ++summary.ended_in_reach_region;
+      } else if (k0 + static_cast<int>(path.size()) - 1 == o.max_steps) {
+        ++summary.ended_max_steps;
+      }
+    }
+    // A start inside the reach region ends at once.
+    if (path.size() == 1 && reached && o.stop_at_reach_region) ++summary.ended_in_reach_region;
+    if (use_reach && !reached) continue;
+    ++summary.kept_trajectories;
+    summary.longest_kept = std::max(summary.longest_kept, k0 + static_cast<int>(path.size()) - 1);
+    // A restarted trajectory's first state is already a pattern (of its parent).
+    for (std::size_t i = k0 > 0 ? 1 : 0; i < path.size(); ++i) {
+      const int k = k0 + static_cast<int>(i);
+      if (use_restart) {
+        pool_states.push_back(path[i]);
+        pool_steps.push_back(k);
+      }
+      if (k % o.record_every != 0) continue;
+      states.push_back(path[i]);
+      values.push_back(std::pow(o.gamma, static_cast<double>(k)));
+      steps.push_back(k);
+      trajectories.push_back(t);
+    }
+  }
+  const int count = static_cast<int>(values.size());
+  patterns->states.resize(n, count);
+  patterns->values.resize(count);
+  patterns->steps.resize(count);
+  patterns->trajectory.resize(count);
+  for (int j = 0; j < count; ++j) {
+    patterns->states.col(j) = states[j];
+    patterns->values(j) = values[j];
+    patterns->steps(j) = steps[j];
+    patterns->trajectory(j) = trajectories[j];
+  }
+  summary.patterns = count;
+  std::ostringstream message;
+  message << summary.kept_trajectories << " of " << summary.trajectories
+          << " trajectories kept, " << count << " patterns, " << summary.steps
+          << " backward steps, " << summary.retries << " retried actions, " << summary.backtracks
+          << " backtracks, " << summary.biased_steps << " biased steps, " << summary.restarts << " restarts from labelled states (ended: " << summary.ended_no_predecessor << " no predecessor, "
+          << summary.ended_left_box << " left box, " << summary.ended_max_steps << " max steps, "
+          << summary.ended_in_reach_region << " in reach region), longest kept "
+          << summary.longest_kept;
+  summary.message = message.str();
+  return summary;
+}
+
+const char* ToString(BackwardExploration::ActionPolicy policy) {
+  switch (policy) {
+    case BackwardExploration::ActionPolicy::kRandom: return "random";
+    case BackwardExploration::ActionPolicy::kPersistent: return "persistent";
+  }
+  return "unknown";
+}
+
+BackwardExploration::ActionPolicy BackwardActionPolicyFromString(const std::string& name) {
+  if (name == "random") return BackwardExploration::ActionPolicy::kRandom;
+  if (name == "persistent") return BackwardExploration::ActionPolicy::kPersistent;
+  throw std::invalid_argument("BackwardActionPolicyFromString(): '" + name +
+                              "' is not an action policy; expected random or persistent");
+}
+
+}  // namespace vfa

@@ -1,0 +1,337 @@
+#include "vfa/backward_exploration.h"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace vfa {
+namespace {
+
+// x+ = x + a (any dimension): P- is x = x+ - a, so labels and geometry are known by hand.
+// Predecessors beyond `no_predecessor_beyond` (first coordinate) do not exist.
+class ShiftDynamics final : public Dynamics {
+ public:
+  ShiftDynamics(int dim, double action_low, double action_high, double no_predecessor_beyond = 1e300)
+      : Dynamics(dim, dim, 1.0,
+                 Box(Eigen::VectorXd::Constant(dim, action_low),
+                     Eigen::VectorXd::Constant(dim, action_high))),
+        limit_(no_predecessor_beyond) {}
+  std::unique_ptr<Dynamics> Clone() const override {
+    return std::make_unique<ShiftDynamics>(*this);
+  }
+
+ private:
+  void DoStep(CRef state, CRef action, Eigen::VectorXd* next) const override {
+    *next = state + action;
+  }
+  bool DoCanStepBack() const override { return true; }
+  StepBackResult DoStepBack(CRef next, CRef action, Eigen::VectorXd* state) const override {
+    if (next(0) - action(0) > limit_) return {false, "no predecessor"};
+    *state = next - action;
+    return {true, ""};
+  }
+  double limit_;
+};
+
+class ForwardOnly final : public Dynamics {
+ public:
+  ForwardOnly() : Dynamics(1, 1, 1.0, Box(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1))) {}
+  std::unique_ptr<Dynamics> Clone() const override { return std::make_unique<ForwardOnly>(); }
+
+ private:
+  void DoStep(CRef state, CRef action, Eigen::VectorXd* next) const override {
+    *next = state + action;
+  }
+};
+
+// 2-D "height and vertical speed": x = (h, v), x+ = (h + v+, v + a), a in [-1, 1].
+class Fall final : public Dynamics {
+ public:
+  Fall() : Dynamics(2, 1, 1.0, Box(Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Ones(1))) {}
+  std::unique_ptr<Dynamics> Clone() const override { return std::make_unique<Fall>(); }
+
+ private:
+  void DoStep(CRef z, CRef a, Eigen::VectorXd* next) const override {
+    next->resize(2);
+    (*next)(1) = z(1) + a(0);
+    (*next)(0) = z(0) + (*next)(1);
+  }
+  bool DoCanStepBack() const override { return true; }
+  StepBackResult DoStepBack(CRef next, CRef a, Eigen::VectorXd* z) const override {
+    z->resize(2);
+    (*z)(0) = next(0) - next(1);
+    (*z)(1) = next(1) - a(0);
+    return {true, ""};
+  }
+};
+
+BackwardExploration::TargetSampler AtOrigin(int dim) {
+  return [dim](Rng*) { return Eigen::VectorXd::Zero(dim).eval(); };
+}
+
+TEST(BackwardExplorationTest, LabelsAreGammaToTheStepsOnAKnownSystem) {
+  // x+ = x - 1 (the action is fixed at -1): from the target 0 the k-th predecessor is k, so the
+  // label of the state x is gamma^x; the box [0, 10.5] ends every trajectory after 10 steps.
+  ShiftDynamics dynamics(1, -1.0, -1.0);
+  BackwardExploration::Options options;
+  options.num_trajectories = 3;
+  options.max_steps = 50;
+  options.gamma = 0.9;
+  options.state_box = Box(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, 10.5));
+  LabelledPatterns patterns;
+  const BackwardExploration::Summary summary =
+      BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &patterns);
+  ASSERT_EQ(patterns.size(), 3 * 11);
+  EXPECT_EQ(summary.trajectories, 3);
+  EXPECT_EQ(summary.kept_trajectories, 3);
+  EXPECT_EQ(summary.ended_left_box, 3);
+  EXPECT_EQ(summary.steps, 30);
+  EXPECT_EQ(summary.longest_kept, 10);
+  for (int j = 0; j < patterns.size(); ++j) {
+    EXPECT_DOUBLE_EQ(patterns.states(0, j), patterns.steps(j));
+    EXPECT_DOUBLE_EQ(patterns.values(j), std::pow(0.9, patterns.states(0, j)));
+    EXPECT_EQ(patterns.trajectory(j), j / 11);
+  }
+}
+
+TEST(BackwardExplorationTest, EachPatternIsOneStepBeforeTheNextAndActionsPersist) {
+  // x+ = x + a, a in [-1, 1]^2. Consecutive patterns of a trajectory differ by one action;
+  // with persistence 1 every step uses the first action (a straight line), with kRandom they vary.
+  ShiftDynamics dynamics(2, -1.0, 1.0);
+  for (const auto policy : {BackwardExploration::ActionPolicy::kPersistent,
+                            BackwardExploration::ActionPolicy::kRandom}) {
+    BackwardExploration::Options options;
+    options.num_trajectories = 5;
+    options.max_steps = 20;
+    options.gamma = 0.95;
+    options.action_policy = policy;
+    options.persistence = 1.0;
+    LabelledPatterns p;
+    const auto summary = BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &p);
+    ASSERT_EQ(p.size(), 5 * 21);
+    EXPECT_EQ(summary.ended_max_steps, 5);
+    int direction_changes = 0;
+    for (int j = 1; j < p.size(); ++j) {
+      if (p.trajectory(j) != p.trajectory(j - 1)) continue;
+      EXPECT_EQ(p.steps(j), p.steps(j - 1) + 1);
+      EXPECT_DOUBLE_EQ(p.values(j), std::pow(0.95, p.steps(j)));
+      const Eigen::Vector2d step = p.states.col(j) - p.states.col(j - 1);
+      EXPECT_LE(step.cwiseAbs().maxCoeff(), 1.0);
+      if (p.steps(j) >= 2) {
+        const Eigen::Vector2d before = p.states.col(j - 1) - p.states.col(j - 2);
+        if ((step - before).norm() > 1e-12) ++direction_changes;
+      }
+    }
+    if (policy == BackwardExploration::ActionPolicy::kPersistent) {
+      EXPECT_EQ(direction_changes, 0);
+    } else {
+      EXPECT_EQ(direction_changes, 5 * 19);
+    }
+  }
+}
+
+TEST(BackwardExplorationTest, ReachRegionKeepsOnlyTrajectoriesThatEnterIt) {
+  // 1-D, a in [-1, 1]: x = -sum a. Keep trajectories that reach x >= 3 within 6 steps; with
+  // stop_at_reach_region they end at the first such state.
+  ShiftDynamics dynamics(1, -1.0, 1.0);
+  BackwardExploration::Options options;
+  options.num_trajectories = 200;
+  options.max_steps = 6;
+  options.persistence = 0.5;
+  options.reach_region = Box(Eigen::VectorXd::Constant(1, 3.0), Eigen::VectorXd::Constant(1, 1e9));
+  options.stop_at_reach_region = true;
+  LabelledPatterns p;
+  const auto summary = BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
+  EXPECT_GT(summary.kept_trajectories, 0);
+  EXPECT_LT(summary.kept_trajectories, 200);
+  EXPECT_EQ(summary.ended_in_reach_region, summary.kept_trajectories);
+  for (int j = 0; j < p.size(); ++j) {
+    const bool last = j + 1 == p.size() || p.trajectory(j + 1) != p.trajectory(j);
+    EXPECT_EQ(p.states(0, j) >= 3.0, last) << "pattern " << j;
+  }
+}
+
+TEST(BackwardExplorationTest, NoPredecessorAndFilterEndTrajectories) {
+  // Predecessors beyond x = 4.5 do not exist: with a = -1 each trajectory stops at 4.
+  ShiftDynamics dynamics(1, -1.0, -1.0, 4.5);
+  BackwardExploration::Options options;
+  options.num_trajectories = 2;
+  options.max_steps = 100;
+  LabelledPatterns p;
+  auto summary = BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
+  EXPECT_EQ(summary.ended_no_predecessor, 2);
+  EXPECT_EQ(p.size(), 2 * 5);
+  // A filter rejecting x > 2.5 ends them earlier, counted as leaving the box.
+  summary = BackwardExploration(options).Run(
+      dynamics, AtOrigin(1), [](CRef x) { return x(0) <= 2.5; }, &p);
+  EXPECT_EQ(summary.ended_left_box, 2);
+  EXPECT_EQ(p.size(), 2 * 3);
+}
+
+TEST(BackwardExplorationTest, RetriesRedrawActionsInsteadOfEndingTrajectories) {
+  // 1-D, a in [-1, 1], box x >= 0 from the target 0: the first backward action leaves the box
+  // with probability 1/2, so without retries most trajectories end early; with retries every
+  // trajectory reaches max_steps and never leaves the box.
+  ShiftDynamics dynamics(1, -1.0, 1.0);
+  BackwardExploration::Options options;
+  options.num_trajectories = 40;
+  options.max_steps = 20;
+  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
+  options.state_box = Box(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, 100.0));
+  LabelledPatterns p;
+  auto summary = BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
+  EXPECT_GT(summary.ended_left_box, 20);
+  EXPECT_EQ(summary.retries, 0);
+  options.retries = 40;
+  summary = BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
+  EXPECT_EQ(summary.ended_max_steps, 40);
+  EXPECT_GT(summary.retries, 40);
+  EXPECT_EQ(p.size(), 40 * 21);
+  EXPECT_GE(p.states.minCoeff(), 0.0);
+}
+
+TEST(BackwardExplorationTest, BacktrackingEscapesDeadEnds) {
+  // 2-D "height and vertical speed" like the aircraft: x = (h, v), x+ = (h + v+, v + a) with
+  // a in [-1, 1]; backwards h = h+ - v+ does not depend on the action, so once v > h no action
+  // keeps h >= 0 and retries cannot help. Backtracking one step lets every trajectory reach
+  // max_steps inside the box.
+  const Fall fall;
+  BackwardExploration::Options options;
+  options.num_trajectories = 30;
+  options.max_steps = 15;
+  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
+  options.retries = 10;
+  options.state_box = Box(Eigen::Vector2d(0.0, -1e3), Eigen::Vector2d(1e3, 1e3));
+  LabelledPatterns p;
+  auto summary = BackwardExploration(options).Run(fall, AtOrigin(2), nullptr, &p);
+  EXPECT_LT(summary.ended_max_steps, 30);
+  EXPECT_EQ(summary.backtracks, 0);
+  options.backtrack_steps = 1;
+  options.max_backtracks = 1000;
+  summary = BackwardExploration(options).Run(fall, AtOrigin(2), nullptr, &p);
+  EXPECT_EQ(summary.ended_max_steps, 30);
+  EXPECT_GT(summary.backtracks, 0);
+  ASSERT_EQ(p.size(), 30 * 16);
+  for (int j = 1; j < p.size(); ++j) {
+    if (p.trajectory(j) != p.trajectory(j - 1)) continue;
+    // Each pattern is the exact predecessor of the one before it (for some admissible action).
+    EXPECT_NEAR(p.states(0, j), p.states(0, j - 1) - p.states(1, j - 1), 1e-12);
+    EXPECT_LE(std::abs(p.states(1, j - 1) - p.states(1, j)), 1.0);
+    EXPECT_GE(p.states(0, j), 0.0);
+  }
+}
+
+TEST(BackwardExplorationTest, BiasSteersTrajectoriesToTheBiasRegion) {
+  // 1-D, a in [-1, 1], x = -sum a: unbiased, x after 15 steps has standard deviation ~2.2;
+  // biased towards [10, 11] with 10 candidates per step, each step moves x by ~0.9 towards it.
+  ShiftDynamics dynamics(1, -1.0, 1.0);
+  BackwardExploration::Options options;
+  options.num_trajectories = 20;
+  options.max_steps = 15;
+  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
+  options.bias_region = Box(Eigen::VectorXd::Constant(1, 10.0), Eigen::VectorXd::Constant(1, 11.0));
+  options.reach_region = options.bias_region;
+  LabelledPatterns p;
+  auto summary = BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
+  EXPECT_EQ(summary.kept_trajectories, 0);
+  EXPECT_EQ(summary.biased_steps, 0);
+  options.bias_probability = 1.0;
+  summary = BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
+  EXPECT_EQ(summary.kept_trajectories, 20);
+  EXPECT_EQ(summary.biased_steps, 20 * 15);
+  for (int j = 0; j < p.size(); ++j) {
+    if (p.steps(j) == 15) {
+      EXPECT_GE(p.states(0, j), 10.0);
+    }
+  }
+}
+
+TEST(BackwardExplorationTest, RestartsFromLabelledStatesReachFartherWithConsistentLabels) {
+  // The Fall system with |v| <= 1.5 and no retries or backtracking: trajectories from the
+  // target die when h - v < 0 and climb slowly. Restarting from the labelled state closest to
+  // h >= 60 grows the population up there; every pattern with k > 0 has a pattern with k - 1
+  // that is its successor under an admissible action, and its label is gamma^k.
+  const Fall fall;
+  BackwardExploration::Options options;
+  options.num_trajectories = 300;
+  options.max_steps = 150;
+  options.gamma = 0.97;
+  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
+  options.state_box = Box(Eigen::Vector2d(0.0, -1.5), Eigen::Vector2d(1e3, 1.5));
+  options.bias_region = Box(Eigen::Vector2d(60.0, -1.5), Eigen::Vector2d(1e3, 1.5));
+  LabelledPatterns p;
+  auto summary = BackwardExploration(options).Run(fall, AtOrigin(2), nullptr, &p);
+  const double highest_without = p.states.row(0).maxCoeff();
+  EXPECT_EQ(summary.restarts, 0);
+  options.restart_probability = 0.9;
+  summary = BackwardExploration(options).Run(fall, AtOrigin(2), nullptr, &p);
+  const double highest_with = p.states.row(0).maxCoeff();
+  std::printf("highest h: %.2f without restarts, %.2f with %d restarts\n", highest_without,
+              highest_with, summary.restarts);
+  EXPECT_GT(summary.restarts, 200);
+  EXPECT_GT(highest_with, 2.0 * highest_without);
+  for (int j = 0; j < p.size(); ++j) {
+    EXPECT_DOUBLE_EQ(p.values(j), std::pow(0.97, p.steps(j)));
+    if (p.steps(j) == 0) continue;
+    bool has_successor = false;
+    for (int i = 0; i < p.size() && !has_successor; ++i) {
+      if (p.steps(i) != p.steps(j) - 1) continue;
+      has_successor = std::abs(p.states(0, i) - p.states(0, j) - p.states(1, i)) < 1e-9 &&
+                      std::abs(p.states(1, i) - p.states(1, j)) <= 1.0;
+    }
+    EXPECT_TRUE(has_successor) << "pattern " << j << " (k = " << p.steps(j) << ")";
+  }
+}
+
+TEST(BackwardExplorationTest, RecordEveryAndDeterminism) {
+  ShiftDynamics dynamics(2, -1.0, 1.0);
+  BackwardExploration::Options options;
+  options.num_trajectories = 4;
+  options.max_steps = 10;
+  options.record_every = 3;
+  options.seed = 7;
+  LabelledPatterns a, b;
+  BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &a);
+  BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &b);
+  ASSERT_EQ(a.size(), 4 * 4);  // k = 0, 3, 6, 9
+  EXPECT_EQ(a.states, b.states);
+  for (int j = 0; j < a.size(); ++j) EXPECT_EQ(a.steps(j) % 3, 0);
+  options.seed = 8;
+  BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &b);
+  EXPECT_NE(a.states, b.states);
+}
+
+TEST(BackwardExplorationTest, RejectsBadInput) {
+  BackwardExploration::Options options;
+  options.gamma = 1.5;
+  EXPECT_THROW(BackwardExploration{options}, std::invalid_argument);
+  options = {};
+  options.max_steps = 0;
+  EXPECT_THROW(BackwardExploration{options}, std::invalid_argument);
+  EXPECT_EQ(BackwardActionPolicyFromString("persistent"),
+            BackwardExploration::ActionPolicy::kPersistent);
+  EXPECT_THROW(BackwardActionPolicyFromString("greedy"), std::invalid_argument);
+
+  LabelledPatterns p;
+  const BackwardExploration exploration;
+  try {
+    exploration.Run(ForwardOnly(), AtOrigin(1), nullptr, &p);
+    FAIL() << "expected a throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot step back"), std::string::npos) << e.what();
+  }
+  ShiftDynamics dynamics(2, -1.0, 1.0);
+  EXPECT_THROW(exploration.Run(dynamics, AtOrigin(3), nullptr, &p), std::invalid_argument);
+  EXPECT_THROW(exploration.Run(dynamics, AtOrigin(2), nullptr, nullptr), std::invalid_argument);
+  options = {};
+  options.state_box = Box(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1));
+  EXPECT_THROW(BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &p),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vfa
