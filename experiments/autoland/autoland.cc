@@ -227,6 +227,36 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   return patterns;
 }
 
+// Terminal failures labelled V = 0 (option failure_patterns): touchdowns (d_h in [-100 m, 0])
+// outside table 1's target region, with the other components uniform in the backward patterns'
+// bounding box (d_x from 0). By the task's definition such a state ends the episode without
+// reaching the target, so its value is 0; without them the fit only ever sees positive values
+// and extrapolates "low is good" to fast, steep touchdowns (docs/autoland.md).
+void AddFailurePatterns(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                        LabelledPatterns* p, nlohmann::json* info) {
+  if (config.failure_patterns == 0 || p->size() == 0) return;
+  const Eigen::VectorXd low = p->states.rowwise().minCoeff(), high = p->states.rowwise().maxCoeff();
+  Rng rng(config.seed ^ 0xfa11ULL);
+  const int old = p->size(), added = config.failure_patterns;
+  p->states.conservativeResize(5, old + added);
+  p->values.conservativeResize(old + added);
+  p->steps.conservativeResize(old + added);
+  p->trajectory.conservativeResize(old + added);
+  for (int j = old; j < old + added;) {
+    Eigen::VectorXd z(5);
+    for (int i = 0; i < 5; ++i) z(i) = Uniform(low(i), high(i), &rng);
+    z(dynamics::kDx) = Uniform(0.0, high(dynamics::kDx), &rng);
+    z(dynamics::kDh) = Uniform(-100.0, 0.0, &rng);
+    if (task.IsSuccessfulTouchdown(z)) continue;
+    p->states.col(j) = z;
+    p->values(j) = 0.0;
+    p->steps(j) = -1;
+    p->trajectory(j) = -1;
+    ++j;
+  }
+  (*info)["failure_patterns"] = added;
+}
+
 // Stage 3: neurons on patterns, RbfFitter (merge/prune/insert) with the named trainer.
 RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns& all,
                             nlohmann::json* info) {
@@ -282,7 +312,7 @@ Eigen::VectorXd SliceAt(const LabelledPatterns& p, int lo, int hi) {
   for (int d = 0; d < 3; ++d) {
     std::vector<double> v;
     for (int j = 0; j < p.size(); ++j) {
-      if (p.steps(j) >= lo && p.steps(j) < hi) {
+      if (p.steps(j) >= lo && p.steps(j) < hi && p.steps(j) >= 0) {
         v.push_back(AircraftStateToPaperUnits(p.states.col(j))(2 + d));
       }
     }
@@ -343,6 +373,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "restart_probability and bias_probability must lie in [0, 1]";
   } else if (restart_tournament < 1 || bias_candidates < 1) {
     out << "restart_tournament and bias_candidates must be >= 1";
+  } else if (failure_patterns < 0) {
+    out << "failure_patterns is " << failure_patterns << ", expected >= 0";
   } else if (record_every < 1) {
     out << "record_every is " << record_every << ", expected >= 1";
   } else if (max_patterns < 1 || neurons < 1 || epochs < 1 || rounds < 1 || max_neurons < 1) {
@@ -403,6 +435,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   } else {
     t0 = Clock::now();
     patterns = ExploreBackwards(config, task, projections, &backward_info);
+    AddFailurePatterns(config, task, &patterns, &backward_info);
     seconds["backward_exploration"] = Seconds(t0);
     t0 = Clock::now();
     value_function = std::make_shared<RbfNetwork>(FitValueFunction(config, patterns, &fit_info));

@@ -36,22 +36,23 @@ struct AutolandConfig {
   double persistence = 0.95;      ///< Probability of keeping the previous backward action.
   std::string backward_box = "task";  ///< task (the task's state box, airborne) | domain (and P-'s data box).
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
-  int retries = 20;               ///< New random actions tried before a trajectory ends.
-  int backtrack_steps = 3;        ///< On a dead end, back up this many states and explore anew.
-  int max_backtracks = 300;       ///< Per trajectory.
-  double restart_probability = 0.8;  ///< Start from a labelled state (eq. 2) instead of a target.
-  int restart_tournament = 8;     ///< Labelled states compared per restart.
-  double bias_probability = 0.0;  ///< Steps that take the predecessor closest to the start region.
+  int retries = 5;                ///< New random actions tried before a trajectory ends.
+  int backtrack_steps = 1;        ///< On a dead end, back up this many states and explore anew.
+  int max_backtracks = 50;        ///< Per trajectory.
+  double restart_probability = 0.9;  ///< Start from a labelled state (eq. 2) instead of a target.
+  int restart_tournament = 32;    ///< Labelled states compared per restart.
+  double bias_probability = 0.2;  ///< Steps that take the predecessor closest to the start region.
   int bias_candidates = 10;
   int record_every = 2;           ///< Keep every k-th backward state as a pattern.
 
   // Stage 3: the value function.
+  int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
   std::string fitter = "irprop+"; ///< MakeTrainer name.
-  int max_patterns = 12000;       ///< Random subset of the patterns used for the fit.
-  int neurons = 400;              ///< Initial neurons, placed on patterns.
+  int max_patterns = 5000;        ///< Random subset of the patterns used for the fit.
+  int neurons = 300;              ///< Initial neurons, placed on patterns.
   double sigma = 0.08;            ///< Initial width, feature space (the pattern box scaled to [0, 1]^5).
-  int epochs = 150;               ///< Trainer iterations per round.
-  int rounds = 4;                 ///< Train / merge / prune / insert rounds.
+  int epochs = 100;               ///< Trainer iterations per round.
+  int rounds = 3;                 ///< Train / merge / prune / insert rounds.
   double insert_sigma = 0.05;
   int max_neurons = 800;
 
@@ -103,6 +104,8 @@ struct AutolandConfig {
              "backward steps that take the predecessor closest to the start region");
     a->Visit("bias_candidates", &bias_candidates, "actions compared by a biased step");
     a->Visit("record_every", &record_every, "keep every k-th backward state as a pattern");
+    a->Visit("failure_patterns", &failure_patterns,
+             "touchdown states outside the target region added with V = 0 (0 = none, the paper)");
     a->Visit("fitter", &fitter, "value function trainer: rprop+, rprop-, irprop+, irprop-, "
                                 "ceres-lm[:solver[:layout]], ceres-dogleg[...]");
     a->Visit("max_patterns", &max_patterns, "random subset of the patterns used for the fit");

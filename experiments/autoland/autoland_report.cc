@@ -112,7 +112,7 @@ void WriteTrajectoryPlots(const std::string& dir,
         series.x.push_back(paper(0));
         series.y.push_back(paper(1));
       }
-      if (series.x.size() > 1) {
+      if (series.x.size() > 1 && t >= 0) {  // t < 0: added failure patterns, not a path.
         path.series.push_back(std::move(series));
         ++shown;
       }

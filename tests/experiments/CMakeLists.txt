@@ -42,3 +42,22 @@ add_test(NAME cli_learn_projections_rejects_bad_samples
          COMMAND vfa_cli learn-projections aircraft --samples 0 --out ${CMAKE_CURRENT_BINARY_DIR}/lp_bad)
 set_tests_properties(cli_learn_projections_rejects_bad_samples PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "samples is 0, expected >= 1")
+
+# vfa autoland (docs/autoland.md).
+vfa_add_test(autoland_experiment_test DEPS vfa_experiments LABEL smoke)
+add_test(NAME cli_autoland_smoke
+         COMMAND vfa_cli autoland --runs 6 --set projections.samples=400 --set projections.test_samples=100
+                 --set projections.epochs=20 --set projections.rollout_episodes=2 --set trajectories=100
+                 --set max_patterns=300 --set neurons=30 --set epochs=20 --set rounds=1 --set threads=2
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/autoland)
+set_tests_properties(cli_autoland_smoke PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "greedy .*paper: .*reference .*wrote .*results.json")
+add_test(NAME cli_autoland_rejects_unknown_key COMMAND vfa_cli autoland --set no_such_key=1)
+set_tests_properties(cli_autoland_rejects_unknown_key PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "no_such_key")
+add_test(NAME cli_autoland_rejects_bad_value COMMAND vfa_cli autoland --set projection=magic)
+set_tests_properties(cli_autoland_rejects_bad_value PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "projection is 'magic'")
+add_test(NAME cli_autoland_dump_config COMMAND vfa_cli autoland --dump-config --set integrator=cvode)
+set_tests_properties(cli_autoland_dump_config PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "\"argmax\": \"grid-40\".*\"fitter\": \"irprop\\+\".*\"integrator\": \"cvode\".*\"projection\": \"learned\"")

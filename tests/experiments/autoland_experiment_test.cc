@@ -1,0 +1,100 @@
+// vfa autoland end to end on a reduced configuration (true projections so the test is fast; the
+// learned path is covered by the CLI smoke test): every stage runs, the outputs exist, --load
+// reproduces the results, the thread count does not change them, and the baselines behave as
+// documented on the same starts.
+
+#include "autoland/autoland.h"
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "vfa/rbf_network.h"
+
+namespace vfa::experiments {
+namespace {
+
+AutolandConfig SmallConfig() {
+  AutolandConfig c;
+  c.projection = "true";
+  c.runs = 24;
+  c.eval_seed = 5;
+  c.threads = 2;
+  c.trajectories = 300;
+  c.max_patterns = 800;
+  c.neurons = 60;
+  c.epochs = 40;
+  c.rounds = 2;
+  c.max_neurons = 120;
+  c.traces = 2;
+  return c;
+}
+
+std::string TempDir(const std::string& name) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("vfa_autoland_test_" + name)).string();
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+TEST(AutolandExperimentTest, RunsEndToEndAndLoadReproducesTheResults) {
+  const AutolandConfig config = SmallConfig();
+  const std::string dir = TempDir("run");
+  const nlohmann::json r = RunAutoland(config, dir, "");
+  for (const char* key : {"success_rate", "successes", "runs", "ci95_low", "ci95_high", "outcomes",
+                          "mean_steps", "baselines", "backward_exploration", "value_function"}) {
+    EXPECT_TRUE(r.contains(key)) << key;
+  }
+  EXPECT_EQ(r["runs"].get<int>(), 24);
+  int total = 0;
+  for (const auto& [name, count] : r["outcomes"].items()) total += count.get<int>();
+  EXPECT_EQ(total, 24);
+  EXPECT_GT(r["backward_exploration"]["patterns"].get<int>(), 50);
+  EXPECT_GT(r["neurons"].get<int>(), 0);
+  // The evaluation itself: the hand-made reference controller lands from these starts, the
+  // random policy never does (docs/dynamics.md: 996/1000 and 0/1000).
+  EXPECT_GE(r["baselines"]["reference"]["successes"].get<int>(), 22);
+  EXPECT_EQ(r["baselines"]["random"]["successes"].get<int>(), 0);
+  for (const char* file : {"config.json", "results.json", "episodes.csv", "value_function.txt",
+                           "value_slices.svg", "trajectories.svg", "landing_states.svg",
+                           "episode_0.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+  }
+  // --load: same value function, same starts, same decisions.
+  AutolandConfig again = config;
+  again.baselines = false;
+  again.threads = 1;
+  const std::string dir2 = TempDir("load");
+  const nlohmann::json loaded = RunAutoland(again, dir2, dir);
+  for (const char* key : {"success_rate", "outcomes", "mean_steps", "touchdown"}) {
+    EXPECT_EQ(loaded[key], r[key]) << key;
+  }
+  EXPECT_EQ(RbfNetwork::Load(dir2 + "/value_function.txt").parameters(),
+            RbfNetwork::Load(dir + "/value_function.txt").parameters());
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(dir2);
+}
+
+TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
+  AutolandConfig c = SmallConfig();
+  std::string error;
+  c.projection = "magic";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("projection is 'magic'"), std::string::npos) << error;
+  c = SmallConfig();
+  c.fitter = "adam";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("fitter"), std::string::npos) << error;
+  c = SmallConfig();
+  c.argmax = "grid-x";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("argmax"), std::string::npos) << error;
+  c = SmallConfig();
+  c.gamma = 1.5;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("gamma"), std::string::npos) << error;
+  EXPECT_THROW(RunAutoland(c, TempDir("bad"), ""), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vfa::experiments
