@@ -213,17 +213,35 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   const BackwardExploration::Summary s =
       BackwardExploration(o).Run(*p.backward, sample, airborne, &patterns);
   std::fprintf(stderr, "[2/5] backward exploration: %s\n", s.message.c_str());
+  // Coverage diagnostics: patterns in the start region, and those at its distance (d_x in the
+  // start region's range) with their median speed and height in paper units.
   int in_start = 0;
+  std::vector<double> far_vx, far_dh;
+  const Box& start = task.options().start_region;
   for (int j = 0; j < patterns.size(); ++j) {
-    in_start += task.options().start_region.Contains(patterns.states.col(j));
+    const auto z = patterns.states.col(j);
+    in_start += start.Contains(z);
+    if (z(dynamics::kDx) >= start.lower(dynamics::kDx) && z(dynamics::kDx) <= start.upper(dynamics::kDx)) {
+      const Eigen::VectorXd paper = AircraftStateToPaperUnits(z);
+      far_vx.push_back(paper(dynamics::kVx));
+      far_dh.push_back(paper(dynamics::kDh));
+    }
   }
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return -1.0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
   *info = {{"message", s.message},          {"trajectories", s.trajectories},
            {"kept_trajectories", s.kept_trajectories}, {"patterns", s.patterns},
            {"steps", s.steps}, {"retries", s.retries}, {"backtracks", s.backtracks},
            {"restarts", s.restarts}, {"biased_steps", s.biased_steps},              {"ended_no_predecessor", s.ended_no_predecessor},
            {"ended_left_box", s.ended_left_box}, {"ended_max_steps", s.ended_max_steps},
            {"ended_in_start_region", s.ended_in_reach_region},
-           {"longest_kept", s.longest_kept}, {"patterns_in_start_region", in_start}};
+           {"longest_kept", s.longest_kept}, {"patterns_in_start_region", in_start},
+           {"patterns_at_start_distance", far_vx.size()},
+           {"median_v_x_kmh_at_start_distance", median(far_vx)},
+           {"median_d_h_km_at_start_distance", median(far_dh)}};
   return patterns;
 }
 

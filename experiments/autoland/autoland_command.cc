@@ -25,7 +25,8 @@ void RegisterAutolandCommand(CLI::App* app) {
   command->callback([flags, runs, load] {
     AutolandConfig config;
     if (!load->empty()) {
-      JsonReader reader(SavedAutolandConfig(*load), *load + "/config.json");
+      const nlohmann::json saved = SavedAutolandConfig(*load);  // JsonReader keeps a reference.
+      JsonReader reader(saved, *load + "/config.json");
       config.Serialize(&reader);
       reader.CheckNoUnknownKeys();
     }

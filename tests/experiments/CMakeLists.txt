@@ -61,3 +61,9 @@ set_tests_properties(cli_autoland_rejects_bad_value PROPERTIES LABELS smoke
 add_test(NAME cli_autoland_dump_config COMMAND vfa_cli autoland --dump-config --set integrator=cvode)
 set_tests_properties(cli_autoland_dump_config PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "\"argmax\": \"grid-40\".*\"fitter\": \"irprop\\+\".*\"integrator\": \"cvode\".*\"projection\": \"learned\"")
+# --load through the CLI: the saved config is the base, --set overrides it.
+add_test(NAME cli_autoland_load
+         COMMAND vfa_cli autoland --load ${CMAKE_CURRENT_BINARY_DIR}/autoland --runs 3 --set baselines=false
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/autoland_load)
+set_tests_properties(cli_autoland_load PROPERTIES LABELS smoke DEPENDS cli_autoland_smoke
+                     PASS_REGULAR_EXPRESSION "loading .*value_function.txt.*greedy +[0-9]+ / 3 ")
