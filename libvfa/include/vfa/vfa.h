@@ -6,6 +6,7 @@
 #include "vfa/action_maximizer.h"
 #include "vfa/assert.h"
 #include "vfa/atomic_file.h"
+#include "vfa/backward_exploration.h"
 #include "vfa/forward_exploration.h"
 #include "vfa/learned_projection.h"
 #include "vfa/least_squares_objective.h"
