@@ -85,7 +85,7 @@ void WriteValueSlices(const std::string& path, const RbfNetwork& value_function,
 void WriteTrajectoryPlots(const std::string& dir,
                           const std::vector<dynamics::AutolandEpisode>& episodes,
                           const LabelledPatterns* backward) {
-  LineChart path{"Greedy landings on the true simulator (and backward trajectories)", "d_x [km]",
+  LineChart path{"Greedy episodes on the true simulator (and backward trajectories)", "d_x [km]",
                  "d_h [km]", false, {}};
   const dynamics::AutolandEpisode* first = nullptr;
   for (std::size_t k = 0; k < episodes.size(); ++k) {
