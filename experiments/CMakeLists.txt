@@ -19,6 +19,9 @@ vfa_set_codegen(vfa_experiments_common)
 # The experiments themselves, as a library so tests can run them without the CLI.
 add_library(vfa_experiments STATIC
   ablate/ablation.cc
+  autoland/autoland.cc
+  autoland/autoland_evaluation.cc
+  autoland/autoland_report.cc
   compare_fitters/compare_fitters.cc
   demo/demo.cc
   pathplan/pathplan.cc
@@ -38,6 +41,7 @@ vfa_set_codegen(vfa_experiments)
 add_executable(vfa_cli
   vfa_main.cc
   ablate/ablate_command.cc
+  autoland/autoland_command.cc
   compare_fitters/compare_fitters_command.cc
   demo/demo_command.cc
   pathplan/pathplan_command.cc

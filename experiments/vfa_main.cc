@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "ablate/ablate_command.h"
+#include "autoland/autoland_command.h"
 #include "compare_fitters/compare_fitters_command.h"
 #include "demo/demo_command.h"
 #include "pathplan/pathplan_command.h"
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   vfa::experiments::RegisterLearnProjectionsCommand(&app);
   vfa::experiments::RegisterAblateCommand(&app);
   vfa::experiments::RegisterPathplanCommand(&app);
+  vfa::experiments::RegisterAutolandCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

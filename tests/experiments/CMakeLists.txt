@@ -96,3 +96,28 @@ add_test(NAME cli_pathplan_rejects_bad_prediction
          COMMAND vfa_cli pathplan --set planner.prediction=psychic --out ${CMAKE_CURRENT_BINARY_DIR}/pathplan_bad)
 set_tests_properties(cli_pathplan_rejects_bad_prediction PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "prediction is 'psychic'")
+
+# vfa autoland (docs/autoland.md).
+vfa_add_test(autoland_experiment_test DEPS vfa_experiments LABEL smoke)
+add_test(NAME cli_autoland_smoke
+         COMMAND vfa_cli autoland --runs 6 --set projections.samples=400 --set projections.test_samples=100
+                 --set projections.epochs=20 --set projections.rollout_episodes=2 --set trajectories=100
+                 --set max_patterns=300 --set neurons=30 --set epochs=20 --set rounds=1 --set threads=2
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/autoland)
+set_tests_properties(cli_autoland_smoke PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "greedy .*paper: .*reference .*wrote .*results.json")
+add_test(NAME cli_autoland_rejects_unknown_key COMMAND vfa_cli autoland --set no_such_key=1)
+set_tests_properties(cli_autoland_rejects_unknown_key PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "no_such_key")
+add_test(NAME cli_autoland_rejects_bad_value COMMAND vfa_cli autoland --set projection=magic)
+set_tests_properties(cli_autoland_rejects_bad_value PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "projection is 'magic'")
+add_test(NAME cli_autoland_dump_config COMMAND vfa_cli autoland --dump-config --set integrator=cvode)
+set_tests_properties(cli_autoland_dump_config PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "\"argmax\": \"grid-40\".*\"fitter\": \"irprop\\+\".*\"integrator\": \"cvode\".*\"projection\": \"learned\"")
+# --load through the CLI: the saved config is the base, --set overrides it.
+add_test(NAME cli_autoland_load
+         COMMAND vfa_cli autoland --load ${CMAKE_CURRENT_BINARY_DIR}/autoland --runs 3 --set baselines=false
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/autoland_load)
+set_tests_properties(cli_autoland_load PROPERTIES LABELS smoke DEPENDS cli_autoland_smoke
+                     PASS_REGULAR_EXPRESSION "loading .*value_function.txt.*greedy +[0-9]+ / 3 ")
