@@ -65,6 +65,10 @@ struct AutolandConfig {
   static LearnProjectionsConfig DefaultProjections() {
     LearnProjectionsConfig c;
     c.save_data = false;
+    // 800 epochs, not learn-projections' 2000: the experiment's result is the same with either
+    // (docs/autoland.md; its figures were measured at 800) and the default run stays at a few
+    // minutes. learn-projections' 2000 lowers one-step errors by a quarter to a third.
+    c.epochs = 800;
     return c;
   }
 
