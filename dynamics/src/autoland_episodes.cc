@@ -1,5 +1,6 @@
 #include "vfa/dynamics/autoland_episodes.h"
 
+#include "vfa/random.h"
 #include "vfa/statistics.h"
 
 #include <algorithm>
@@ -99,10 +100,7 @@ AutolandSummary RunAutolandEpisodes(const AutolandRunOptions& options) {
   long total_steps = 0;
   long success_steps = 0;
   for (int k = 0; k < options.runs; ++k) {
-    std::seed_seq seeds{static_cast<std::uint32_t>(options.seed),
-                        static_cast<std::uint32_t>(options.seed >> 32),
-                        static_cast<std::uint32_t>(k)};
-    std::mt19937_64 rng(seeds);
+    Rng rng = TrialRng(options.seed, static_cast<std::uint64_t>(k));
     const Eigen::VectorXd start = task.SampleStart(&rng);
     const bool traced = k < options.num_traces;
     AutolandEpisode episode =

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "vfa/assert.h"
+#include "vfa/random.h"
 #include "vfa/statistics.h"
 
 namespace vfa::dynamics {
@@ -57,13 +58,6 @@ bool RoomRunOptions::IsValid(std::string* error) const {
   return false;
 }
 
-namespace {
-std::mt19937_64 TrialRng(std::uint64_t seed, int trial, std::uint32_t stream) {
-  std::seed_seq seeds{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                      static_cast<std::uint32_t>(trial), stream};
-  return std::mt19937_64(seeds);
-}
-}  // namespace
 
 RoomSummary RunRoomEpisodes(const RoomRunOptions& options, const RoomPolicy& policy) {
   std::string error;

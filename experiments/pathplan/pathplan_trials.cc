@@ -1,5 +1,7 @@
 #include "pathplan/pathplan_trials.h"
 
+#include "vfa/random.h"
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -34,9 +36,7 @@ bool PathplanRunOptions::IsValid(std::string* error) const {
 }
 
 std::mt19937_64 TrialGenerator(std::uint64_t seed, int trial, std::uint32_t stream) {
-  std::seed_seq seeds{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                      static_cast<std::uint32_t>(trial), stream};
-  return std::mt19937_64(seeds);
+  return TrialRng(seed, static_cast<std::uint64_t>(trial), stream);
 }
 
 bool CollisionUnavoidable(const Room& before, const std::mt19937_64& world_rng, int count) {

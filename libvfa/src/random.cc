@@ -4,6 +4,18 @@
 
 namespace vfa {
 
+Rng TrialRng(std::uint64_t seed, std::uint64_t index) {
+  std::seed_seq seeds{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                      static_cast<std::uint32_t>(index)};
+  return Rng(seeds);
+}
+
+Rng TrialRng(std::uint64_t seed, std::uint64_t index, std::uint32_t stream) {
+  std::seed_seq seeds{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                      static_cast<std::uint32_t>(index), stream};
+  return Rng(seeds);
+}
+
 Eigen::MatrixXd UniformPoints(const Box& box, int count, Rng* rng) {
   std::string error;
   VFA_THROW_UNLESS(box.IsValid(&error), "UniformPoints(): invalid box: " << error);

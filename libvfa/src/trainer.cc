@@ -58,6 +58,20 @@ CallbackResult RunCallbacks(const std::vector<IterationCallback>& callbacks,
   return verdict;
 }
 
+bool ApplyCallbackVerdict(CallbackResult verdict, TrainerSummary* summary) {
+  if (verdict == CallbackResult::kAbort) {
+    summary->termination = TerminationType::kUserAbort;
+    summary->message = "a callback aborted";
+    return true;
+  }
+  if (verdict == CallbackResult::kStop) {
+    summary->termination = TerminationType::kUserStop;
+    summary->message = "a callback stopped training";
+    return true;
+  }
+  return false;
+}
+
 IterationCallback PrintProgress(int every) {
   VFA_THROW_UNLESS(every >= 1, "PrintProgress(): every is " << every << ", expected >= 1");
   return [every](const IterationRecord& record) {

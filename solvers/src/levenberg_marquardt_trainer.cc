@@ -151,17 +151,7 @@ TrainerSummary LevenbergMarquardtTrainer::DoTrain(const LeastSquaresObjective& o
     const IterationRecord record{iteration, cost, gradient.lpNorm<Eigen::Infinity>(), elapsed()};
     summary.records.push_back(record);
     if (summary.termination == TerminationType::kConvergence) break;
-    const CallbackResult verdict = RunCallbacks(options_.callbacks, record);
-    if (verdict == CallbackResult::kAbort) {
-      summary.termination = TerminationType::kUserAbort;
-      summary.message = "a callback aborted";
-      break;
-    }
-    if (verdict == CallbackResult::kStop) {
-      summary.termination = TerminationType::kUserStop;
-      summary.message = "a callback stopped training";
-      break;
-    }
+    if (ApplyCallbackVerdict(RunCallbacks(options_.callbacks, record), &summary)) break;
   }
   summary.final_cost = cost;
   summary.total_seconds = elapsed();

@@ -138,17 +138,7 @@ TrainerSummary RpropTrainer::DoTrain(const LeastSquaresObjective& objective,
     }
     const IterationRecord record{iteration, cost, gradient.lpNorm<Eigen::Infinity>(), elapsed()};
     summary.records.push_back(record);
-    const CallbackResult verdict = RunCallbacks(options_.callbacks, record);
-    if (verdict == CallbackResult::kAbort) {
-      summary.termination = TerminationType::kUserAbort;
-      summary.message = "a callback aborted";
-      break;
-    }
-    if (verdict == CallbackResult::kStop) {
-      summary.termination = TerminationType::kUserStop;
-      summary.message = "a callback stopped training";
-      break;
-    }
+    if (ApplyCallbackVerdict(RunCallbacks(options_.callbacks, record), &summary)) break;
   }
   if (summary.termination == TerminationType::kFailure) {
     // The last step made the objective fail; the best point is still valid.

@@ -69,6 +69,10 @@ class Trainer {
 CallbackResult RunCallbacks(const std::vector<IterationCallback>& callbacks,
                             const IterationRecord& record);
 
+/// Records a kStop or kAbort verdict in the summary (termination kUserStop / kUserAbort and its
+/// message); returns true if training must end.
+bool ApplyCallbackVerdict(CallbackResult verdict, TrainerSummary* summary);
+
 /// Built-in callbacks (ensmallen style).
 /// Prints "iteration cost |g|max seconds" every `every` iterations to stderr.
 IterationCallback PrintProgress(int every = 10);
