@@ -23,7 +23,6 @@
 #include "vfa/rbf_fitter.h"
 #include "vfa/solvers/make_action_maximizer.h"
 #include "vfa/solvers/make_trainer.h"
-#include "vfa/solvers/rprop_trainer.h"
 #include "vfa/structure_adaptation.h"
 #include "vfa/version.h"
 
@@ -65,14 +64,6 @@ Box ProjectionDataBox() {
   return Box(AircraftStateFromPaperUnits(lower), AircraftStateFromPaperUnits(upper));
 }
 
-std::vector<int> HiddenSizes(const std::string& text) {
-  std::vector<int> sizes;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) sizes.push_back(std::stoi(item));
-  return sizes;
-}
-
 // Trains P+ and P- on box data (projection_data=box) into dir, learn-projections' training setup.
 nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const std::string& dir) {
   EnsureDirectory(dir);
@@ -88,15 +79,10 @@ nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const st
   options.num_transitions = c.test_samples;
   options.seed = c.seed ^ 0x9e3779b97f4a7c15ULL;
   ExploreBox(*model, box, options, &test);
-  ProjectionNetwork::TrainingOptions training;
-  training.hidden_layers = HiddenSizes(c.hidden);
-  training.hidden_activation = ActivationFromString(c.activation);
-  training.seed = c.seed;
-  solvers::RpropTrainer::Options rprop;
-  rprop.variant = solvers::RpropVariantFromString(c.variant);
-  rprop.max_iterations = c.epochs;
-  rprop.callbacks.push_back(PrintProgress(std::max(1, c.epochs / 5)));
-  const solvers::RpropTrainer trainer(rprop);
+  // The same training setup as learn-projections (so fitter and exact_pitch_update apply here too).
+  const ProjectionNetwork::TrainingOptions training = c.TrainingOptions();
+  const std::unique_ptr<Trainer> fitter = c.MakeFitter();
+  const Trainer& trainer = *fitter;
   nlohmann::json rmse = nlohmann::json::object();
   for (const auto direction :
        {ProjectionNetwork::Direction::kForward, ProjectionNetwork::Direction::kInverse}) {

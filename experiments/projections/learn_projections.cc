@@ -223,13 +223,6 @@ nlohmann::json Rollouts(const LearnProjectionsConfig& config, const Aircraft& ai
 }
 
 // The trainer of both networks by name (LearnProjectionsConfig::fitter).
-std::unique_ptr<Trainer> MakeFitter(const LearnProjectionsConfig& config) {
-  solvers::TrainerSettings settings;
-  settings.max_iterations = config.epochs;
-  settings.callbacks.push_back(PrintProgress(std::max(1, config.epochs / 5)));
-  return solvers::MakeTrainer(config.fitter == "rprop" ? config.variant : config.fitter, settings);
-}
-
 bool FitterNameIsValid(const std::string& name, std::string* error) {
   try {
     solvers::MakeTrainer(name, solvers::TrainerSettings());
@@ -241,6 +234,25 @@ bool FitterNameIsValid(const std::string& name, std::string* error) {
 }
 
 }  // namespace
+
+std::unique_ptr<Trainer> LearnProjectionsConfig::MakeFitter() const {
+  solvers::TrainerSettings settings;
+  settings.max_iterations = epochs;
+  settings.callbacks.push_back(PrintProgress(std::max(1, epochs / 5)));
+  return solvers::MakeTrainer(fitter == "rprop" ? variant : fitter, settings);
+}
+
+ProjectionNetwork::TrainingOptions LearnProjectionsConfig::TrainingOptions() const {
+  ProjectionNetwork::TrainingOptions training;
+  training.hidden_layers = ParseHidden(hidden, nullptr);
+  training.hidden_activation = ActivationFromString(activation);
+  training.seed = seed;
+  if (exact_pitch_update) {
+    training.known_action_coupling = Eigen::MatrixXd::Zero(5, 2);
+    training.known_action_coupling(dynamics::kAlpha, dynamics::kPitchRate) = 1.0;  // eq. 18
+  }
+  return training;
+}
 
 bool LearnProjectionsConfig::IsValid(std::string* error) const {
   std::ostringstream out;
@@ -303,15 +315,8 @@ nlohmann::json RunLearnProjections(const LearnProjectionsConfig& config, const s
     test.Save(out_dir + "/test.csv");
   }
 
-  ProjectionNetwork::TrainingOptions training;
-  training.hidden_layers = ParseHidden(config.hidden, nullptr);
-  training.hidden_activation = ActivationFromString(config.activation);
-  training.seed = config.seed;
-  if (config.exact_pitch_update) {
-    training.known_action_coupling = Eigen::MatrixXd::Zero(5, 2);
-    training.known_action_coupling(dynamics::kAlpha, dynamics::kPitchRate) = 1.0;  // eq. 18
-  }
-  const std::unique_ptr<Trainer> fitter = MakeFitter(config);
+  const ProjectionNetwork::TrainingOptions training = config.TrainingOptions();
+  const std::unique_ptr<Trainer> fitter = config.MakeFitter();
   const Trainer& trainer = *fitter;
   TrainerSummary forward_summary, inverse_summary;
   Clock::time_point t0 = Clock::now();

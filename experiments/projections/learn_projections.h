@@ -5,9 +5,13 @@
 // (docs/learned_projections.md).
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "vfa/projection_network.h"
+#include "vfa/trainer.h"
 
 namespace vfa::experiments {
 
@@ -66,6 +70,11 @@ struct LearnProjectionsConfig {
     a->Visit("seed", &seed, "seed of exploration, initial weights and rollout starts");
   }
   bool IsValid(std::string* error) const;
+  /// The networks' training options (hidden sizes, activation, seed, exact pitch update).
+  /// @pre IsValid().
+  ProjectionNetwork::TrainingOptions TrainingOptions() const;
+  /// The trainer the config names (`fitter`, `variant`, `epochs`), printing progress.
+  std::unique_ptr<Trainer> MakeFitter() const;
 };
 
 /// Runs the experiment, writes p_plus.txt, p_minus.txt, results.json, config.json (and the data
