@@ -4,6 +4,20 @@
 
 namespace vfa::experiments {
 
+bool ObstacleModes(const std::string& obstacles, std::vector<std::string>* modes,
+                   std::string* error) {
+  if (obstacles != "static" && obstacles != "dynamic" && obstacles != "both") {
+    if (error != nullptr) {
+      *error = "obstacles is '" + obstacles + "', expected static, dynamic or both";
+    }
+    return false;
+  }
+  modes->clear();
+  if (obstacles != "dynamic") modes->push_back("static");
+  if (obstacles != "static") modes->push_back("dynamic");
+  return true;
+}
+
 using dynamics::DegreesToRadians;
 using dynamics::RadiansToDegrees;
 

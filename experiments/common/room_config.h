@@ -3,10 +3,16 @@
 // The room's config for --config / --set / --dump-config (Room::Options), angles in degrees.
 
 #include <string>
+#include <vector>
 
 #include "vfa/dynamics/room.h"
 
 namespace vfa::experiments {
+
+/// The obstacle modes an `obstacles` key selects: "static", "dynamic" or "both" (static first).
+/// Returns false, with a message naming the key's value, for anything else.
+bool ObstacleModes(const std::string& obstacles, std::vector<std::string>* modes,
+                   std::string* error);
 
 struct RoomConfig {
   double room_size = 0;

@@ -72,9 +72,9 @@ bool PathplanConfig::IsValid(std::string* error) const {
     if (error != nullptr) *error = message;
     return false;
   };
-  if (obstacles != "static" && obstacles != "dynamic" && obstacles != "both") {
-    return fail("obstacles is '" + obstacles + "', expected static, dynamic or both");
-  }
+  std::vector<std::string> modes;
+  std::string mode_error;
+  if (!ObstacleModes(obstacles, &modes, &mode_error)) return fail(mode_error);
   if (trials < 1) return fail("trials is " + std::to_string(trials) + ", expected >= 1");
   if (threads < 1) return fail("threads is " + std::to_string(threads) + ", expected >= 1");
   if (traces < 0) return fail("traces is " + std::to_string(traces) + ", expected >= 0");
@@ -150,8 +150,7 @@ void RunPathplan(const PathplanConfig& config, const std::string& out_dir,
     }
   }
   std::vector<std::string> modes;
-  if (config.obstacles != "dynamic") modes.push_back("static");
-  if (config.obstacles != "static") modes.push_back("dynamic");
+  ObstacleModes(config.obstacles, &modes, nullptr);  // validated with the config
 
   nlohmann::json results = {{"experiment", "pathplan"},
                             {"seed", config.seed},

@@ -125,8 +125,7 @@ void RunSimulateRoom(const CommonFlags& flags, const RoomShortcuts& shortcuts) {
   const std::unique_ptr<dynamics::RoomPolicy> policy = config.MakePolicy();
   EnsureDirectory(flags.out_dir);
   std::vector<std::string> modes;
-  if (config.obstacles != "dynamic") modes.push_back("static");
-  if (config.obstacles != "static") modes.push_back("dynamic");
+  ObstacleModes(config.obstacles, &modes, nullptr);  // validated with the config
   nlohmann::json results = {{"experiment", "simulate_room"},
                             {"policy", policy->name()},
                             {"seed", config.seed}};
