@@ -8,6 +8,7 @@ add_library(vfa_experiments_common STATIC
   common/config_archive.cc
   common/output.cc
   common/room_config.cc
+  common/split.cc
   common/svg_plot.cc
   common/targets.cc)
 target_include_directories(vfa_experiments_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,24 +5,17 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/split.h"
 #include "vfa/statistics.h"
 
 namespace vfa::experiments {
 namespace {
 
-std::vector<std::string> Split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::stringstream stream(text);
-  std::string part;
-  while (std::getline(stream, part, separator)) parts.push_back(part);
-  return parts;
-}
-
 // The first of `paths` (dotted, e.g. "timing.training_seconds") that holds a number.
 std::optional<double> Number(const nlohmann::json& object, const std::vector<const char*>& paths) {
   for (const char* path : paths) {
     const nlohmann::json* node = &object;
-    for (const std::string& key : Split(path, '.')) {
+    for (const std::string& key : SplitList(path, '.', true)) {
       if (!node->is_object() || !node->contains(key)) {
         node = nullptr;
         break;
@@ -73,7 +66,8 @@ GridAxis ParseGridAxis(const std::string& text) {
   // Values that contain commas themselves (e.g. argmax=nlopt:LD_SLSQP,gradient=inexact) are
   // separated by '|' instead.
   const std::string values = text.substr(eq + 1);
-  GridAxis axis{text.substr(0, eq), Split(values, values.find('|') != std::string::npos ? '|' : ',')};
+  const char separator = values.find('|') != std::string::npos ? '|' : ',';
+  GridAxis axis{text.substr(0, eq), SplitList(values, separator, true)};
   for (const std::string& value : axis.values) {
     if (value.empty()) throw std::invalid_argument("--grid '" + text + "': empty value");
   }
@@ -124,7 +118,7 @@ std::vector<PlannedRun> ExpandGrid(const std::vector<GridAxis>& axes, int seeds,
 }
 
 std::pair<int, int> ParseShard(const std::string& text) {
-  const std::vector<std::string> parts = Split(text, '/');
+  const std::vector<std::string> parts = SplitList(text, '/', true);
   try {
     if (parts.size() == 2) {
       size_t used_i = 0, used_n = 0;

@@ -7,6 +7,7 @@
 
 #include "common/config_archive.h"
 #include "common/output.h"
+#include "common/split.h"
 #include "common/svg_plot.h"
 #include "common/targets.h"
 #include "vfa/atomic_file.h"
@@ -17,25 +18,11 @@
 #include "vfa/structure_adaptation.h"
 
 namespace vfa::experiments {
-namespace {
-
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> parts;
-  std::stringstream stream(text);
-  std::string part;
-  while (std::getline(stream, part, ',')) {
-    if (!part.empty()) parts.push_back(part);
-  }
-  return parts;
-}
-
-}  // namespace
-
-std::vector<std::string> CompareFittersConfig::FitterList() const { return SplitCommas(fitters); }
+std::vector<std::string> CompareFittersConfig::FitterList() const { return SplitList(fitters); }
 
 std::vector<double> CompareFittersConfig::RmseLevels() const {
   std::vector<double> levels;
-  for (const std::string& part : SplitCommas(rmse_levels)) {
+  for (const std::string& part : SplitList(rmse_levels)) {
     try {
       size_t used = 0;
       levels.push_back(std::stod(part, &used));

@@ -9,6 +9,7 @@
 
 #include "common/config_archive.h"
 #include "common/output.h"
+#include "common/split.h"
 #include "common/svg_plot.h"
 #include "pathplan/pathplan_figures.h"
 #include "pathplan/pathplan_trials.h"
@@ -25,16 +26,6 @@ using dynamics::RoomOutcome;
 // The paper's figures (section 4.1), for the summary.
 constexpr double kPaperStatic = 0.988;
 constexpr double kPaperDynamic = 0.886;
-
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (!item.empty()) items.push_back(item);
-  }
-  return items;
-}
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
