@@ -61,12 +61,12 @@ bool RbfFitObjective::ApplyTheta(CRef theta, RbfNetwork* network) const {
 
 bool RbfFitObjective::EvaluateCostAndGradient(CRef theta, double* cost,
                                               Eigen::VectorXd* gradient) const {
-  RbfNetwork network = network_;
-  if (!ApplyTheta(theta, &network)) return false;
-  *cost = network.SquaredError(points_, targets_, gradient);
+  const RbfNetwork* network = NetworkAt(theta);
+  if (network == nullptr) return false;
+  *cost = network->SquaredError(points_, targets_, gradient);
   if (gradient != nullptr) {
     // d/dlog(sigma) = sigma d/dsigma.
-    const Eigen::ArrayXd params = network.parameters().array();
+    const Eigen::ArrayXd params = network->parameters().array();
     gradient->array() = (is_sigma_ > 0).select(gradient->array() * params, gradient->array());
     if (!gradient->allFinite()) return false;
   }
@@ -244,19 +244,19 @@ std::vector<int> RbfFitObjective::SampleSupport(int i, CRef theta) const {
 bool RbfFitObjective::EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
                                         Eigen::Ref<RowMajorMatrix>* jacobian) const {
   if (residuals.size() != num_samples()) return false;
-  RbfNetwork network = network_;
-  if (!ApplyTheta(theta, &network)) return false;
+  const RbfNetwork* network = NetworkAt(theta);
+  if (network == nullptr) return false;
   Eigen::VectorXd values;
-  network.EvaluateBatch(points_, &values);
+  network->EvaluateBatch(points_, &values);
   residuals = values - targets_;
   if (jacobian != nullptr) {
     if (jacobian->rows() != num_samples() || jacobian->cols() != num_parameters()) {
       return false;
     }
-    network.ParameterJacobian(points_, *jacobian);
+    network->ParameterJacobian(points_, *jacobian);
     // d/dlog(sigma) = sigma d/dsigma: scale the sigma columns, row by row (a column of the
     // row-major Jacobian is one cache miss per entry).
-    const Eigen::VectorXd params = network.parameters();
+    const Eigen::VectorXd params = network->parameters();
     std::vector<Eigen::Index> sigma_columns;
     for (Eigen::Index j = 0; j < params.size(); ++j) {
       if (is_sigma_(j) > 0) sigma_columns.push_back(j);
