@@ -310,6 +310,19 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
   return network;
 }
 
+// Every labelled pattern (before max_patterns' subset) in SI units, the value function's input:
+// for `vfa compare-fitters` and anyone refitting the value function.
+std::string PatternsCsv(const LabelledPatterns& p) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "d_x_m,d_h_m,alpha_rad,v_x_mps,v_h_mps,value,steps,trajectory\n";
+  for (int j = 0; j < p.size(); ++j) {
+    for (int i = 0; i < p.states.rows(); ++i) out << p.states(i, j) << ',';
+    out << p.values(j) << ',' << p.steps(j) << ',' << p.trajectory(j) << '\n';
+  }
+  return out.str();
+}
+
 // Medians of (alpha, V_x, V_h) in paper units over the patterns with steps in [lo, hi).
 Eigen::VectorXd SliceAt(const LabelledPatterns& p, int lo, int hi) {
   Eigen::VectorXd out(3);
@@ -440,6 +453,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     t0 = Clock::now();
     patterns = ExploreBackwards(config, task, projections, &backward_info);
     AddFailurePatterns(config, task, &patterns, &backward_info);
+    WriteFileAtomically(out_dir + "/patterns.csv", PatternsCsv(patterns));
     seconds["backward_exploration"] = Seconds(t0);
     t0 = Clock::now();
     value_function = std::make_shared<RbfNetwork>(FitValueFunction(config, patterns, &fit_info));

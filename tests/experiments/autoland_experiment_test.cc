@@ -57,7 +57,7 @@ TEST(AutolandExperimentTest, RunsEndToEndAndLoadReproducesTheResults) {
   EXPECT_EQ(r["baselines"]["random"]["successes"].get<int>(), 0);
   for (const char* file : {"config.json", "results.json", "episodes.csv", "value_function.txt",
                            "value_slices.svg", "trajectories.svg", "landing_states.svg",
-                           "episode_0.csv"}) {
+                           "episode_0.csv", "patterns.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
   }
   // --load: same value function, same starts, same decisions.
