@@ -7,6 +7,7 @@ add_library(vfa_experiments_common STATIC
   common/aircraft_config.cc
   common/config_archive.cc
   common/output.cc
+  common/progress.cc
   common/room_config.cc
   common/split.cc
   common/svg_plot.cc
@@ -21,6 +22,7 @@ vfa_set_codegen(vfa_experiments_common)
 add_library(vfa_experiments STATIC
   ablate/ablation.cc
   autoland/autoland.cc
+  autoland/autoland_exploration.cc
   autoland/autoland_evaluation.cc
   autoland/autoland_report.cc
   compare_fitters/compare_fitters.cc

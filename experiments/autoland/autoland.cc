@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "autoland/autoland_evaluation.h"
+#include "autoland/autoland_exploration.h"
 #include "autoland/autoland_report.h"
 #include "common/config_archive.h"
 #include "common/output.h"
@@ -177,7 +178,10 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   o.seed = config.seed;
   Box box = task.options().state_box;
   box.lower(dynamics::kDh) = 0.0;
-  if (config.backward_box == "domain" && p.learned != nullptr) {
+  if (config.backward_box == "hull") {
+    const Box hull = ProjectionDataBox();
+    box = Box(box.lower.cwiseMax(hull.lower), box.upper.cwiseMin(hull.upper));
+  } else if (config.backward_box == "domain" && p.learned != nullptr) {
     const Box& domain = p.learned->inverse().domain();
     box = Box(box.lower.cwiseMax(domain.lower), box.upper.cwiseMin(domain.upper));
   }
@@ -265,7 +269,12 @@ void AddFailurePatterns(const AutolandConfig& config, const dynamics::AutolandTa
 RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns& all,
                             nlohmann::json* info) {
   if (all.size() == 0) {
-    throw std::runtime_error("autoland: backward exploration produced no patterns");
+    // Nothing to fit (e.g. forward exploration that never landed): V = 0 everywhere, so the
+    // greedy policy has no preference. Reported, not an error, so that ablations get a row.
+    std::fprintf(stderr, "[3/5] value function: no patterns, V = 0 everywhere\n");
+    *info = {{"patterns", 0}, {"fitter", config.fitter}, {"neurons", 0},
+             {"report", "no patterns: V = 0"}};
+    return RbfNetwork(5);
   }
   // A seeded random subset of max_patterns patterns (partial Fisher-Yates).
   std::vector<int> index(all.size());
@@ -308,19 +317,6 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
            {"merged", s.merged},         {"pruned", s.pruned},
            {"inserted", s.inserted},     {"report", s.BriefReport()}};
   return network;
-}
-
-// Every labelled pattern (before max_patterns' subset) in SI units, the value function's input:
-// for `vfa compare-fitters` and anyone refitting the value function.
-std::string PatternsCsv(const LabelledPatterns& p) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "d_x_m,d_h_m,alpha_rad,v_x_mps,v_h_mps,value,steps,trajectory\n";
-  for (int j = 0; j < p.size(); ++j) {
-    for (int i = 0; i < p.states.rows(); ++i) out << p.states(i, j) << ',';
-    out << p.values(j) << ',' << p.steps(j) << ',' << p.trajectory(j) << '\n';
-  }
-  return out.str();
 }
 
 // Medians of (alpha, V_x, V_h) in paper units over the patterns with steps in [lo, hi).
@@ -369,6 +365,12 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "projection_data is '" << projection_data << "', expected episodes or box";
   } else if (!projections.IsValid(&detail)) {
     out << "projections." << detail;
+  } else if (!one_of(exploration, {"backward", "forward", "combined"})) {
+    out << "exploration is '" << exploration << "', expected backward, forward or combined";
+  } else if (forward_episodes < 1 || combined_rounds < 0 || combined_episodes < 1) {
+    out << "forward_episodes and combined_episodes must be >= 1, combined_rounds >= 0";
+  } else if (!(combined_epsilon >= 0 && combined_epsilon <= 1)) {
+    out << "combined_epsilon is " << combined_epsilon << ", expected in [0, 1]";
   } else if (trajectories < 1) {
     out << "trajectories is " << trajectories << ", expected >= 1";
   } else if (max_steps_back < 1) {
@@ -379,8 +381,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "action_policy is '" << action_policy << "', expected random or persistent";
   } else if (!(persistence >= 0 && persistence <= 1)) {
     out << "persistence is " << persistence << ", expected in [0, 1]";
-  } else if (!one_of(backward_box, {"task", "domain"})) {
-    out << "backward_box is '" << backward_box << "', expected task or domain";
+  } else if (!one_of(backward_box, {"task", "hull", "domain"})) {
+    out << "backward_box is '" << backward_box << "', expected task, hull or domain";
   } else if (!one_of(keep, {"all", "start-region"})) {
     out << "keep is '" << keep << "', expected all or start-region";
   } else if (retries < 0 || backtrack_steps < 0 || max_backtracks < 0) {
@@ -443,6 +445,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   seconds["projections"] = Seconds(t0);
 
   nlohmann::json backward_info = nlohmann::json::object(), fit_info = nlohmann::json::object();
+  nlohmann::json results_combined;
   LabelledPatterns patterns;
   std::shared_ptr<RbfNetwork> value_function;
   if (!load_dir.empty()) {
@@ -451,13 +454,26 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     fit_info = {{"source", load_dir}, {"neurons", value_function->num_neurons()}};
   } else {
     t0 = Clock::now();
-    patterns = ExploreBackwards(config, task, projections, &backward_info);
+    if (config.exploration == "forward") {
+      patterns = ExploreForwards(config, task, *projections.forward, &backward_info);
+    } else {
+      patterns = ExploreBackwards(config, task, projections, &backward_info);
+    }
     AddFailurePatterns(config, task, &patterns, &backward_info);
-    WriteFileAtomically(out_dir + "/patterns.csv", PatternsCsv(patterns));
     seconds["backward_exploration"] = Seconds(t0);
     t0 = Clock::now();
     value_function = std::make_shared<RbfNetwork>(FitValueFunction(config, patterns, &fit_info));
     seconds["value_fit"] = Seconds(t0);
+    if (config.exploration == "combined") {
+      t0 = Clock::now();
+      auto refit = [&config](const LabelledPatterns& all, nlohmann::json* info) {
+        return FitValueFunction(config, all, info);
+      };
+      results_combined = CombineExploration(config, task, projections.forward, refit, &patterns,
+                                            &value_function, &fit_info);
+      seconds["combined_exploration"] = Seconds(t0);
+    }
+    WriteFileAtomically(out_dir + "/patterns.csv", PatternsCsv(patterns));
   }
   value_function->Save(out_dir + "/value_function.txt");
 
@@ -499,7 +515,9 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     seconds["baselines"] = Seconds(t0);
   }
   results["projections"] = projections.info;
+  results["exploration"] = config.exploration;
   results["backward_exploration"] = backward_info;
+  if (!results_combined.is_null()) results["combined_exploration"] = results_combined;
   results["value_function"] = fit_info;
   results["neurons"] = value_function->num_neurons();
   results["patterns"] = fit_info.value("patterns", 0);

@@ -28,13 +28,20 @@ struct AutolandConfig {
   std::string projection_dir;     ///< Load p_plus.txt / p_minus.txt from here instead of training.
   LearnProjectionsConfig projections = DefaultProjections();
 
-  // Stage 2: backward exploration.
+  // Stage 2: exploration (docs/autoland.md).
+  std::string exploration = "backward";  ///< backward (the paper) | forward | combined.
+  int forward_episodes = 2000;    ///< exploration=forward: random-policy episodes on P+.
+  int combined_rounds = 2;        ///< exploration=combined: greedy-episode / refit rounds.
+  int combined_episodes = 500;    ///< Greedy episodes on P+ per round (training starts).
+  double combined_epsilon = 0.1;  ///< Probability of a uniform random action per step.
   int trajectories = 2000;        ///< Backward trajectories (restarts from target states).
   int max_steps_back = 400;       ///< K.
   double gamma = 0.985;           ///< Discount of eq. 2 (0.985^300 = 0.011).
   std::string action_policy = "persistent";  ///< random | persistent.
   double persistence = 0.95;      ///< Probability of keeping the previous backward action.
-  std::string backward_box = "task";  ///< task (the task's state box, airborne) | domain (and P-'s data box).
+  /// task (the task's state box, airborne) | hull (also inside the start and target regions'
+  /// bounding box widened by 10%) | domain (the task box and P-'s data box).
+  std::string backward_box = "task";
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
   int backtrack_steps = 1;        ///< On a dead end, back up this many states and explore anew.
@@ -87,13 +94,25 @@ struct AutolandConfig {
     a->Visit("projection_dir", &projection_dir,
              "load p_plus.txt and p_minus.txt from this directory instead of training");
     SerializeNested(a, "projections", &projections);
+    a->Visit("exploration", &exploration,
+             "backward (the paper: P- from the target), forward (label landed random-policy "
+             "episodes on P+) or combined (backward, then label landed greedy episodes on P+ "
+             "and refit: the paper's future work)");
+    a->Visit("forward_episodes", &forward_episodes,
+             "exploration=forward: random-policy episodes on P+ from training starts");
+    a->Visit("combined_rounds", &combined_rounds, "exploration=combined: greedy/refit rounds");
+    a->Visit("combined_episodes", &combined_episodes,
+             "exploration=combined: greedy episodes on P+ per round, from training starts");
+    a->Visit("combined_epsilon", &combined_epsilon,
+             "exploration=combined: probability of a uniform random action per greedy step");
     a->Visit("trajectories", &trajectories, "backward trajectories from target states");
     a->Visit("max_steps_back", &max_steps_back, "K: longest backward trajectory");
     a->Visit("gamma", &gamma, "discount of eq. 2 (V = gamma^k)");
     a->Visit("action_policy", &action_policy, "backward exploration actions: random or persistent");
     a->Visit("persistence", &persistence, "probability of keeping the previous backward action");
     a->Visit("backward_box", &backward_box,
-             "predecessors must stay in: task (state box, airborne) or domain (also P-'s data box)");
+             "predecessors must stay in: task (state box, airborne), hull (also the start/target "
+             "regions' bounding box + 10%) or domain (also P-'s data box)");
     a->Visit("keep", &keep, "backward trajectories kept: all or start-region (those entering it)");
     a->Visit("retries", &retries,
              "new random actions tried when a predecessor is missing or inadmissible");

@@ -10,6 +10,7 @@
 #include <thread>
 #include <utility>
 
+#include "common/progress.h"
 #include "vfa/assert.h"
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/projected_value.h"
@@ -61,10 +62,15 @@ void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::Vector
 
 std::vector<Eigen::VectorXd> EvaluationStarts(const dynamics::AutolandTask& task, int runs,
                                               std::uint64_t seed) {
+  return SeededStarts(task, runs, seed, 0x5eedu);
+}
+
+std::vector<Eigen::VectorXd> SeededStarts(const dynamics::AutolandTask& task, int runs,
+                                          std::uint64_t seed, std::uint32_t stream) {
   std::vector<Eigen::VectorXd> starts;
   for (int k = 0; k < runs; ++k) {
     std::seed_seq seeds{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                        0x5eedu, static_cast<std::uint32_t>(k)};
+                        stream, static_cast<std::uint32_t>(k)};
     Rng rng(seeds);
     starts.push_back(task.SampleStart(&rng));
   }
@@ -81,10 +87,10 @@ std::vector<dynamics::AutolandEpisode> FlyEpisodes(const Dynamics& truth,
   int workers = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
   workers = std::max(1, std::min(workers, runs));
   std::vector<dynamics::AutolandEpisode> episodes(starts.size());
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> next{0};
   std::mutex error_mutex;
   std::string error;
-  const int report_every = std::max(1, runs / 10);
+  ProgressReporter progress(label + " episodes", runs);
   auto work = [&]() {
     try {
       const std::unique_ptr<Dynamics> model = truth.Clone();
@@ -95,10 +101,7 @@ std::vector<dynamics::AutolandEpisode> FlyEpisodes(const Dynamics& truth,
         Rng rng(seeds);
         episodes[k] = dynamics::RunAutolandEpisode(*model, task, policy.get(), starts[k], &rng,
                                                    k < traces);
-        const int finished = ++done;
-        if (finished % report_every == 0 || finished == runs) {
-          std::fprintf(stderr, "  %s: %d/%d episodes\n", label.c_str(), finished, runs);
-        }
+        progress.Tick();
       }
     } catch (const std::exception& e) {
       std::lock_guard<std::mutex> lock(error_mutex);

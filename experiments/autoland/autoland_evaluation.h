@@ -49,6 +49,9 @@ class GreedyController final : public dynamics::AircraftController {
 /// so they depend on nothing but the evaluation seed.
 std::vector<Eigen::VectorXd> EvaluationStarts(const dynamics::AutolandTask& task, int runs,
                                               std::uint64_t seed);
+/// Start k is task.SampleStart(Rng(seed_seq{seed, seed >> 32, stream, k})): one stream of starts.
+std::vector<Eigen::VectorXd> SeededStarts(const dynamics::AutolandTask& task, int runs,
+                                          std::uint64_t seed, std::uint32_t stream);
 
 /// Flies one episode per start with clones of `controller` and `truth` on `threads` threads
 /// (0 = hardware concurrency); episode k's controller rng is Rng(seed_seq{seed, 0xe1, k}), so the

@@ -99,6 +99,7 @@ set_tests_properties(cli_pathplan_rejects_bad_prediction PROPERTIES LABELS smoke
 
 # vfa autoland (docs/autoland.md).
 vfa_add_test(autoland_experiment_test DEPS vfa_experiments LABEL smoke)
+vfa_add_test(autoland_exploration_test DEPS vfa_experiments LABEL smoke)
 add_test(NAME cli_autoland_smoke
          COMMAND vfa_cli autoland --runs 6 --set projections.samples=400 --set projections.test_samples=100
                  --set projections.epochs=20 --set projections.rollout_episodes=2 --set trajectories=100

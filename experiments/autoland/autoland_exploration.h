@@ -1,0 +1,80 @@
+#pragma once
+
+// Exploration modes of `vfa autoland` besides the paper's backward exploration (key
+// `exploration`, docs/autoland.md): forward exploration alone (label the states of forward
+// episodes that happen to land) and the paper's future work, combined forward and backward
+// exploration (label the states of greedy episodes that land with the model, then refit).
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "autoland/autoland_config.h"
+#include "vfa/rbf_network.h"
+
+#include "vfa/backward_exploration.h"
+#include "vfa/dynamics/aircraft_controllers.h"
+#include "vfa/dynamics/autoland.h"
+#include "vfa/dynamics/autoland_episodes.h"
+
+namespace vfa::experiments {
+
+/// Training starts of forward exploration: start k is task.SampleStart(Rng(seed_seq{seed,
+/// 0x7a1, k})), a different stream from EvaluationStarts' for any pair of seeds.
+std::vector<Eigen::VectorXd> TrainingStarts(const dynamics::AutolandTask& task, int count,
+                                            std::uint64_t seed);
+
+/// Eq. 2 along landed episodes: every state of a traced episode that landed after T steps gets
+/// V = gamma^(T - t) (the touchdown state itself V = 1), every record_every-th t kept; episodes
+/// that did not land, or are not traced, add nothing. `trajectory_offset` numbers the episodes'
+/// trajectories after the existing ones. @throws std::invalid_argument on gamma outside (0, 1],
+/// record_every < 1 or a null output.
+LabelledPatterns LabelLandedEpisodes(const std::vector<dynamics::AutolandEpisode>& episodes,
+                                     double gamma, int record_every, int trajectory_offset);
+
+/// Appends `more` to `patterns` (sizes must agree unless one is empty).
+void AppendPatterns(const LabelledPatterns& more, LabelledPatterns* patterns);
+
+/// Every pattern as CSV in SI units (d_x_m, d_h_m, alpha_rad, v_x_mps, v_h_mps, value, steps,
+/// trajectory): DIR/patterns.csv, for `vfa compare-fitters` and anyone refitting V.
+std::string PatternsCsv(const LabelledPatterns& patterns);
+
+/// exploration=forward: config.forward_episodes random-policy episodes on `forward` (the
+/// method's P+) from TrainingStarts(config.seed); the states of those that land become patterns.
+LabelledPatterns ExploreForwards(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                                 const Dynamics& forward, nlohmann::json* info);
+
+/// Fits a value function to all patterns (autoland's stage 3), filling its info.
+using ValueFit = std::function<RbfNetwork(const LabelledPatterns&, nlohmann::json*)>;
+
+/// exploration=combined, after the backward patterns were fitted: config.combined_rounds rounds
+/// of config.combined_episodes epsilon-greedy episodes on `forward` from fresh training starts;
+/// the landed episodes' states are added to *patterns and *value_function is refitted with
+/// `fit` after every round that added any. Returns the rounds' statistics.
+nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                                  const std::shared_ptr<const Dynamics>& forward,
+                                  const ValueFit& fit, LabelledPatterns* patterns,
+                                  std::shared_ptr<RbfNetwork>* value_function,
+                                  nlohmann::json* fit_info);
+
+/// A controller that, with probability epsilon per step, takes a uniform random action instead
+/// of the wrapped controller's (exploration noise for combined exploration).
+class EpsilonController final : public dynamics::AircraftController {
+ public:
+  /// @throws std::invalid_argument on a null controller or epsilon outside [0, 1].
+  EpsilonController(std::unique_ptr<dynamics::AircraftController> inner, double epsilon);
+  std::string name() const override { return "epsilon-" + inner_->name(); }
+  void Reset() override { inner_->Reset(); }
+  std::unique_ptr<dynamics::AircraftController> Clone() const override;
+
+ private:
+  void DoAct(CRef state, std::mt19937_64* rng, Eigen::VectorXd* action) override;
+  std::unique_ptr<dynamics::AircraftController> inner_;
+  double epsilon_;
+};
+
+}  // namespace vfa::experiments

@@ -1,0 +1,193 @@
+// The exploration modes of vfa autoland besides backward exploration (docs/autoland.md):
+// labelling landed episodes (eq. 2 forwards), the epsilon-noisy controller, the training starts,
+// and the forward / combined modes end to end on a reduced configuration.
+
+#include "autoland/autoland_exploration.h"
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "autoland/autoland.h"
+#include "autoland/autoland_evaluation.h"
+#include "vfa/dynamics/aircraft_dynamics.h"
+
+namespace vfa::experiments {
+namespace {
+
+using dynamics::AutolandEpisode;
+using dynamics::AutolandOutcome;
+
+AutolandEpisode Traced(AutolandOutcome outcome, int steps, double first) {
+  AutolandEpisode e;
+  e.outcome = outcome;
+  e.steps = steps;
+  e.states.resize(5, steps + 1);
+  for (int t = 0; t <= steps; ++t) e.states.col(t).setConstant(first + t);
+  e.actions = Eigen::MatrixXd::Zero(2, steps);
+  return e;
+}
+
+TEST(AutolandExplorationTest, LabelsLandedEpisodesWithGammaToTheStepsToTouchdown) {
+  const std::vector<AutolandEpisode> episodes = {
+      Traced(AutolandOutcome::kLanded, 3, 10.0), Traced(AutolandOutcome::kCrashed, 5, 0.0),
+      Traced(AutolandOutcome::kLanded, 2, 20.0)};
+  const LabelledPatterns p = LabelLandedEpisodes(episodes, 0.9, 1, 7);
+  ASSERT_EQ(p.size(), 4 + 3);  // Both landed episodes, touchdown state included; not the crash.
+  for (int j = 0; j < p.size(); ++j) {
+    const bool first = p.trajectory(j) == 7;
+    EXPECT_TRUE(first || p.trajectory(j) == 9) << j;
+    const int steps = first ? 3 : 2;
+    const double base = first ? 10.0 : 20.0;
+    // State t of the episode is (base + t) and lies steps - t steps before touchdown.
+    EXPECT_EQ(p.states(0, j), base + steps - p.steps(j));
+    EXPECT_DOUBLE_EQ(p.values(j), std::pow(0.9, p.steps(j)));
+  }
+  const LabelledPatterns every2 = LabelLandedEpisodes(episodes, 0.9, 2, 0);
+  EXPECT_EQ(every2.size(), 2 + 2);  // k = 0, 2 of each.
+  for (int j = 0; j < every2.size(); ++j) EXPECT_EQ(every2.steps(j) % 2, 0);
+  // Untraced episodes add nothing.
+  AutolandEpisode untraced;
+  untraced.outcome = AutolandOutcome::kLanded;
+  untraced.steps = 100;
+  EXPECT_EQ(LabelLandedEpisodes({untraced}, 0.9, 1, 0).size(), 0);
+  EXPECT_THROW(LabelLandedEpisodes(episodes, 0.0, 1, 0), std::invalid_argument);
+  EXPECT_THROW(LabelLandedEpisodes(episodes, 0.9, 0, 0), std::invalid_argument);
+}
+
+TEST(AutolandExplorationTest, LabelsRealLandingsOfTheReferenceController) {
+  const dynamics::AutolandTask task;
+  const auto truth = dynamics::MakeAircraftDynamics("euler");
+  const dynamics::ReferenceController reference(truth->model());
+  const auto starts = TrainingStarts(task, 4, 3);
+  const auto episodes = FlyEpisodes(*truth, task, reference, starts, 3, 1, 4, "reference");
+  int expected = 0;
+  for (const AutolandEpisode& e : episodes) {
+    if (e.outcome == AutolandOutcome::kLanded) expected += e.steps + 1;
+  }
+  ASSERT_GT(expected, 0);
+  const LabelledPatterns p = LabelLandedEpisodes(episodes, 0.985, 1, 0);
+  ASSERT_EQ(p.size(), expected);
+  for (int j = 0; j < p.size(); ++j) {
+    const AutolandEpisode& e = episodes[p.trajectory(j)];
+    EXPECT_EQ(p.states.col(j), e.states.col(e.steps - p.steps(j)));
+    if (p.steps(j) == 0) EXPECT_TRUE(task.IsSuccessfulTouchdown(p.states.col(j)));
+  }
+  LabelledPatterns all = p;
+  AppendPatterns(p, &all);
+  ASSERT_EQ(all.size(), 2 * p.size());
+  EXPECT_EQ(all.states.rightCols(p.size()), p.states);
+  EXPECT_EQ(all.values.tail(p.size()), p.values);
+}
+
+TEST(AutolandExplorationTest, TrainingStartsAreSeededAndDifferFromTheEvaluationStarts) {
+  const dynamics::AutolandTask task;
+  const auto a = TrainingStarts(task, 20, 1), b = TrainingStarts(task, 20, 1);
+  const auto eval = EvaluationStarts(task, 20, 1);
+  for (int k = 0; k < 20; ++k) {
+    EXPECT_EQ(a[k], b[k]);
+    EXPECT_TRUE(task.options().start_region.Contains(a[k]));
+    for (const auto& e : eval) EXPECT_NE(a[k], e);
+  }
+}
+
+TEST(AutolandExplorationTest, EpsilonControllerReplacesAboutEpsilonOfTheActions) {
+  const Box bounds(Eigen::Vector2d(0.0, -1.0), Eigen::Vector2d(10.0, 1.0));
+  const Eigen::Vector2d constant(4.0, 0.5);
+  EpsilonController noisy(std::make_unique<dynamics::ConstantController>(bounds, constant), 0.3);
+  std::mt19937_64 rng(5);
+  Eigen::VectorXd action(2);
+  const Eigen::VectorXd state = Eigen::VectorXd::Zero(5);
+  int replaced = 0;
+  constexpr int kSteps = 4000;
+  for (int i = 0; i < kSteps; ++i) {
+    noisy.Act(state, &rng, &action);
+    EXPECT_TRUE(bounds.Contains(action));
+    replaced += action != constant;
+  }
+  EXPECT_NEAR(static_cast<double>(replaced) / kSteps, 0.3, 0.03);
+  EpsilonController none(std::make_unique<dynamics::ConstantController>(bounds, constant), 0.0);
+  for (int i = 0; i < 100; ++i) {
+    none.Act(state, &rng, &action);
+    EXPECT_EQ(action, constant);
+  }
+  EXPECT_THROW(EpsilonController(nullptr, 0.1), std::invalid_argument);
+  EXPECT_THROW(EpsilonController(std::make_unique<dynamics::ConstantController>(bounds, constant), 1.5),
+               std::invalid_argument);
+}
+
+AutolandConfig Reduced() {
+  AutolandConfig c;
+  c.projection = "true";
+  c.runs = 8;
+  c.eval_seed = 5;
+  c.threads = 2;
+  c.trajectories = 200;
+  c.max_patterns = 500;
+  c.neurons = 40;
+  c.epochs = 20;
+  c.rounds = 1;
+  c.max_neurons = 60;
+  c.traces = 0;
+  c.baselines = false;
+  return c;
+}
+
+std::string TempDir(const std::string& name) {
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("vfa_autoland_exploration_" + name)).string();
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
+  AutolandConfig c = Reduced();
+  c.exploration = "forward";
+  c.forward_episodes = 16;
+  const std::string dir = TempDir("forward");
+  const nlohmann::json f = RunAutoland(c, dir, "");
+  EXPECT_EQ(f["exploration"], "forward");
+  EXPECT_EQ(f["backward_exploration"]["episodes"].get<int>(), 16);
+  // The random policy's landings are the only patterns (it essentially never lands: V = 0).
+  const int landed = f["backward_exploration"]["landed"].get<int>();
+  EXPECT_EQ(landed == 0, f["neurons"].get<int>() == 0);
+  EXPECT_EQ(f["runs"].get<int>(), 8);
+
+  c = Reduced();
+  c.exploration = "combined";
+  c.combined_rounds = 2;
+  c.combined_episodes = 6;
+  const std::string dir2 = TempDir("combined");
+  const nlohmann::json r = RunAutoland(c, dir2, "");
+  ASSERT_TRUE(r.contains("combined_exploration"));
+  const nlohmann::json& rounds = r["combined_exploration"]["rounds"];
+  ASSERT_EQ(rounds.size(), 2u);
+  int added = 0;
+  for (const auto& round : rounds) {
+    EXPECT_EQ(round["episodes"].get<int>(), 6);
+    int total = 0;
+    for (const auto& [name, count] : round["outcomes"].items()) total += count.get<int>();
+    EXPECT_EQ(total, 6);
+    EXPECT_EQ(round["new_patterns"].get<int>() > 0, round["landed"].get<int>() > 0);
+    added += round["new_patterns"].get<int>();
+  }
+  EXPECT_EQ(r["combined_exploration"]["patterns"].get<int>(),
+            r["backward_exploration"]["patterns"].get<int>() + added);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(dir2);
+
+  std::string error;
+  c.exploration = "sideways";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("exploration is 'sideways'"), std::string::npos) << error;
+  c = Reduced();
+  c.combined_epsilon = 2.0;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_epsilon"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace vfa::experiments
