@@ -155,6 +155,20 @@ Projections MakeProjections(const AutolandConfig& config, const std::string& out
   return p;
 }
 
+// The box backward (and bidirectional forward) exploration must stay in (key backward_box).
+Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task, const Projections& p) {
+  Box box = task.options().state_box;
+  box.lower(dynamics::kDh) = 0.0;
+  if (config.backward_box == "hull") {
+    const Box hull = ProjectionDataBox();
+    box = Box(box.lower.cwiseMax(hull.lower), box.upper.cwiseMin(hull.upper));
+  } else if (config.backward_box == "domain" && p.learned != nullptr) {
+    const Box& domain = p.learned->inverse().domain();
+    box = Box(box.lower.cwiseMax(domain.lower), box.upper.cwiseMin(domain.upper));
+  }
+  return box;
+}
+
 // Stage 2. Target states: uniform in table 1's target region at touchdown, d_h in
 // [V_h dt, 0] (touchdown is the first step with d_h <= 0). Predecessors must be airborne.
 LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::AutolandTask& task,
@@ -176,16 +190,7 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   o.bias_region = task.options().start_region;
   o.max_backtracks = config.max_backtracks;
   o.seed = config.seed;
-  Box box = task.options().state_box;
-  box.lower(dynamics::kDh) = 0.0;
-  if (config.backward_box == "hull") {
-    const Box hull = ProjectionDataBox();
-    box = Box(box.lower.cwiseMax(hull.lower), box.upper.cwiseMin(hull.upper));
-  } else if (config.backward_box == "domain" && p.learned != nullptr) {
-    const Box& domain = p.learned->inverse().domain();
-    box = Box(box.lower.cwiseMax(domain.lower), box.upper.cwiseMin(domain.upper));
-  }
-  o.state_box = box;
+  o.state_box = BackwardBox(config, task, p);
   if (config.keep == "start-region") {
     o.reach_region = task.options().start_region;
     o.stop_at_reach_region = true;
@@ -365,8 +370,11 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "projection_data is '" << projection_data << "', expected episodes or box";
   } else if (!projections.IsValid(&detail)) {
     out << "projections." << detail;
-  } else if (!one_of(exploration, {"backward", "forward", "combined"})) {
-    out << "exploration is '" << exploration << "', expected backward, forward or combined";
+  } else if (!one_of(exploration, {"backward", "forward", "combined", "bidirectional"})) {
+    out << "exploration is '" << exploration
+        << "', expected backward, forward, combined or bidirectional";
+  } else if (forward_trajectories < 1 || !(join_radius > 0 && join_radius < 1)) {
+    out << "forward_trajectories must be >= 1 and join_radius in (0, 1)";
   } else if (forward_episodes < 1 || combined_rounds < 0 || combined_episodes < 1) {
     out << "forward_episodes and combined_episodes must be >= 1, combined_rounds >= 0";
   } else if (!(combined_epsilon >= 0 && combined_epsilon <= 1)) {
@@ -458,6 +466,13 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
       patterns = ExploreForwards(config, task, *projections.forward, &backward_info);
     } else {
       patterns = ExploreBackwards(config, task, projections, &backward_info);
+    }
+    if (config.exploration == "bidirectional") {
+      nlohmann::json info;
+      const LabelledPatterns joined = ExploreBidirectional(
+          config, task, projections.forward, BackwardBox(config, task, projections), patterns, &info);
+      AppendPatterns(joined, &patterns);
+      backward_info["bidirectional"] = info;
     }
     AddFailurePatterns(config, task, &patterns, &backward_info);
     seconds["backward_exploration"] = Seconds(t0);

@@ -31,6 +31,8 @@ struct AutolandConfig {
   // Stage 2: exploration (docs/autoland.md).
   std::string exploration = "backward";  ///< backward (the paper) | forward | combined.
   int forward_episodes = 2000;    ///< exploration=forward: random-policy episodes on P+.
+  int forward_trajectories = 2000;  ///< exploration=bidirectional: forward trajectories on P+.
+  double join_radius = 0.02;      ///< exploration=bidirectional: join distance (box widths).
   int combined_rounds = 2;        ///< exploration=combined: greedy-episode / refit rounds.
   int combined_episodes = 500;    ///< Greedy episodes on P+ per round (training starts).
   double combined_epsilon = 0.1;  ///< Probability of a uniform random action per step.
@@ -96,10 +98,17 @@ struct AutolandConfig {
     SerializeNested(a, "projections", &projections);
     a->Visit("exploration", &exploration,
              "backward (the paper: P- from the target), forward (label landed random-policy "
-             "episodes on P+) or combined (backward, then label landed greedy episodes on P+ "
-             "and refit: the paper's future work)");
+             "episodes on P+), combined (backward, then label landed greedy episodes on P+ "
+             "and refit: the paper's future work) or bidirectional (backward, plus forward "
+             "trajectories from training starts joined to the backward patterns)");
     a->Visit("forward_episodes", &forward_episodes,
              "exploration=forward: random-policy episodes on P+ from training starts");
+    a->Visit("forward_trajectories", &forward_trajectories,
+             "exploration=bidirectional: forward trajectories on P+ from training starts (with "
+             "the backward search's retries, backtracking, persistence and box)");
+    a->Visit("join_radius", &join_radius,
+             "exploration=bidirectional: a forward state this close (max-norm, in widths of the "
+             "backward box) to a backward pattern joins it");
     a->Visit("combined_rounds", &combined_rounds, "exploration=combined: greedy/refit rounds");
     a->Visit("combined_episodes", &combined_episodes,
              "exploration=combined: greedy episodes on P+ per round, from training starts");

@@ -1,6 +1,9 @@
 #include "autoland/autoland_exploration.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <unordered_map>
 #include <cstdio>
 #include <random>
 #include <sstream>
@@ -169,6 +172,182 @@ nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::
     *value_function = std::make_shared<RbfNetwork>(fit(*patterns, fit_info));
   }
   return {{"rounds", rounds}, {"epsilon", config.combined_epsilon}, {"patterns", patterns->size()}};
+}
+
+TimeReversed::TimeReversed(std::shared_ptr<const Dynamics> model)
+    : Dynamics(model ? model->state_size() : 1, model ? model->action_size() : 1,
+               model ? model->time_step() : 1.0, model ? model->action_bounds() : Box()),
+      model_(std::move(model)) {
+  VFA_THROW_UNLESS(model_ != nullptr, "TimeReversed(): null model");
+}
+
+std::unique_ptr<Dynamics> TimeReversed::Clone() const {
+  return std::make_unique<TimeReversed>(std::shared_ptr<const Dynamics>(model_->Clone()));
+}
+
+void TimeReversed::DoStep(CRef state, CRef action, Eigen::VectorXd* next_state) const {
+  if (!model_->can_step_back() || !model_->StepBack(state, action, next_state).ok) {
+    next_state->setConstant(state.size(), std::numeric_limits<double>::quiet_NaN());
+  }
+}
+
+StepBackResult TimeReversed::DoStepBack(CRef next_state, CRef action, Eigen::VectorXd* state) const {
+  return model_->TryStep(next_state, action, state);
+}
+
+LabelledPatterns JoinTrajectories(const LabelledPatterns& forward, const LabelledPatterns& labelled,
+                                  const Box& scale, double radius, double gamma,
+                                  int trajectory_offset) {
+  VFA_THROW_UNLESS(radius > 0.0 && std::isfinite(radius),
+                   "JoinTrajectories(): radius is " << radius << ", expected > 0");
+  VFA_THROW_UNLESS(gamma > 0.0 && gamma <= 1.0,
+                   "JoinTrajectories(): gamma is " << gamma << ", expected in (0, 1]");
+  const int n = scale.dim();
+  VFA_THROW_UNLESS((forward.size() == 0 || forward.states.rows() == n) &&
+                       (labelled.size() == 0 || labelled.states.rows() == n),
+                   "JoinTrajectories(): states and scale box sizes differ");
+  LabelledPatterns out;
+  out.states.resize(n, 0);
+  if (forward.size() == 0 || labelled.size() == 0) return out;
+  const Eigen::VectorXd width = (scale.upper - scale.lower).cwiseMax(1e-300);
+  auto cell_of = [&](CRef z, int axis) {
+    return static_cast<long long>(std::floor((z(axis) - scale.lower(axis)) / width(axis) / radius));
+  };
+  auto key_of = [&](const std::vector<long long>& cell) {
+    std::uint64_t key = 1469598103934665603ULL;  // FNV-1a over the cell coordinates.
+    for (long long c : cell) key = (key ^ static_cast<std::uint64_t>(c)) * 1099511628211ULL;
+    return key;
+  };
+  std::unordered_map<std::uint64_t, std::vector<int>> grid;
+  std::vector<long long> cell(n);
+  for (int j = 0; j < labelled.size(); ++j) {
+    for (int i = 0; i < n; ++i) cell[i] = cell_of(labelled.states.col(j), i);
+    grid[key_of(cell)].push_back(j);
+  }
+  // Fewest steps to the target through a labelled state within radius of z (-1 if none): the
+  // 3^n neighbouring cells hold every candidate.
+  auto best_join = [&](CRef z) {
+    std::vector<long long> base(n), c(n);
+    for (int i = 0; i < n; ++i) base[i] = cell_of(z, i);
+    int best = -1;
+    int combos = 1;
+    for (int i = 0; i < n; ++i) combos *= 3;
+    for (int m = 0; m < combos; ++m) {
+      int rest = m;
+      for (int i = 0; i < n; ++i, rest /= 3) c[i] = base[i] + rest % 3 - 1;
+      const auto it = grid.find(key_of(c));
+      if (it == grid.end()) continue;
+      for (int j : it->second) {
+        const double d = ((labelled.states.col(j) - z).cwiseAbs().cwiseQuotient(width)).maxCoeff();
+        const int k = labelled.steps(j);
+        if (d <= radius && k >= 0 && (best < 0 || k < best)) best = k;
+      }
+    }
+    return best;
+  };
+  // Group the forward patterns by trajectory, in step order.
+  std::unordered_map<int, std::vector<int>> by_trajectory;
+  std::vector<int> order;
+  for (int j = 0; j < forward.size(); ++j) {
+    auto [it, inserted] = by_trajectory.try_emplace(forward.trajectory(j));
+    if (inserted) order.push_back(forward.trajectory(j));
+    it->second.push_back(j);
+  }
+  std::vector<Eigen::VectorXd> states;
+  std::vector<int> steps, trajectories;
+  for (int id : order) {
+    std::vector<int>& members = by_trajectory[id];
+    std::sort(members.begin(), members.end(),
+              [&](int a, int b) { return forward.steps(a) < forward.steps(b); });
+    // to_go[i]: fewest steps to the target from member i through a join at it or later.
+    std::vector<long long> to_go(members.size(), -1);
+    for (int i = static_cast<int>(members.size()) - 1; i >= 0; --i) {
+      const int here = best_join(forward.states.col(members[i]));
+      long long best = here;
+      if (i + 1 < static_cast<int>(members.size()) && to_go[i + 1] >= 0) {
+        const long long later =
+            to_go[i + 1] + forward.steps(members[i + 1]) - forward.steps(members[i]);
+        if (best < 0 || later < best) best = later;
+      }
+      to_go[i] = best;
+    }
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      if (to_go[i] < 0) continue;
+      states.push_back(forward.states.col(members[i]));
+      steps.push_back(static_cast<int>(to_go[i]));
+      trajectories.push_back(trajectory_offset + id);
+    }
+  }
+  const int count = static_cast<int>(states.size());
+  out.states.resize(n, count);
+  out.values.resize(count);
+  out.steps.resize(count);
+  out.trajectory.resize(count);
+  for (int j = 0; j < count; ++j) {
+    out.states.col(j) = states[j];
+    out.steps(j) = steps[j];
+    out.values(j) = std::pow(gamma, steps[j]);
+    out.trajectory(j) = trajectories[j];
+  }
+  return out;
+}
+
+LabelledPatterns ExploreBidirectional(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                                      const std::shared_ptr<const Dynamics>& forward,
+                                      const Box& box, const LabelledPatterns& backward,
+                                      nlohmann::json* info) {
+  VFA_THROW_UNLESS(forward != nullptr && info != nullptr, "ExploreBidirectional(): null argument");
+  BackwardExploration::Options o;
+  o.num_trajectories = config.forward_trajectories;
+  o.max_steps = config.max_steps_back;
+  o.gamma = config.gamma;
+  o.action_policy = BackwardActionPolicyFromString(config.action_policy);
+  o.persistence = config.persistence;
+  o.retries = config.retries;
+  o.backtrack_steps = config.backtrack_steps;
+  o.max_backtracks = config.max_backtracks;
+  o.state_box = box;
+  o.record_every = 1;
+  o.seed = config.seed ^ 0xf0d0ULL;
+  auto sample_start = [&task](Rng* rng) { return task.SampleStart(rng); };
+  auto airborne = [](CRef z) { return z(dynamics::kDh) > 0.0; };
+  LabelledPatterns trajectories;
+  const BackwardExploration::Summary s =
+      BackwardExploration(o).Run(TimeReversed(forward), sample_start, airborne, &trajectories);
+  const int offset = backward.size() > 0 ? backward.trajectory.maxCoeff() + 1 : 0;
+  LabelledPatterns joined =
+      JoinTrajectories(trajectories, backward, box, config.join_radius, config.gamma, offset);
+  if (config.record_every > 1 && joined.size() > 0) {
+    // Thin like backward exploration (every record_every-th state of each trajectory).
+    std::vector<int> keep;
+    for (int j = 0; j < joined.size(); ++j) {
+      if (j % config.record_every == 0) keep.push_back(j);
+    }
+    LabelledPatterns thin;
+    thin.states.resize(joined.states.rows(), static_cast<Eigen::Index>(keep.size()));
+    thin.values.resize(static_cast<Eigen::Index>(keep.size()));
+    thin.steps.resize(static_cast<Eigen::Index>(keep.size()));
+    thin.trajectory.resize(static_cast<Eigen::Index>(keep.size()));
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+      thin.states.col(i) = joined.states.col(keep[i]);
+      thin.values(i) = joined.values(keep[i]);
+      thin.steps(i) = joined.steps(keep[i]);
+      thin.trajectory(i) = joined.trajectory(keep[i]);
+    }
+    joined = thin;
+  }
+  int joined_trajectories = 0, in_start = 0;
+  for (int j = 0; j < joined.size(); ++j) {
+    joined_trajectories += j == 0 || joined.trajectory(j) != joined.trajectory(j - 1);
+    in_start += task.options().start_region.Contains(joined.states.col(j));
+  }
+  std::fprintf(stderr, "[2/5] forward exploration: %s; %d trajectories joined the backward patterns, "
+               "%d patterns (%d in the start region)\n", s.message.c_str(), joined_trajectories,
+               joined.size(), in_start);
+  *info = {{"message", s.message}, {"trajectories", s.trajectories}, {"steps", s.steps},
+           {"joined_trajectories", joined_trajectories}, {"patterns", joined.size()},
+           {"patterns_in_start_region", in_start}, {"join_radius", config.join_radius}};
+  return joined;
 }
 
 }  // namespace vfa::experiments

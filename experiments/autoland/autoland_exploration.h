@@ -48,6 +48,14 @@ std::string PatternsCsv(const LabelledPatterns& patterns);
 LabelledPatterns ExploreForwards(const AutolandConfig& config, const dynamics::AutolandTask& task,
                                  const Dynamics& forward, nlohmann::json* info);
 
+/// exploration=bidirectional: forward trajectories from training starts on `forward` (P+, with
+/// backward exploration's retries, backtracking, persistence and box), joined to the backward
+/// patterns by JoinTrajectories; returns the joined patterns (to add to the backward ones).
+LabelledPatterns ExploreBidirectional(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                                      const std::shared_ptr<const Dynamics>& forward,
+                                      const Box& box, const LabelledPatterns& backward,
+                                      nlohmann::json* info);
+
 /// Fits a value function to all patterns (autoland's stage 3), filling its info.
 using ValueFit = std::function<RbfNetwork(const LabelledPatterns&, nlohmann::json*)>;
 
@@ -60,6 +68,33 @@ nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::
                                   const ValueFit& fit, LabelledPatterns* patterns,
                                   std::shared_ptr<RbfNetwork>* value_function,
                                   nlohmann::json* fit_info);
+
+/// A model run backwards in time: Step is the wrapped model's StepBack (NaN where it has none)
+/// and StepBack its Step, so BackwardExploration's search (retries, backtracking, persistence)
+/// explores forwards from start states with it.
+class TimeReversed final : public Dynamics {
+ public:
+  /// @throws std::invalid_argument on a null model.
+  explicit TimeReversed(std::shared_ptr<const Dynamics> model);
+  std::unique_ptr<Dynamics> Clone() const override;
+
+ private:
+  void DoStep(CRef state, CRef action, Eigen::VectorXd* next_state) const override;
+  bool DoCanStepBack() const override { return true; }
+  StepBackResult DoStepBack(CRef next_state, CRef action, Eigen::VectorXd* state) const override;
+  std::shared_ptr<const Dynamics> model_;
+};
+
+/// Joins forward trajectories to labelled patterns (eq. 2: "states from which the value is
+/// already known"). `forward` holds trajectories (patterns' `trajectory` and `steps` = steps
+/// from the trajectory's start, as BackwardExploration writes them for a TimeReversed model).
+/// A forward state within `radius` (max-norm, each dimension in units of `scale`'s width) of a
+/// labelled state with k steps to the target is k steps from it too; every earlier state s of
+/// the trajectory gets V = gamma^(min over such joins at t >= s of t - s + k). Unjoined states
+/// are dropped. @throws std::invalid_argument on a bad radius, gamma or sizes.
+LabelledPatterns JoinTrajectories(const LabelledPatterns& forward, const LabelledPatterns& labelled,
+                                  const Box& scale, double radius, double gamma,
+                                  int trajectory_offset);
 
 /// A controller that, with probability epsilon per step, takes a uniform random action instead
 /// of the wrapped controller's (exploration noise for combined exploration).

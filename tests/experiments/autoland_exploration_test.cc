@@ -119,6 +119,74 @@ TEST(AutolandExplorationTest, EpsilonControllerReplacesAboutEpsilonOfTheActions)
                std::invalid_argument);
 }
 
+LabelledPatterns Patterns(const std::vector<Eigen::Vector2d>& states, const std::vector<int>& steps,
+                          const std::vector<int>& trajectory) {
+  LabelledPatterns p;
+  const int n = static_cast<int>(states.size());
+  p.states.resize(2, n);
+  p.values = Eigen::VectorXd::Ones(n);
+  p.steps.resize(n);
+  p.trajectory.resize(n);
+  for (int j = 0; j < n; ++j) {
+    p.states.col(j) = states[j];
+    p.steps(j) = steps[j];
+    p.trajectory(j) = trajectory[j];
+  }
+  return p;
+}
+
+TEST(AutolandExplorationTest, JoinTrajectoriesLabelsThePrefixThroughTheBestJoin) {
+  // Trajectory 3 walks (0,0) .. (5,5) (stored out of order); trajectory 4 never comes near a
+  // labelled state. Labelled: (5,5) 10 steps from the target, (3.2, 3) 5 steps.
+  std::vector<Eigen::Vector2d> states;
+  std::vector<int> steps, trajectory;
+  for (int t : {5, 0, 3, 1, 4, 2}) {
+    states.emplace_back(t, t);
+    steps.push_back(t);
+    trajectory.push_back(3);
+  }
+  states.emplace_back(50, 0);
+  steps.push_back(0);
+  trajectory.push_back(4);
+  const LabelledPatterns forward = Patterns(states, steps, trajectory);
+  const LabelledPatterns labelled = Patterns({{5.0, 5.0}, {3.2, 3.0}}, {10, 5}, {0, 1});
+  const Box scale(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(100.0, 100.0));
+  // Radius 0.005 box widths = 0.5: state t = 3 joins the 5-step label, t = 5 the 10-step one.
+  const LabelledPatterns joined = JoinTrajectories(forward, labelled, scale, 0.005, 0.9, 100);
+  ASSERT_EQ(joined.size(), 6);
+  const int expected[6] = {8, 7, 6, 5, 11, 10};  // t = 4: min(through t = 5: 11); t <= 3: 5 + 3 - t.
+  for (int j = 0; j < joined.size(); ++j) {
+    const int t = static_cast<int>(joined.states(0, j));
+    EXPECT_EQ(joined.steps(j), expected[t]) << "t = " << t;
+    EXPECT_DOUBLE_EQ(joined.values(j), std::pow(0.9, expected[t]));
+    EXPECT_EQ(joined.trajectory(j), 103);
+  }
+  // A smaller radius: only the exact (5,5) joins.
+  const LabelledPatterns exact = JoinTrajectories(forward, labelled, scale, 0.001, 0.9, 0);
+  ASSERT_EQ(exact.size(), 6);
+  for (int j = 0; j < exact.size(); ++j) {
+    EXPECT_EQ(exact.steps(j), 10 + 5 - static_cast<int>(exact.states(0, j)));
+  }
+  EXPECT_EQ(JoinTrajectories(forward, LabelledPatterns{}, scale, 0.01, 0.9, 0).size(), 0);
+  EXPECT_THROW(JoinTrajectories(forward, labelled, scale, 0.0, 0.9, 0), std::invalid_argument);
+  EXPECT_THROW(JoinTrajectories(forward, labelled, scale, 0.01, 1.1, 0), std::invalid_argument);
+}
+
+TEST(AutolandExplorationTest, TimeReversedSwapsStepAndStepBack) {
+  const std::shared_ptr<const Dynamics> truth(dynamics::MakeAircraftDynamics("euler"));
+  const TimeReversed reversed(truth);
+  const dynamics::AutolandTask task;
+  const Eigen::VectorXd z = TrainingStarts(task, 1, 9)[0];
+  const Eigen::Vector2d action(500e3, 0.02);
+  Eigen::VectorXd forward(5), back(5), again(5);
+  truth->Step(z, action, &forward);
+  ASSERT_TRUE(reversed.StepBack(z, action, &back).ok);
+  EXPECT_EQ(back, forward);  // Reversed StepBack is the forward step.
+  reversed.Step(forward, action, &again);  // Reversed Step is the inverse.
+  EXPECT_LT((again - z).cwiseAbs().maxCoeff(), 1e-6 * (1.0 + z.cwiseAbs().maxCoeff()));
+  EXPECT_THROW(TimeReversed(nullptr), std::invalid_argument);
+}
+
 AutolandConfig Reduced() {
   AutolandConfig c;
   c.projection = "true";
@@ -183,6 +251,17 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   c.exploration = "sideways";
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("exploration is 'sideways'"), std::string::npos) << error;
+  c = Reduced();
+  c.exploration = "bidirectional";
+  c.forward_trajectories = 20;
+  const std::string dir3 = TempDir("bidirectional");
+  const nlohmann::json b = RunAutoland(c, dir3, "");
+  const nlohmann::json& bi = b["backward_exploration"]["bidirectional"];
+  EXPECT_EQ(bi["trajectories"].get<int>(), 20);
+  EXPECT_EQ(b["value_function"]["patterns"].get<int>(),
+            std::min(c.max_patterns, bi["patterns"].get<int>() +
+                                         b["backward_exploration"]["patterns"].get<int>()));
+  std::filesystem::remove_all(dir3);
   c = Reduced();
   c.combined_epsilon = 2.0;
   EXPECT_FALSE(c.IsValid(&error));
