@@ -179,6 +179,8 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   o.gamma = config.gamma;
   o.action_policy = BackwardActionPolicyFromString(config.action_policy);
   o.persistence = config.persistence;
+  o.ou_theta = config.ou_theta;
+  o.ou_sigma = config.ou_sigma;
   o.record_every = config.record_every;
   o.retries = config.retries;
   o.backtrack_steps = config.backtrack_steps;
@@ -186,6 +188,7 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   o.restart_tournament = config.restart_tournament;
   o.bias_probability = config.bias_probability;
   o.bias_candidates = config.bias_candidates;
+  o.bias_horizon = config.bias_horizon;
   // The guide of restarts and biased steps: table 1's start region (the task's definition).
   o.bias_region = task.options().start_region;
   o.max_backtracks = config.max_backtracks;
@@ -385,8 +388,10 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "max_steps_back is " << max_steps_back << ", expected >= 1";
   } else if (!(gamma > 0 && gamma <= 1)) {
     out << "gamma is " << gamma << ", expected in (0, 1]";
-  } else if (!one_of(action_policy, {"random", "persistent"})) {
-    out << "action_policy is '" << action_policy << "', expected random or persistent";
+  } else if (!one_of(action_policy, {"random", "persistent", "ou"})) {
+    out << "action_policy is '" << action_policy << "', expected random, persistent or ou";
+  } else if (!(ou_theta >= 0 && ou_theta <= 1) || !(ou_sigma >= 0)) {
+    out << "ou_theta must lie in [0, 1] and ou_sigma be >= 0";
   } else if (!(persistence >= 0 && persistence <= 1)) {
     out << "persistence is " << persistence << ", expected in [0, 1]";
   } else if (!one_of(backward_box, {"task", "hull", "domain"})) {
@@ -398,6 +403,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
   } else if (!(restart_probability >= 0 && restart_probability <= 1) ||
              !(bias_probability >= 0 && bias_probability <= 1)) {
     out << "restart_probability and bias_probability must lie in [0, 1]";
+  } else if (bias_horizon < 0) {
+    out << "bias_horizon is " << bias_horizon << ", expected >= 0";
   } else if (restart_tournament < 1 || bias_candidates < 1) {
     out << "restart_tournament and bias_candidates must be >= 1";
   } else if (failure_patterns < 0) {

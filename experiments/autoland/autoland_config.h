@@ -39,8 +39,10 @@ struct AutolandConfig {
   int trajectories = 2000;        ///< Backward trajectories (restarts from target states).
   int max_steps_back = 400;       ///< K.
   double gamma = 0.985;           ///< Discount of eq. 2 (0.985^300 = 0.011).
-  std::string action_policy = "persistent";  ///< random | persistent.
+  std::string action_policy = "persistent";  ///< random | persistent | ou.
   double persistence = 0.95;      ///< Probability of keeping the previous backward action.
+  double ou_theta = 0.15;         ///< action_policy=ou: mean reversion per step.
+  double ou_sigma = 0.2;          ///< action_policy=ou: noise per step (half-widths of the bounds).
   /// task (the task's state box, airborne) | hull (also inside the start and target regions'
   /// bounding box widened by 10%) | domain (the task box and P-'s data box).
   std::string backward_box = "task";
@@ -52,6 +54,7 @@ struct AutolandConfig {
   int restart_tournament = 32;    ///< Labelled states compared per restart.
   double bias_probability = 0.2;  ///< Steps that take the predecessor closest to the start region.
   int bias_candidates = 10;
+  int bias_horizon = 0;           ///< Biased steps look this many held-action steps further back.
   int record_every = 2;           ///< Keep every k-th backward state as a pattern.
 
   // Stage 3: the value function.
@@ -117,8 +120,10 @@ struct AutolandConfig {
     a->Visit("trajectories", &trajectories, "backward trajectories from target states");
     a->Visit("max_steps_back", &max_steps_back, "K: longest backward trajectory");
     a->Visit("gamma", &gamma, "discount of eq. 2 (V = gamma^k)");
-    a->Visit("action_policy", &action_policy, "backward exploration actions: random or persistent");
+    a->Visit("action_policy", &action_policy, "backward exploration actions: random, persistent or ou (Ornstein-Uhlenbeck)");
     a->Visit("persistence", &persistence, "probability of keeping the previous backward action");
+    a->Visit("ou_theta", &ou_theta, "action_policy=ou: mean reversion towards the bounds' centre per step");
+    a->Visit("ou_sigma", &ou_sigma, "action_policy=ou: noise per step, in half-widths of the action bounds");
     a->Visit("backward_box", &backward_box,
              "predecessors must stay in: task (state box, airborne), hull (also the start/target "
              "regions' bounding box + 10%) or domain (also P-'s data box)");
@@ -135,6 +140,9 @@ struct AutolandConfig {
     a->Visit("bias_probability", &bias_probability,
              "backward steps that take the predecessor closest to the start region");
     a->Visit("bias_candidates", &bias_candidates, "actions compared by a biased step");
+    a->Visit("bias_horizon", &bias_horizon,
+             "biased steps compare candidates by the closest approach to the start region over "
+             "this many further steps back holding the action (0 = the predecessor only)");
     a->Visit("record_every", &record_every, "keep every k-th backward state as a pattern");
     a->Visit("failure_patterns", &failure_patterns,
              "touchdown states outside the target region added with V = 0 (0 = none, the paper)");

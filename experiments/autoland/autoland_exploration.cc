@@ -303,6 +303,8 @@ LabelledPatterns ExploreBidirectional(const AutolandConfig& config, const dynami
   o.gamma = config.gamma;
   o.action_policy = BackwardActionPolicyFromString(config.action_policy);
   o.persistence = config.persistence;
+  o.ou_theta = config.ou_theta;
+  o.ou_sigma = config.ou_sigma;
   o.retries = config.retries;
   o.backtrack_steps = config.backtrack_steps;
   o.max_backtracks = config.max_backtracks;

@@ -45,6 +45,9 @@ bool BackwardExploration::Options::IsValid(std::string* error) const {
     out << "gamma is " << gamma << ", expected in (0, 1]";
   } else if (!(persistence >= 0.0 && persistence <= 1.0)) {
     out << "persistence is " << persistence << ", expected in [0, 1]";
+  } else if (!(ou_theta >= 0.0 && ou_theta <= 1.0) || !(ou_sigma >= 0.0 && std::isfinite(ou_sigma))) {
+    out << "ou_theta is " << ou_theta << " and ou_sigma " << ou_sigma
+        << ", expected ou_theta in [0, 1] and ou_sigma >= 0";
   } else if (state_box.dim() > 0 && !state_box.IsValid(&detail)) {
     out << "state_box: " << detail;
   } else if (reach_region.dim() > 0 && !reach_region.IsValid(&detail)) {
@@ -61,6 +64,8 @@ bool BackwardExploration::Options::IsValid(std::string* error) const {
     out << "restart_probability is " << restart_probability << ", expected in [0, 1]";
   } else if (restart_tournament < 1) {
     out << "restart_tournament is " << restart_tournament << ", expected >= 1";
+  } else if (bias_horizon < 0) {
+    out << "bias_horizon is " << bias_horizon << ", expected >= 0";
   } else if (bias_candidates < 1) {
     out << "bias_candidates is " << bias_candidates << ", expected >= 1";
   } else if (record_every < 1) {
@@ -112,7 +117,7 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
     }
     return true;
   };
-  Eigen::VectorXd candidate_action(dynamics.action_size()), candidate(n);
+  Eigen::VectorXd candidate_action(dynamics.action_size()), candidate(n), rollout(n), rollout_next(n);
   const Box& bounds = dynamics.action_bounds();
 
   Summary summary;
@@ -165,8 +170,18 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
     int backtracks = 0;
     while (k0 + static_cast<int>(path.size()) - 1 < o.max_steps) {
       if (reached && o.stop_at_reach_region) break;
-      if (path.size() > 1 &&
-          (o.action_policy == ActionPolicy::kRandom || Uniform01(&rng) >= o.persistence)) {
+      if (o.action_policy == ActionPolicy::kOrnsteinUhlenbeck) {
+        if (path.size() > 1) {
+          std::normal_distribution<double> normal(0.0, 1.0);
+          for (int i = 0; i < bounds.dim(); ++i) {
+            const double centre = 0.5 * (bounds.lower(i) + bounds.upper(i));
+            const double half = 0.5 * (bounds.upper(i) - bounds.lower(i));
+            action(i) += o.ou_theta * (centre - action(i)) + o.ou_sigma * half * normal(rng);
+          }
+          action = bounds.Clamp(action);
+        }
+      } else if (path.size() > 1 &&
+                 (o.action_policy == ActionPolicy::kRandom || Uniform01(&rng) >= o.persistence)) {
         DrawUniformAction(bounds, &rng, &action);
       }
       bool stepped = false, left_box = false;
@@ -179,7 +194,14 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
           bool unused = false;
           const StepBackResult result = dynamics.StepBack(state, candidate_action, &candidate);
           if (!admissible(result, candidate, &unused)) continue;
-          const double d = ScaledDistanceSquared(o.bias_region, candidate);
+          double d = ScaledDistanceSquared(o.bias_region, candidate);
+          rollout = candidate;
+          for (int h = 0; h < o.bias_horizon; ++h) {
+            const StepBackResult further = dynamics.StepBack(rollout, candidate_action, &rollout_next);
+            if (!admissible(further, rollout_next, &unused)) break;
+            rollout = rollout_next;
+            d = std::min(d, ScaledDistanceSquared(o.bias_region, rollout));
+          }
           if (d < best) {
             best = d;
             action = candidate_action;
@@ -274,6 +296,7 @@ const char* ToString(BackwardExploration::ActionPolicy policy) {
   switch (policy) {
     case BackwardExploration::ActionPolicy::kRandom: return "random";
     case BackwardExploration::ActionPolicy::kPersistent: return "persistent";
+    case BackwardExploration::ActionPolicy::kOrnsteinUhlenbeck: return "ou";
   }
   return "unknown";
 }
@@ -281,8 +304,9 @@ const char* ToString(BackwardExploration::ActionPolicy policy) {
 BackwardExploration::ActionPolicy BackwardActionPolicyFromString(const std::string& name) {
   if (name == "random") return BackwardExploration::ActionPolicy::kRandom;
   if (name == "persistent") return BackwardExploration::ActionPolicy::kPersistent;
+  if (name == "ou") return BackwardExploration::ActionPolicy::kOrnsteinUhlenbeck;
   throw std::invalid_argument("BackwardActionPolicyFromString(): '" + name +
-                              "' is not an action policy; expected random or persistent");
+                              "' is not an action policy; expected random, persistent or ou");
 }
 
 }  // namespace vfa

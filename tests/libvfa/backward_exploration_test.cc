@@ -287,6 +287,77 @@ TEST(BackwardExplorationTest, RestartsFromLabelledStatesReachFartherWithConsiste
   }
 }
 
+TEST(BackwardExplorationTest, BiasHorizonSeesEffectsThatTakeSeveralSteps) {
+  // Fall: a predecessor's height h - v is fixed by the current speed, so a one-step bias towards
+  // h >= 60 has nothing to choose between; with a horizon, the candidate that lowers the
+  // predecessor's speed (higher heights a few steps back) wins. Held actions leave the speed box
+  // within a few steps, so the rollouts are short; still the climb is well above the random one.
+  const Fall fall;
+  BackwardExploration::Options options;
+  options.num_trajectories = 20;
+  options.max_steps = 40;
+  options.retries = 5;
+  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
+  options.state_box = Box(Eigen::Vector2d(0.0, -1.5), Eigen::Vector2d(1e3, 1.5));
+  options.bias_region = Box(Eigen::Vector2d(60.0, -1.5), Eigen::Vector2d(1e3, 1.5));
+  options.bias_probability = 1.0;
+  auto mean_top = [&](int horizon) {
+    options.bias_horizon = horizon;
+    LabelledPatterns p;
+    BackwardExploration(options).Run(fall, AtOrigin(2), nullptr, &p);
+    double sum = 0.0;
+    int count = 0;
+    for (int j = 0; j < p.size(); ++j) {
+      if (p.steps(j) == 40) {
+        sum += p.states(0, j);
+        ++count;
+      }
+    }
+    return count > 0 ? sum / count : 0.0;
+  };
+  const double one_step = mean_top(0), with_horizon = mean_top(10);
+  std::printf("mean height after 40 steps: %.1f one-step bias, %.1f with horizon 10\n", one_step,
+              with_horizon);
+  EXPECT_GT(with_horizon, 20.0);  // Over half a unit per step (the maximum is 1.5).
+  EXPECT_GT(with_horizon, 2.0 * one_step);
+  options.bias_horizon = -1;
+  EXPECT_THROW(BackwardExploration{options}, std::invalid_argument);
+}
+
+TEST(BackwardExplorationTest, OrnsteinUhlenbeckActionsRevertToTheCentreAndMoveSmoothly) {
+  // x+ = x + a: consecutive patterns differ by the action. theta = 1, sigma = 0: after the first
+  // (uniform) action every action is the bounds' centre 0.5; theta = 0 and a small sigma: actions
+  // change by at most a few sigma half-widths per step.
+  ShiftDynamics dynamics(1, 0.0, 1.0);
+  BackwardExploration::Options options;
+  options.num_trajectories = 5;
+  options.max_steps = 30;
+  options.action_policy = BackwardExploration::ActionPolicy::kOrnsteinUhlenbeck;
+  options.ou_theta = 1.0;
+  options.ou_sigma = 0.0;
+  LabelledPatterns p;
+  BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
+  auto action_at = [&](int j) { return p.states(0, j) - p.states(0, j + 1); };  // x_k - x_{k+1}.
+  for (int j = 0; j + 1 < p.size(); ++j) {
+    if (p.trajectory(j) != p.trajectory(j + 1) || p.steps(j) == 0) continue;
+    EXPECT_NEAR(action_at(j), 0.5, 1e-12) << j;
+  }
+  options.ou_theta = 0.0;
+  options.ou_sigma = 0.01;
+  BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
+  double largest_change = 0.0;
+  for (int j = 0; j + 2 < p.size(); ++j) {
+    if (p.trajectory(j) != p.trajectory(j + 2)) continue;
+    largest_change = std::max(largest_change, std::abs(action_at(j + 1) - action_at(j)));
+  }
+  EXPECT_GT(largest_change, 0.0);
+  EXPECT_LT(largest_change, 5 * 0.01 * 0.5 + 1e-12);
+  EXPECT_EQ(BackwardActionPolicyFromString("ou"),
+            BackwardExploration::ActionPolicy::kOrnsteinUhlenbeck);
+  options.ou_theta = 1.5;
+  EXPECT_THROW(BackwardExploration{options}, std::invalid_argument);
+}
+
 TEST(BackwardExplorationTest, RecordEveryAndDeterminism) {
   ShiftDynamics dynamics(2, -1.0, 1.0);
   BackwardExploration::Options options;

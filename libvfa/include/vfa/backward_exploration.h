@@ -43,7 +43,12 @@ struct LabelledPatterns {
 /// it also depends on the earlier trajectories).
 class BackwardExploration {
  public:
-  enum class ActionPolicy { kRandom, kPersistent };
+  /// kRandom: a new uniform action every step. kPersistent: keep the previous action with
+  /// probability `persistence`, else draw a new uniform one. kOrnsteinUhlenbeck: temporally
+  /// correlated noise around the centre c of the bounds, a <- clamp(a + ou_theta (c - a) +
+  /// ou_sigma h N(0, 1)) per dimension with h the bound's half-width (DDPG's exploration noise),
+  /// so actions drift slowly and rarely sit at the bounds for long.
+  enum class ActionPolicy { kRandom, kPersistent, kOrnsteinUhlenbeck };
 
   struct Options {
     int num_trajectories = 200;  ///< Restarts: trajectories started from target states.
@@ -53,6 +58,8 @@ class BackwardExploration {
     double gamma = 0.985;
     ActionPolicy action_policy = ActionPolicy::kPersistent;
     double persistence = 0.9;    ///< kPersistent: probability of keeping the previous action.
+    double ou_theta = 0.15;      ///< kOrnsteinUhlenbeck: mean reversion per step, in [0, 1].
+    double ou_sigma = 0.2;       ///< kOrnsteinUhlenbeck: noise per step in half-widths, >= 0.
     /// Predecessors must lie in this box (empty box = no limit).
     Box state_box;
     /// If non-empty, a trajectory is kept only if one of its states lies in it.
@@ -77,6 +84,11 @@ class BackwardExploration {
     Box bias_region;
     double bias_probability = 0.0;
     int bias_candidates = 10;
+    /// Biased steps compare candidates by the distance to bias_region of the state reached by
+    /// holding the candidate action for this many further steps back (a short rollout, stopped
+    /// early at an inadmissible state; 0 = the predecessor itself). Lets the bias see effects that
+    /// take several steps (a vertical speed changes the height only a step later).
+    int bias_horizon = 0;
     /// Restarts from labelled states (eq. 2: "or to states from which the value is already
     /// known"; off by default): with this probability a trajectory starts from a state z of an
     /// earlier kept trajectory, labelled gamma^k, instead of a target, and continues with
@@ -130,7 +142,7 @@ class BackwardExploration {
 };
 
 const char* ToString(BackwardExploration::ActionPolicy policy);
-/// "random" | "persistent". @throws std::invalid_argument naming the accepted names otherwise.
+/// "random" | "persistent" | "ou". @throws std::invalid_argument naming the accepted names otherwise.
 BackwardExploration::ActionPolicy BackwardActionPolicyFromString(const std::string& name);
 
 }  // namespace vfa
