@@ -7,6 +7,7 @@ add_library(vfa_experiments_common STATIC
   common/aircraft_config.cc
   common/config_archive.cc
   common/output.cc
+  common/process.cc
   common/progress.cc
   common/room_config.cc
   common/split.cc

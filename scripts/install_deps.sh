@@ -7,6 +7,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   zlib1g-dev
+  gnuplot-nox
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,8 +1,5 @@
 #include "ablate/ablate_command.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -18,9 +15,9 @@
 
 #include "ablate/ablation.h"
 #include "common/output.h"
+#include "common/process.h"
 #include "vfa/atomic_file.h"
 
-extern char** environ;
 
 namespace vfa::experiments {
 namespace {
@@ -46,26 +43,6 @@ std::string SelfExecutable() {
   const fs::path self = fs::read_symlink("/proc/self/exe", error);
   if (error) throw std::runtime_error("ablate: cannot find the vfa executable: " + error.message());
   return self.string();
-}
-
-// Runs argv with stdout and stderr into log_path; returns the exit status (-1 if it could not
-// start or died on a signal).
-int RunLogged(const std::vector<std::string>& argv, const std::string& log_path) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) return -1;
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 std::string LastErrorLine(const std::string& log_path) {

@@ -572,6 +572,8 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   }
   WriteValueSlices(out_dir + "/value_slices.svg", *value_function, slices, titles);
   WriteTrajectoryPlots(out_dir, episodes, patterns.size() > 0 ? &patterns : nullptr);
+  results["figures"] = WritePngFigures(out_dir, *value_function, slices, titles,
+                                       config.traces > 0 && !episodes.empty());
   seconds["total"] = Seconds(begin);
   results["seconds"] = seconds;
   WriteJson(out_dir + "/results.json", results);

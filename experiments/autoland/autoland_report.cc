@@ -5,6 +5,7 @@
 #include "common/output.h"
 #include "common/svg_plot.h"
 #include "vfa/assert.h"
+#include "common/process.h"
 #include "vfa/atomic_file.h"
 #include "vfa/dynamics/aircraft_model.h"
 
@@ -145,6 +146,81 @@ void WriteTrajectoryPlots(const std::string& dir,
     actions.series[1].y.push_back(paper(1));
   }
   WriteFileAtomically(dir + "/landing_actions.svg", RenderLineChart(actions));
+}
+
+nlohmann::json WritePngFigures(const std::string& dir, const RbfNetwork& value_function,
+                               const std::vector<Eigen::VectorXd>& fixed,
+                               const std::vector<std::string>& titles, bool have_trace) {
+  nlohmann::json written = nlohmann::json::array();
+  std::string errors;
+  // Figure 5: one pm3d map per slice, over the same grid as value_slices.svg.
+  constexpr int kCells = 80;
+  const double x0 = 0.0, x1 = 32.0, y0 = 0.0, y1 = 9.0;
+  std::ostringstream data;
+  data.precision(6);
+  for (std::size_t s = 0; s < fixed.size(); ++s) {
+    for (int j = 0; j <= kCells; ++j) {
+      for (int i = 0; i <= kCells; ++i) {
+        Eigen::VectorXd paper(5);
+        paper << x0 + j * (x1 - x0) / kCells, y0 + i * (y1 - y0) / kCells, fixed[s](0),
+            fixed[s](1), fixed[s](2);
+        data << paper(0) << ' ' << paper(1) << ' '
+             << value_function.Evaluate(dynamics::AircraftStateFromPaperUnits(paper)) << '\n';
+      }
+      data << '\n';
+    }
+    data << "\n\n";
+  }
+  WriteFileAtomically(dir + "/value_function.dat", data.str());
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size " << 640 * std::max<std::size_t>(1, fixed.size())
+     << ",560 font ',10'\nset output '" << dir << "/value_function.png.tmp'\n"
+     << "set multiplot layout 1," << std::max<std::size_t>(1, fixed.size())
+     << " title 'Value function V over (d_x, d_h) (paper figure 5)'\n"
+     << "set view map\nset xlabel 'd_x [km]'\nset ylabel 'd_h [km]'\nset cblabel 'V'\n"
+     << "set xrange [" << x0 << ":" << x1 << "]\nset yrange [" << y0 << ":" << y1 << "]\n"
+     << "set palette rgbformulae 33,13,10\n";
+  for (std::size_t s = 0; s < fixed.size(); ++s) {
+    std::string title = s < titles.size() ? titles[s] : "";
+    for (char& c : title) {
+      if (c == '\'') c = ' ';
+    }
+    gp << "set title '" << title << "' noenhanced\n"
+       << "splot '" << dir << "/value_function.dat' index " << s
+       << " using 1:2:3 with pm3d notitle\n";
+  }
+  gp << "unset multiplot\n";
+  std::string message;
+  if (RenderPngWithGnuplot(gp.str(), dir + "/value_function.png", &message)) {
+    written.push_back("value_function.png");
+  } else {
+    errors = message;
+  }
+  // Figure 6: episode_0.csv has t, d_x_km, d_h_km, alpha_deg, v_x_kmh, v_h_kmh, p_kn, r_deg.
+  if (have_trace && errors.find("not found") == std::string::npos) {
+    std::ostringstream landing;
+    const std::string csv = dir + "/episode_0.csv";
+    landing << "set terminal pngcairo size 900,900 font ',10'\nset output '" << dir
+            << "/landing.png.tmp'\nset datafile separator ','\nset key autotitle columnhead\n"
+            << "set multiplot layout 4,1 title 'First evaluation episode over time (paper figure 6)'\n"
+            << "set grid\nset xlabel 't [s]'\n"
+            << "set ylabel 'km'\nplot '" << csv << "' using 1:2 with lines title 'd_x', '' using 1:3 with lines title 'd_h'\n"
+            << "set ylabel 'km/h'\nplot '" << csv << "' using 1:5 with lines title 'V_x', '' using 1:6 with lines title 'V_h'\n"
+            << "set ylabel 'deg'\nplot '" << csv << "' using 1:4 with lines title 'alpha', '' using 1:8 with steps title 'r (deg per step)'\n"
+            << "set ylabel 'kN'\nplot '" << csv << "' using 1:7 with steps title 'thrust p'\n"
+            << "unset multiplot\n";
+    if (RenderPngWithGnuplot(landing.str(), dir + "/landing.png", &message)) {
+      written.push_back("landing.png");
+    } else {
+      errors += (errors.empty() ? "" : "; ") + message;
+    }
+  }
+  nlohmann::json out = {{"png", written}};
+  if (!errors.empty()) {
+    out["error"] = errors;
+    std::fprintf(stderr, "autoland: PNG figures: %s (the SVG figures are written)\n", errors.c_str());
+  }
+  return out;
 }
 
 }  // namespace vfa::experiments

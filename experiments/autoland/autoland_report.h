@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "vfa/backward_exploration.h"
 #include "vfa/dynamics/autoland_episodes.h"
@@ -35,5 +36,14 @@ void WriteValueSlices(const std::string& path, const RbfNetwork& value_function,
 void WriteTrajectoryPlots(const std::string& dir,
                           const std::vector<dynamics::AutolandEpisode>& episodes,
                           const LabelledPatterns* backward_patterns);
+
+/// The two PNG figures of the issue, rendered by gnuplot (Debian gnuplot-nox):
+/// value_function.png (figure 5: V over (d_x, d_h) at each slice of `fixed`, as in
+/// WriteValueSlices; data in value_function.dat) and landing.png (figure 6: the first traced
+/// episode's state and actions over time, from episode_0.csv). Returns the PNGs written, or the
+/// reason they were not (gnuplot missing or failing) in "error"; never throws for gnuplot.
+nlohmann::json WritePngFigures(const std::string& dir, const RbfNetwork& value_function,
+                               const std::vector<Eigen::VectorXd>& fixed,
+                               const std::vector<std::string>& titles, bool have_trace);
 
 }  // namespace vfa::experiments

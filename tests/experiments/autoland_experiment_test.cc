@@ -5,7 +5,9 @@
 
 #include "autoland/autoland.h"
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -59,6 +61,19 @@ TEST(AutolandExperimentTest, RunsEndToEndAndLoadReproducesTheResults) {
                            "value_slices.svg", "trajectories.svg", "landing_states.svg",
                            "episode_0.csv", "patterns.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+  }
+  // The PNG figures (paper figures 5 and 6) come from gnuplot when it is installed
+  // (scripts/install_deps.sh installs gnuplot-nox); without it the reason is reported.
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+    ASSERT_EQ(r["figures"]["png"].size(), 2u) << r["figures"].dump();
+    for (const char* png : {"value_function.png", "landing.png"}) {
+      std::ifstream in(dir + "/" + png, std::ios::binary);
+      char magic[4] = {};
+      in.read(magic, 4);
+      EXPECT_EQ(std::string(magic + 1, 3), "PNG") << png;
+    }
+  } else {
+    EXPECT_NE(r["figures"]["error"].get<std::string>().find("gnuplot"), std::string::npos);
   }
   // --load: same value function, same starts, same decisions.
   AutolandConfig again = config;
