@@ -52,9 +52,9 @@ struct AutolandConfig {
   int max_backtracks = 50;        ///< Per trajectory.
   double restart_probability = 0.9;  ///< Start from a labelled state (eq. 2) instead of a target.
   int restart_tournament = 32;    ///< Labelled states compared per restart.
-  double bias_probability = 0.2;  ///< Steps that take the predecessor closest to the start region.
+  double bias_probability = 0.4;  ///< Steps that take the predecessor closest to the start region.
   int bias_candidates = 10;
-  int bias_horizon = 0;           ///< Biased steps look this many held-action steps further back.
+  int bias_horizon = 30;          ///< Biased steps look this many held-action steps further back.
   int record_every = 2;           ///< Keep every k-th backward state as a pattern.
 
   // Stage 3: the value function.

@@ -74,7 +74,9 @@ TEST(AutolandExplorationTest, LabelsRealLandingsOfTheReferenceController) {
   for (int j = 0; j < p.size(); ++j) {
     const AutolandEpisode& e = episodes[p.trajectory(j)];
     EXPECT_EQ(p.states.col(j), e.states.col(e.steps - p.steps(j)));
-    if (p.steps(j) == 0) EXPECT_TRUE(task.IsSuccessfulTouchdown(p.states.col(j)));
+    if (p.steps(j) == 0) {
+      EXPECT_TRUE(task.IsSuccessfulTouchdown(p.states.col(j)));
+    }
   }
   LabelledPatterns all = p;
   AppendPatterns(p, &all);
