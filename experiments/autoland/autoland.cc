@@ -300,7 +300,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
     points.col(j) = all.states.col(index[j]);
     targets(j) = all.values(index[j]);
   }
-  RbfNetwork network(5);
+  RbfNetwork network(5, RbfShapeFromString(config.shape));
   Eigen::VectorXd low = points.rowwise().minCoeff(), high = points.rowwise().maxCoeff();
   const Eigen::VectorXd pad = (0.01 * (high - low)).cwiseMax(1e-6);
   network.set_input_scaling(Box(low - pad, high + pad));
@@ -313,6 +313,9 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
   const auto trainer = solvers::MakeTrainer(config.fitter, settings);
   RbfFitter::Options fit;
   fit.max_rounds = config.rounds;
+  fit.merge = config.merge;
+  fit.prune = config.prune;
+  fit.insert = config.insert;
   fit.insert_sigma = config.insert_sigma;
   fit.max_neurons = config.max_neurons;
   const RbfFitter::Summary s = RbfFitter(fit).Fit(*trainer, points, targets, &network);
@@ -413,6 +416,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "record_every is " << record_every << ", expected >= 1";
   } else if (max_patterns < 1 || neurons < 1 || epochs < 1 || rounds < 1 || max_neurons < 1) {
     out << "max_patterns, neurons, epochs, rounds and max_neurons must be >= 1";
+  } else if (shape != "isotropic" && shape != "diagonal") {
+    out << "shape is '" << shape << "', expected isotropic or diagonal";
   } else if (!(sigma > 0) || !(insert_sigma > 0)) {
     out << "sigma and insert_sigma must be > 0";
   } else if (!task.IsValid(&detail)) {

@@ -61,6 +61,10 @@ struct AutolandConfig {
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
   std::string fitter = "irprop+"; ///< MakeTrainer name.
   int max_patterns = 5000;        ///< Random subset of the patterns used for the fit.
+  std::string shape = "isotropic";  ///< Neuron shape: isotropic (the paper) | diagonal (ellipsoid).
+  bool merge = true;              ///< Structure adaptation: merge close neurons (RbfFitter).
+  bool prune = true;              ///< Structure adaptation: prune ineffective neurons.
+  bool insert = true;             ///< Structure adaptation: insert neurons where errors stay high.
   int neurons = 300;              ///< Initial neurons, placed on patterns.
   double sigma = 0.08;            ///< Initial width, feature space (the pattern box scaled to [0, 1]^5).
   int epochs = 100;               ///< Trainer iterations per round.
@@ -149,6 +153,10 @@ struct AutolandConfig {
     a->Visit("fitter", &fitter, "value function trainer: rprop+, rprop-, irprop+, irprop-, "
                                 "ceres-lm[:solver[:layout]], ceres-dogleg[...]");
     a->Visit("max_patterns", &max_patterns, "random subset of the patterns used for the fit");
+    a->Visit("shape", &shape, "neuron shape: isotropic (the paper) or diagonal (ellipsoidal)");
+    a->Visit("merge", &merge, "structure adaptation: merge neurons with close centres");
+    a->Visit("prune", &prune, "structure adaptation: prune ineffective neurons");
+    a->Visit("insert", &insert, "structure adaptation: insert neurons where the error stays high");
     a->Visit("neurons", &neurons, "initial RBF neurons, placed on patterns");
     a->Visit("sigma", &sigma, "initial RBF width (feature space, pattern box = [0, 1]^5)");
     a->Visit("epochs", &epochs, "trainer iterations per structure-adaptation round");

@@ -14,6 +14,7 @@
 #include "autoland/autoland.h"
 #include "autoland/autoland_evaluation.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
+#include "vfa/rbf_network.h"
 
 namespace vfa::experiments {
 namespace {
@@ -214,6 +215,7 @@ std::string TempDir(const std::string& name) {
 }
 
 TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
+  std::string error;
   AutolandConfig c = Reduced();
   c.exploration = "forward";
   c.forward_episodes = 16;
@@ -249,7 +251,6 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(dir2);
 
-  std::string error;
   c.exploration = "sideways";
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("exploration is 'sideways'"), std::string::npos) << error;
@@ -264,6 +265,19 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
             std::min(c.max_patterns, bi["patterns"].get<int>() +
                                          b["backward_exploration"]["patterns"].get<int>()));
   std::filesystem::remove_all(dir3);
+  // The RBF ablation keys reach the fit: diagonal neurons, no insertion.
+  c = Reduced();
+  c.shape = "diagonal";
+  c.insert = false;
+  c.rounds = 2;
+  const std::string dir4 = TempDir("diagonal");
+  const nlohmann::json d = RunAutoland(c, dir4, "");
+  EXPECT_EQ(d["value_function"]["inserted"].get<int>(), 0);
+  EXPECT_EQ(RbfNetwork::Load(dir4 + "/value_function.txt").shape(), RbfNetwork::Shape::kDiagonal);
+  std::filesystem::remove_all(dir4);
+  c.shape = "round";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("shape is 'round'"), std::string::npos) << error;
   c = Reduced();
   c.combined_epsilon = 2.0;
   EXPECT_FALSE(c.IsValid(&error));
