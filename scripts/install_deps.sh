@@ -8,6 +8,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   zlib1g-dev
   gnuplot-nox
+  python3
 )
 missing=()
 for p in "${packages[@]}"; do

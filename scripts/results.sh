@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Regenerates docs/RESULTS.md from scratch: installs what is missing, builds vfa (Release), runs
+# every experiment, comparison and sweep the report cites into runs/results[-quick]/, then writes
+# docs/RESULTS.md from their results (scripts/results_report.py). The report states the command,
+# the machine and how long it took.
+#   scripts/results.sh           # the full report: 500 autoland runs, 2 x 3000 path-planning
+#                                # trials, 3 seeds per sweep row (about an hour on 2 cores)
+#   scripts/results.sh --quick   # the same tables, small budgets (a few minutes), written to
+#                                # runs/results-quick/RESULTS.md instead of docs/RESULTS.md
+set -euo pipefail
+cd "$(dirname "$0")/.."
+quick=0
+if [ "${1:-}" = "--quick" ]; then quick=1; shift; fi
+if [ $# -gt 0 ]; then echo "usage: scripts/results.sh [--quick]" >&2; exit 2; fi
+scripts/install_deps.sh
+jobs=$(nproc)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build build -j"$jobs" --target vfa_cli
+vfa=build/bin/vfa
+if [ $quick = 1 ]; then
+  out=runs/results-quick; report=$out/RESULTS.md
+  runs=40; trials=200; seeds=1; sweep_runs=20; ref_runs=200
+  fitters=(--set rprop_epochs=100 --set ceres_iterations=5 --set max_seconds=5
+           --set fitters=rprop+,irprop+,lm,ceres-lm:cgnr)
+  argmax_budget=(--set pattern_states=20 --set episode_states=10 --set start_states=10 --set repeats=1)
+  qbins=4,6; qepisodes=(--set qlearning.episodes=2000)
+else
+  out=runs/results; report=docs/RESULTS.md
+  runs=500; trials=3000; seeds=3; sweep_runs=200; ref_runs=1000
+  fitters=(); argmax_budget=(); qbins=6,10; qepisodes=()
+fi
+rm -rf "$out"
+mkdir -p "$out"
+begin=$(date +%s)
+step() { echo "== $* ($(( $(date +%s) - begin )) s)" >&2; }
+
+step "autoland, the paper's headline (section 4.2)"
+"$vfa" autoland --runs "$runs" --out "$out/autoland"
+P=(--set "projection_dir=$out/autoland/projections")  # the sweeps reuse its trained P+ / P-
+step "path planning (section 4.1)"
+"$vfa" pathplan --trials "$trials" --out "$out/pathplan"
+step "fitter comparison: the issue's smooth 5-D target, and autoland value-function patterns"
+"$vfa" compare-fitters "${fitters[@]}" --out "$out/compare-fitters"
+"$vfa" compare-fitters "${fitters[@]}" --set problem=patterns \
+  --set "patterns_file=$out/autoland/patterns.csv" --out "$out/compare-fitters-autoland"
+step "argmax comparison on the aircraft with the trained value function"
+"$vfa" compare-argmax --load "$out/autoland" "${argmax_budget[@]}" --out "$out/compare-argmax"
+step "Euler vs CVODE: the reference controller on both, and the method's evaluation on both"
+"$vfa" simulate aircraft --integrator euler --runs "$ref_runs" --out "$out/reference-euler"
+"$vfa" simulate aircraft --integrator cvode --runs "$ref_runs" --out "$out/reference-cvode"
+sweep() {  # name, then the grid arguments
+  local name=$1; shift
+  step "sweep $name"
+  "$vfa" ablate autoland "$@" "${P[@]}" --seeds "$seeds" --runs "$sweep_runs" --out "$out/abl-$name"
+}
+sweep integrator --grid integrator=euler,cvode
+sweep projection --grid projection=learned,true
+sweep shape --grid shape=isotropic,diagonal
+sweep structure --grid merge=true,false --grid prune=true,false --grid insert=true,false
+sweep neurons --grid neurons=100,300,600
+sweep exploration --grid exploration=backward,forward,combined,bidirectional
+sweep argmax --grid 'argmax=grid-40,grid+previous-40,random-40,nlopt:LN_BOBYQA'
+sweep fitter --grid fitter=irprop+,rprop+,lm
+sweep gamma --grid gamma=0.98,0.985,0.99
+sweep qlearning --grid method=q-learning --grid "qlearning.bins=$qbins" "${qepisodes[@]}"
+elapsed=$(( $(date +%s) - begin ))
+step "writing $report"
+command="scripts/results.sh$([ $quick = 1 ] && echo ' --quick')"
+python3 scripts/results_report.py "$out" "$report" "$command" "$elapsed"
+echo "wrote $report (${elapsed} s)"
