@@ -140,6 +140,13 @@ void Room::SetState(const Eigen::Vector2d& robot_position, double robot_heading,
   has_episode_ = true;
 }
 
+ClosestApproach ComputeCollisionApproach(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
+                                         const Eigen::Vector2d& b0, const Eigen::Vector2d& b1,
+                                         bool continuous) {
+  if (continuous) return ComputeClosestApproach(a0, a1, b0, b1);
+  return {(a1 - b1).norm(), 1.0};
+}
+
 RoomOutcome Room::Step(double turn, std::mt19937_64* rng) {
   VFA_THROW_UNLESS(rng != nullptr, "Room::Step(): rng is null");
   VFA_THROW_UNLESS(std::isfinite(turn) && std::abs(turn) <= options_.max_turn,
@@ -168,7 +175,8 @@ RoomOutcome Room::Step(double turn, std::mt19937_64* rng) {
       }
       obstacles_[i] = end;
     }
-    const ClosestApproach approach = ComputeClosestApproach(robot_start, robot_end, start, end);
+    const ClosestApproach approach = ComputeCollisionApproach(robot_start, robot_end, start, end,
+                                                              options_.continuous_collisions);
     if (approach.distance < radii) collision_tau = std::min(collision_tau, approach.tau);
   }
   robot_position_ = robot_end;

@@ -36,6 +36,7 @@ RoomConfig::RoomConfig() {
   min_start_goal_distance = o.min_start_goal_distance;
   start_clearance = o.start_clearance;
   max_steps = o.max_steps;
+  collisions = o.continuous_collisions ? "continuous" : "endpoint";
 }
 
 namespace {
@@ -55,12 +56,19 @@ dynamics::Room::Options Convert(const RoomConfig& c, bool moving) {
   o.min_start_goal_distance = c.min_start_goal_distance;
   o.start_clearance = c.start_clearance;
   o.max_steps = c.max_steps;
+  o.continuous_collisions = c.collisions != "endpoint";
   return o;
 }
 }  // namespace
 
 bool RoomConfig::IsValid(std::string* error) const {
   std::string detail;
+  if (collisions != "continuous" && collisions != "endpoint") {
+    if (error != nullptr) {
+      *error = "room: collisions is '" + collisions + "', expected continuous or endpoint";
+    }
+    return false;
+  }
   if (Convert(*this, true).IsValid(&detail)) return true;
   if (error != nullptr) *error = "room: " + detail;
   return false;

@@ -28,6 +28,7 @@ struct RoomConfig {
   double min_start_goal_distance = 0;
   double start_clearance = 0;
   int max_steps = 0;
+  std::string collisions;  ///< continuous | endpoint (Room::Options::continuous_collisions).
 
   RoomConfig();  ///< The library's defaults (the paper's room).
 
@@ -46,6 +47,9 @@ struct RoomConfig {
     a->Visit("min_start_goal_distance", &min_start_goal_distance, "start-goal distance [m]");
     a->Visit("start_clearance", &start_clearance, "gap of start and goal to obstacles [m]");
     a->Visit("max_steps", &max_steps, "cycles before the episode fails");
+    a->Visit("collisions", &collisions,
+             "collision check: continuous (over the cycle, default) or endpoint (end positions "
+             "only, a diagnostic variant)");
   }
   bool IsValid(std::string* error) const;
   /// moving: the dynamic variant. @throws std::invalid_argument unless IsValid().

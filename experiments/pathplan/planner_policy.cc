@@ -135,7 +135,8 @@ double ObstacleMinValue::Score(const Eigen::Vector2d& position, double heading, 
   for (const PredictedObstacle& o : obstacles_) {
     const Eigen::Vector2d v = o.end - o.start;
     const Eigen::Vector2d a = o.start + level * v;
-    const dynamics::ClosestApproach c = dynamics::ComputeClosestApproach(position, end, a, a + v);
+    const dynamics::ClosestApproach c =
+        dynamics::ComputeCollisionApproach(position, end, a, a + v, room_.continuous_collisions);
     if (c.distance < radii + o.margin) collision_tau = std::min(collision_tau, c.tau);
   }
   // The room's order: a collision counts unless the goal was passed earlier in the cycle.

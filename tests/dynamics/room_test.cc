@@ -45,6 +45,22 @@ TEST(RoomTest, ContinuousCheckCatchesCrossingThatEndpointsMiss) {
   // An endpoint check would have missed it: both endpoint distances are >= 1 m.
   EXPECT_GE(endpoint_gap_before, 1.0);
   EXPECT_GE(endpoint_gap_after, 1.0);
+
+  // The endpoint variant (continuous_collisions = false) misses exactly this crossing, and still
+  // catches an overlap at the end of the cycle.
+  options.continuous_collisions = false;
+  Room endpoint(options);
+  endpoint.SetState(Eigen::Vector2d(10, 10), 0.0, Eigen::Vector2d(30, 30),
+                    {Eigen::Vector2d(11.0, 10.0)}, {Eigen::Vector2d(5.0, 10.0)});
+  EXPECT_EQ(endpoint.Step(0.0, &rng), RoomOutcome::kRunning);
+  endpoint.SetState(Eigen::Vector2d(10, 10), 0.0, Eigen::Vector2d(30, 30),
+                    {Eigen::Vector2d(11.5, 10.0)}, {Eigen::Vector2d(11.5, 10.0)});
+  EXPECT_EQ(endpoint.Step(0.0, &rng), RoomOutcome::kCollision);  // End gap 0.5 m < 1 m.
+  const dynamics::ClosestApproach end_only = dynamics::ComputeCollisionApproach(
+      Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 0),
+      false);
+  EXPECT_NEAR(end_only.distance, 1.0, 1e-12);
+  EXPECT_EQ(end_only.tau, 1.0);
 }
 
 TEST(RoomTest, ObstaclesStayInTheRoom) {

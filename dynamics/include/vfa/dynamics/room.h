@@ -17,6 +17,11 @@ struct ClosestApproach {
   double distance = 0.0;  ///< [m]
   double tau = 0.0;       ///< Fraction of the step in [0, 1].
 };
+/// The closest approach of two points moving along a0 -> a1 and b0 -> b1 over one cycle; with
+/// `continuous` false only their end positions count (distance |a1 - b1| at tau = 1).
+ClosestApproach ComputeCollisionApproach(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
+                                         const Eigen::Vector2d& b0, const Eigen::Vector2d& b1,
+                                         bool continuous);
 ClosestApproach ComputeClosestApproach(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
                                        const Eigen::Vector2d& b0, const Eigen::Vector2d& b1);
 
@@ -59,6 +64,11 @@ class Room {
     /// Start and goal have at least this clearance (gap) to every obstacle [m].
     double start_clearance = 1.0;
     int max_steps = 200;              ///< The episode fails after this many cycles.
+    /// How collisions are detected (the paper does not say). true (default): continuously over
+    /// the cycle, robot and obstacles moving along straight segments, so passing through each
+    /// other mid-cycle counts. false: only at the cycle's end positions, as a simulator that
+    /// checks positions once per cycle would (a diagnostic variant: docs/pathplan.md).
+    bool continuous_collisions = true;
 
     bool IsValid(std::string* error) const;
   };
