@@ -7,6 +7,7 @@ add_library(vfa_experiments_common STATIC
   common/aircraft_config.cc
   common/config_archive.cc
   common/output.cc
+  common/patterns_csv.cc
   common/room_config.cc
   common/split.cc
   common/svg_plot.cc
@@ -23,6 +24,7 @@ add_library(vfa_experiments STATIC
   autoland/autoland.cc
   autoland/autoland_evaluation.cc
   autoland/autoland_report.cc
+  compare_argmax/compare_argmax.cc
   compare_fitters/compare_fitters.cc
   demo/demo.cc
   pathplan/pathplan.cc
@@ -43,6 +45,7 @@ add_executable(vfa_cli
   vfa_main.cc
   ablate/ablate_command.cc
   autoland/autoland_command.cc
+  compare_argmax/compare_argmax_command.cc
   compare_fitters/compare_fitters_command.cc
   demo/demo_command.cc
   pathplan/pathplan_command.cc

@@ -7,6 +7,7 @@
 
 #include "ablate/ablate_command.h"
 #include "autoland/autoland_command.h"
+#include "compare_argmax/compare_argmax_command.h"
 #include "compare_fitters/compare_fitters_command.h"
 #include "demo/demo_command.h"
 #include "pathplan/pathplan_command.h"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", VFA_VERSION_STRING);
   vfa::experiments::RegisterDemoCommand(&app);
   vfa::experiments::RegisterCompareFittersCommand(&app);
+  vfa::experiments::RegisterCompareArgmaxCommand(&app);
   vfa::experiments::RegisterSimulateCommand(&app);
   vfa::experiments::RegisterLearnProjectionsCommand(&app);
   vfa::experiments::RegisterAblateCommand(&app);

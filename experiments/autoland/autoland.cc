@@ -13,6 +13,7 @@
 #include "autoland/autoland_report.h"
 #include "common/config_archive.h"
 #include "common/output.h"
+#include "common/patterns_csv.h"
 #include "vfa/atomic_file.h"
 #include "vfa/backward_exploration.h"
 #include "vfa/dynamics/aircraft_controllers.h"
@@ -284,9 +285,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
     targets(j) = all.values(index[j]);
   }
   RbfNetwork network(5);
-  Eigen::VectorXd low = points.rowwise().minCoeff(), high = points.rowwise().maxCoeff();
-  const Eigen::VectorXd pad = (0.01 * (high - low)).cwiseMax(1e-6);
-  network.set_input_scaling(Box(low - pad, high + pad));
+  network.set_input_scaling(PatternScalingBox(points));
   NeuronPlacement placement;
   placement.count = std::min(config.neurons, count);
   placement.sigma = config.sigma;
@@ -308,19 +307,6 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
            {"merged", s.merged},         {"pruned", s.pruned},
            {"inserted", s.inserted},     {"report", s.BriefReport()}};
   return network;
-}
-
-// Every labelled pattern (before max_patterns' subset) in SI units, the value function's input:
-// for `vfa compare-fitters` and anyone refitting the value function.
-std::string PatternsCsv(const LabelledPatterns& p) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "d_x_m,d_h_m,alpha_rad,v_x_mps,v_h_mps,value,steps,trajectory\n";
-  for (int j = 0; j < p.size(); ++j) {
-    for (int i = 0; i < p.states.rows(); ++i) out << p.states(i, j) << ',';
-    out << p.values(j) << ',' << p.steps(j) << ',' << p.trajectory(j) << '\n';
-  }
-  return out.str();
 }
 
 // Medians of (alpha, V_x, V_h) in paper units over the patterns with steps in [lo, hi).
@@ -453,6 +439,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     t0 = Clock::now();
     patterns = ExploreBackwards(config, task, projections, &backward_info);
     AddFailurePatterns(config, task, &patterns, &backward_info);
+    // Every pattern (before max_patterns' subset), for compare-fitters and refits.
     WriteFileAtomically(out_dir + "/patterns.csv", PatternsCsv(patterns));
     seconds["backward_exploration"] = Seconds(t0);
     t0 = Clock::now();

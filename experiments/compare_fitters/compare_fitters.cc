@@ -1,5 +1,6 @@
 #include "compare_fitters/compare_fitters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -7,9 +8,11 @@
 
 #include "common/config_archive.h"
 #include "common/output.h"
+#include "common/patterns_csv.h"
 #include "common/split.h"
 #include "common/svg_plot.h"
 #include "common/targets.h"
+#include "vfa/assert.h"
 #include "vfa/atomic_file.h"
 #include "vfa/random.h"
 #include "vfa/rbf_fit_objective.h"
@@ -39,7 +42,16 @@ bool CompareFittersConfig::IsValid(std::string* error) const {
     *error = why;
     return false;
   };
-  if (!IsKnownTarget(problem)) return fail("problem must be smooth_5d or bump_sine_2d, not '" + problem + "'");
+  if (problem != "patterns" && !IsKnownTarget(problem)) {
+    return fail("problem must be smooth_5d, bump_sine_2d or patterns, not '" + problem + "'");
+  }
+  if (problem == "patterns" && patterns_file.empty()) {
+    return fail("problem=patterns needs patterns_file (an autoland DIR/patterns.csv)");
+  }
+  if (placement != "auto" && placement != "first" && placement != "evenly-spaced" &&
+      placement != "random") {
+    return fail("placement must be auto, first, evenly-spaced or random, not '" + placement + "'");
+  }
   if (train_points < 1 || test_points < 1) return fail("train_points and test_points must be >= 1");
   if (neurons < 1 || neurons > train_points) return fail("neurons must be in [1, train_points]");
   if (!(sigma > 0)) return fail("sigma must be > 0");
@@ -62,28 +74,83 @@ bool CompareFittersConfig::IsValid(std::string* error) const {
   return true;
 }
 
+FitterProblem MakeFitterProblem(const CompareFittersConfig& config) {
+  std::string error;
+  if (!config.IsValid(&error)) throw std::invalid_argument("MakeFitterProblem(): " + error);
+  FitterProblem p;
+  Rng rng(config.seed);
+  const bool patterns = config.problem == "patterns";
+  if (!patterns) {
+    const int dim = TargetDim(config.problem);
+    const Box unit(Eigen::VectorXd::Zero(dim), Eigen::VectorXd::Ones(dim));
+    p.train = UniformPoints(unit, config.train_points, &rng);
+    p.test = UniformPoints(unit, config.test_points, &rng);
+    p.train_values = Targets(config.problem, p.train);
+    p.test_values = Targets(config.problem, p.test);
+    p.description = config.problem + ", points uniform in [0, 1]^" + std::to_string(dim);
+  } else {
+    const LabelledPatterns all = ReadPatternsCsv(config.patterns_file);
+    const int needed = config.train_points + config.test_points;
+    VFA_THROW_UNLESS(all.size() >= needed,
+                     "MakeFitterProblem(): " << config.patterns_file << " has " << all.size()
+                                             << " patterns, fewer than train_points + test_points = "
+                                             << needed);
+    // A seeded partial Fisher-Yates shuffle: the first `needed` indices are a uniform random
+    // subset in random order; training and held-out patterns are disjoint.
+    std::vector<int> index(all.size());
+    for (int j = 0; j < all.size(); ++j) index[j] = j;
+    for (int j = 0; j < needed; ++j) {
+      const int pick = j + static_cast<int>(Uniform01(&rng) * (all.size() - j));
+      std::swap(index[j], index[std::min(pick, all.size() - 1)]);
+    }
+    // Each part in file order, so evenly spaced placement spreads over the trajectories as it
+    // does in autoland (which sorts its subset).
+    std::sort(index.begin(), index.begin() + config.train_points);
+    std::sort(index.begin() + config.train_points, index.begin() + needed);
+    auto take = [&](int begin, int count, Eigen::MatrixXd* points, Eigen::VectorXd* values) {
+      points->resize(5, count);
+      values->resize(count);
+      for (int j = 0; j < count; ++j) {
+        points->col(j) = all.states.col(index[begin + j]);
+        (*values)(j) = all.values(index[begin + j]);
+      }
+    };
+    take(0, config.train_points, &p.train, &p.train_values);
+    take(config.train_points, config.test_points, &p.test, &p.test_values);
+    p.description = "patterns of " + config.patterns_file + " (" + std::to_string(all.size()) +
+                    " in the file), inputs scaled to the training patterns' box";
+  }
+  p.start = RbfNetwork(static_cast<int>(p.train.rows()),
+                       config.shape == "diagonal" ? RbfNetwork::Shape::kDiagonal
+                                                  : RbfNetwork::Shape::kIsotropic);
+  if (patterns) p.start.set_input_scaling(PatternScalingBox(p.train));
+  NeuronPlacement placement;
+  const std::string how =
+      config.placement == "auto" ? (patterns ? "evenly-spaced" : "first") : config.placement;
+  placement.selection = how == "first"           ? NeuronPlacement::Selection::kFirst
+                        : how == "evenly-spaced" ? NeuronPlacement::Selection::kEvenlySpaced
+                                                 : NeuronPlacement::Selection::kRandom;
+  placement.count = config.neurons;
+  placement.sigma = config.sigma;
+  placement.seed = config.seed;
+  PlaceNeuronsOnPatterns(placement, p.train, p.train_values, &p.start);
+  p.description += "; " + std::to_string(config.neurons) + " neurons on " + how +
+                   " training patterns";
+  return p;
+}
+
 nlohmann::json RunCompareFitters(const CompareFittersConfig& config, const std::string& out_dir) {
   std::string error;
   if (!config.IsValid(&error)) throw std::invalid_argument("RunCompareFitters(): " + error);
   EnsureDirectory(out_dir);
   WriteJson(out_dir + "/config.json", {{"config", ConfigToJson(config)}, {"build", BuildInfo()}});
 
-  const int dim = TargetDim(config.problem);
-  Rng rng(config.seed);
-  const Box unit(Eigen::VectorXd::Zero(dim), Eigen::VectorXd::Ones(dim));
-  const Eigen::MatrixXd train = UniformPoints(unit, config.train_points, &rng);
-  const Eigen::MatrixXd test = UniformPoints(unit, config.test_points, &rng);
-  const Eigen::VectorXd train_v = Targets(config.problem, train);
-  const Eigen::VectorXd test_v = Targets(config.problem, test);
-
-  // The start: neurons on the first training points, mu = z, w = f(z), theta = 0.
-  RbfNetwork start(dim, config.shape == "diagonal" ? RbfNetwork::Shape::kDiagonal
-                                                   : RbfNetwork::Shape::kIsotropic);
-  NeuronPlacement placement;
-  placement.selection = NeuronPlacement::Selection::kFirst;
-  placement.count = config.neurons;
-  placement.sigma = config.sigma;
-  PlaceNeuronsOnPatterns(placement, train, train_v, &start);
+  const FitterProblem problem = MakeFitterProblem(config);
+  const Eigen::MatrixXd& train = problem.train;
+  const Eigen::MatrixXd& test = problem.test;
+  const Eigen::VectorXd& train_v = problem.train_values;
+  const Eigen::VectorXd& test_v = problem.test_values;
+  const RbfNetwork& start = problem.start;
   const RbfFitObjective objective(start, train, train_v);
   // The sparse layout needs the thresholds (which touch every residual) in their own block.
   RbfFitObjective sparse_objective(start, train, train_v);
@@ -158,8 +225,12 @@ nlohmann::json RunCompareFitters(const CompareFittersConfig& config, const std::
 
   RbfNetwork initial = start;
   nlohmann::json results = {{"problem", config.problem},
+                            {"description", problem.description},
                             {"parameters", start.num_parameters()},
                             {"initial_test_rmse", Rmse(initial, test, test_v)},
+                            // The RMSE of the best constant predictor, for scale.
+                            {"test_target_std",
+                             std::sqrt((test_v.array() - test_v.mean()).square().mean())},
                             {"rmse_levels", levels},
                             {"fitters", rows}};
   WriteJson(out_dir + "/results.json", results);

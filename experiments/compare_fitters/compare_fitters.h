@@ -7,12 +7,17 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
+
+#include "vfa/rbf_network.h"
 
 namespace vfa::experiments {
 
 struct CompareFittersConfig {
-  std::string problem = "smooth_5d";  ///< a target of common/targets.h
+  std::string problem = "smooth_5d";  ///< a target of common/targets.h, or "patterns"
+  std::string patterns_file;          ///< problem=patterns: an autoland DIR/patterns.csv
+  std::string placement = "auto";     ///< auto: first (synthetic), evenly-spaced (patterns)
   int train_points = 5000;
   int test_points = 5000;
   int neurons = 200;
@@ -33,11 +38,22 @@ struct CompareFittersConfig {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit("problem", &problem, "target: smooth_5d (the issue's) or bump_sine_2d");
-    a->Visit("train_points", &train_points, "training patterns, uniform in [0,1]^d");
-    a->Visit("test_points", &test_points, "held-out points, uniform in [0,1]^d");
-    a->Visit("neurons", &neurons, "neurons on the first training points (mu = z, w = f(z), theta = 0)");
-    a->Visit("sigma", &sigma, "initial width of every neuron");
+    a->Visit("problem", &problem,
+             "smooth_5d (the issue's target), bump_sine_2d, or patterns (value-function patterns "
+             "of an autoland run, read from patterns_file)");
+    a->Visit("patterns_file", &patterns_file,
+             "problem=patterns: the CSV `vfa autoland --out DIR` writes (DIR/patterns.csv)");
+    a->Visit("placement", &placement,
+             "patterns that get the initial neurons: first, evenly-spaced, random, or auto "
+             "(first for synthetic targets as the issue says, evenly-spaced for patterns as "
+             "autoland does)");
+    a->Visit("train_points", &train_points,
+             "training patterns: uniform in [0,1]^d, or a seeded random subset of the file");
+    a->Visit("test_points", &test_points,
+             "held-out points: uniform in [0,1]^d, or further patterns of the file (disjoint)");
+    a->Visit("neurons", &neurons, "initial neurons on training points (mu = z, w = f(z), theta = 0)");
+    a->Visit("sigma", &sigma,
+             "initial width of every neuron (feature space: [0,1]^d, or the patterns' scaled box)");
     a->Visit("shape", &shape, "isotropic or diagonal");
     a->Visit("fitters", &fitters, "comma-separated trainer names (solvers/make_trainer.h)");
     a->Visit("rprop_epochs", &rprop_epochs, "epoch budget of each Rprop variant");
@@ -50,12 +66,29 @@ struct CompareFittersConfig {
              "CGNR iterations per Ceres step (max_linear_solver_iterations)");
     a->Visit("ceres_structure_update", &ceres_structure_update,
              "sparse layout: Ceres iterations between rebuilds of the supports");
-    a->Visit("seed", &seed, "seed of the training and held-out points");
+    a->Visit("seed", &seed, "seed of the training and held-out points (or of the split)");
   }
   bool IsValid(std::string* error) const;
   std::vector<std::string> FitterList() const;
   std::vector<double> RmseLevels() const;
 };
+
+/// The data and the start network of a comparison: train / held-out points (dim x p, raw
+/// coordinates), their targets, and the initial network (neurons placed, input scaling set).
+struct FitterProblem {
+  std::string description;
+  Eigen::MatrixXd train, test;
+  Eigen::VectorXd train_values, test_values;
+  RbfNetwork start{1};
+};
+
+/// Builds the problem the config names. Synthetic targets: uniform points in [0, 1]^d from
+/// Rng(seed), identity scaling. problem=patterns: the file's patterns shuffled by Rng(seed), the
+/// first train_points for training and the next test_points held out; the input scaling maps
+/// the training patterns' PatternScalingBox to [0, 1]^5, as autoland's value fit does.
+/// @throws std::invalid_argument on an invalid config or a file with fewer than
+/// train_points + test_points patterns; std::runtime_error on a missing or malformed file.
+FitterProblem MakeFitterProblem(const CompareFittersConfig& config);
 
 /// Runs every fitter from the same start, writes DIR/{config.json, results.json, comparison.csv,
 /// curves.csv, rmse_vs_time.svg} and returns the results. Progress on stderr.

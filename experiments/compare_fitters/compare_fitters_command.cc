@@ -18,9 +18,12 @@ void RegisterCompareFittersCommand(CLI::App* app) {
     CompareFittersConfig config;
     if (!ResolveAndValidate(*flags, &config)) return;
     const nlohmann::json r = RunCompareFitters(config, flags->out_dir);
-    std::printf("vfa compare-fitters: %s, %d parameters, initial held-out RMSE %.4f (seed %llu)\n",
+    std::printf("vfa compare-fitters: %s, %d parameters, initial held-out RMSE %.4f, held-out "
+                "target std %.4f (seed %llu)\n  %s\n",
                 r["problem"].get<std::string>().c_str(), r["parameters"].get<int>(),
-                r["initial_test_rmse"].get<double>(), static_cast<unsigned long long>(config.seed));
+                r["initial_test_rmse"].get<double>(), r["test_target_std"].get<double>(),
+                static_cast<unsigned long long>(config.seed),
+                r["description"].get<std::string>().c_str());
     std::printf("  %-36s %10s %10s %6s %8s %8s", "fitter", "test RMSE", "train RMSE", "iter",
                 "seconds", "s/iter");
     for (double level : r["rmse_levels"]) std::printf("  t(%.3g)", level);

@@ -65,6 +65,22 @@ add_test(NAME cli_compare_fitters_rejects_unknown_fitter
                  --out ${CMAKE_CURRENT_BINARY_DIR}/compare_fitters_bad)
 set_tests_properties(cli_compare_fitters_rejects_unknown_fitter PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "unknown trainer 'adam'")
+vfa_add_test(patterns_csv_test DEPS vfa_experiments LABEL unit)
+add_test(NAME cli_compare_fitters_patterns_needs_file
+         COMMAND vfa_cli compare-fitters --set problem=patterns
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/compare_fitters_bad)
+set_tests_properties(cli_compare_fitters_patterns_needs_file PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "problem=patterns needs patterns_file")
+vfa_add_test(compare_argmax_test DEPS vfa_experiments LABEL unit)
+add_test(NAME cli_compare_argmax_needs_load
+         COMMAND vfa_cli compare-argmax --out ${CMAKE_CURRENT_BINARY_DIR}/compare_argmax_bad)
+set_tests_properties(cli_compare_argmax_needs_load PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "--load DIR is required")
+add_test(NAME cli_compare_argmax_rejects_unknown_maximizer
+         COMMAND vfa_cli compare-argmax --load . --set maximizers=grid-40,newton
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/compare_argmax_bad)
+set_tests_properties(cli_compare_argmax_rejects_unknown_maximizer PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "maximizers: MakeActionMaximizer\\(\\).*newton")
 vfa_add_test(ablation_test DEPS vfa_experiments LABEL unit)
 add_test(NAME cli_ablate_sweep_resume_shard_merge
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ablate_cli_test.sh $<TARGET_FILE:vfa_cli>
