@@ -222,7 +222,19 @@ nlohmann::json CompareMaximizers(const CompareArgmaxConfig& config, const Dynami
   for (int s = 0; s < n; ++s) {
     const DecisionState& d = states[s];
     const ProjectedValue q(model, value_function, d.state);
-    const Eigen::VectorXd* previous = d.previous_action ? &*d.previous_action : nullptr;
+    VFA_THROW_UNLESS(d.state.size() == model.state_size(),
+                     "CompareMaximizers(): state " << s << " has size " << d.state.size()
+                                                   << ", expected " << model.state_size());
+    // Episode CSVs round actions to 10 digits in paper units, which can put a bang-bang action
+    // a rounding error outside the bounds: clamp it back.
+    Eigen::VectorXd previous_action;
+    if (d.previous_action) {
+      VFA_THROW_UNLESS(d.previous_action->size() == model.action_size(),
+                       "CompareMaximizers(): previous action " << s << " has size "
+                                                               << d.previous_action->size());
+      previous_action = d.previous_action->cwiseMax(bounds.lower).cwiseMin(bounds.upper);
+    }
+    const Eigen::VectorXd* previous = d.previous_action ? &previous_action : nullptr;
     const ActionChoice ref = reference->Maximize(q, previous);
     grid_reference(s) = ref.ok ? ref.value : ActionValue::kUndefined;
     reference_value(s) = grid_reference(s);
