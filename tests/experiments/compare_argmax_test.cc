@@ -139,7 +139,9 @@ TEST(CompareArgmaxTest, RunsOnADirectoryAndWritesItsOutputs) {
   WriteFileAtomically(dir + "/patterns.csv", PatternsCsv(p));
   WriteFileAtomically(dir + "/episode_0.csv",
                       "t,d_x_km,d_h_km,alpha_deg,v_x_kmh,v_h_kmh,p_kn,r_deg\n"
-                      "0,25,7,3,648,-72,500,1\n"
+                      // 10 digits in paper units can put a full-thrust action just past
+                      // the bound: the comparison clamps it back instead of rejecting it.
+                      "0,25,7,3,648,-72,1030.4000001,10.0000001\n"
                       "1,24.9,6.98,3.1,649,-72,480,-2\n"
                       "2,24.8,6.96,3.0,650,-71,,\n");
   CompareArgmaxConfig config = SmallConfig();
