@@ -8,14 +8,22 @@
 //              BOBYQA polish of the narrow peak.
 // - aircraft:  q(a) = V(P+(z, a)) with the Euler AircraftDynamics (action <thrust, pitch rate>)
 //              at a typical approach state and a seeded random 30-neuron RBF placed around the
-//              reachable successors (no trained value function exists yet), neuron widths
+//              reachable successors (needs no run; see `trained`), neuron widths
 //              0.005-0.02 in the [0, 1]^5 feature space: deliberately rugged over the actions;
 //              aircraft-smooth: the same with widths 0.03-0.08. Reference max from
 //              a 201 x 201 grid polished by BOBYQA. Gradients through P+ are finite differences
 //              (the model has no analytic action Jacobian), so LD_* run with gradient=inexact and
 //              each gradient costs 5 model steps although it counts as 1 evaluation.
+// - trained:   only when the environment variable VFA_BENCH_AUTOLAND_DIR names a `vfa autoland
+//              --out DIR`: q(a) = V(P+(z, a)) with DIR/value_function.txt, DIR/p_plus.txt as a
+//              LearnedProjection if it exists (exact action Jacobian, so LD_* run as they are)
+//              or else the Euler AircraftDynamics, at the same approach state as `aircraft`.
+//              Reference as for `aircraft`. (`vfa compare-argmax --load DIR` compares the
+//              maximisers over many states; this times one decision side by side.)
 // Counters: evals = q evaluations per decision, value = q reached, gap = reference - value.
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -26,6 +34,7 @@
 #include "vfa/action_maximizer.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/dynamics/autoland.h"
+#include "vfa/learned_projection.h"
 #include "vfa/projected_value.h"
 #include "vfa/random.h"
 #include "vfa/rbf_network.h"
@@ -112,6 +121,24 @@ struct Aircraft {
   }
 };
 
+// A trained autoland value function and its P+ (learned if DIR has p_plus.txt, else the true
+// Euler model), at the `aircraft` approach state.
+struct Trained {
+  std::unique_ptr<vfa::Dynamics> model;
+  vfa::RbfNetwork value;
+  Eigen::VectorXd state{5};
+  explicit Trained(const std::string& dir)
+      : value(vfa::RbfNetwork::Load(dir + "/value_function.txt")) {
+    if (std::filesystem::exists(dir + "/p_plus.txt")) {
+      model = std::make_unique<vfa::LearnedProjection>(
+          vfa::LearnedProjection::Load(dir + "/p_plus.txt"));
+    } else {
+      model = std::make_unique<vfa::dynamics::AircraftDynamics>();
+    }
+    state << 25000.0, 7000.0, 0.05, 180.0, -20.0;
+  }
+};
+
 Problem MakeProblem(const std::string& name) {
   Problem p;
   if (name == "bump2d") {
@@ -133,6 +160,12 @@ Problem MakeProblem(const std::string& name) {
                              BumpGradient(a, Vec2(0.83, 0.71), 0.06, 1.0));
     });
     p.reference = Polish(*p.q, Vec2(0.83, 0.71));
+  } else if (name == "trained") {
+    // Shared, immutable, never freed; built only if the environment names a DIR.
+    static const Trained* trained = new Trained(std::getenv("VFA_BENCH_AUTOLAND_DIR"));
+    p.q = std::make_unique<vfa::ProjectedValue>(*trained->model, trained->value, trained->state);
+    const ActionChoice dense = vfa::solvers::MakeActionMaximizer("grid-40401")->Maximize(*p.q);
+    p.reference = std::max(dense.value, Polish(*p.q, dense.action));
   } else {
     // Shared, immutable, never freed (benchmark registration outlives any scope).
     static const Aircraft* rugged = new Aircraft(0.005, 0.02);
@@ -146,10 +179,19 @@ Problem MakeProblem(const std::string& name) {
 }
 
 void Decide(benchmark::State& state, const std::string& problem_name, const std::string& method) {
-  const Problem problem = MakeProblem(problem_name);
+  Problem problem;
+  try {
+    problem = MakeProblem(problem_name);
+  } catch (const std::exception& e) {  // e.g. a VFA_BENCH_AUTOLAND_DIR without value_function.txt
+    state.SkipWithError(e.what());
+    return;
+  }
   std::string spec = method;
   // The aircraft's gradient is a finite-difference estimate: say so explicitly.
   if (problem_name.rfind("aircraft", 0) == 0 && method.rfind("nlopt:LD_", 0) == 0) spec += ",gradient=inexact";
+  if (problem_name == "trained" && method.rfind("nlopt:LD_", 0) == 0 && !problem.q->has_gradient()) {
+    spec += ",gradient=inexact";
+  }
   const auto maximizer = vfa::solvers::MakeActionMaximizer(spec);
   ActionChoice choice;
   for (auto _ : state) {
@@ -174,9 +216,12 @@ const std::vector<std::string> kMethods = {
     "nlopt:GN_DIRECT_L", "nlopt:GN_DIRECT_L,polish=none", "nlopt:GN_CRS2_LM"};
 
 const bool kRegistered = [] {
-  for (const char* problem : {"bump2d", "bound2d", "twobumps", "aircraft", "aircraft-smooth"}) {
+  std::vector<std::string> problems = {"bump2d", "bound2d", "twobumps", "aircraft", "aircraft-smooth"};
+  const char* dir = std::getenv("VFA_BENCH_AUTOLAND_DIR");
+  if (dir != nullptr && *dir != '\0') problems.push_back("trained");
+  for (const std::string& problem : problems) {
     for (const std::string& method : kMethods) {
-      const std::string name = std::string("BM_ActionMaximizer_Decide/") + problem + "/" + method;
+      const std::string name = "BM_ActionMaximizer_Decide/" + problem + "/" + method;
       benchmark::RegisterBenchmark(name.c_str(), [problem, method](benchmark::State& state) {
         Decide(state, problem, method);
       });
