@@ -14,6 +14,7 @@
 #include "autoland/autoland_report.h"
 #include "common/config_archive.h"
 #include "common/output.h"
+#include "common/patterns_csv.h"
 #include "vfa/atomic_file.h"
 #include "vfa/backward_exploration.h"
 #include "vfa/dynamics/aircraft_controllers.h"
@@ -301,9 +302,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
     targets(j) = all.values(index[j]);
   }
   RbfNetwork network(5, RbfShapeFromString(config.shape));
-  Eigen::VectorXd low = points.rowwise().minCoeff(), high = points.rowwise().maxCoeff();
-  const Eigen::VectorXd pad = (0.01 * (high - low)).cwiseMax(1e-6);
-  network.set_input_scaling(Box(low - pad, high + pad));
+  network.set_input_scaling(PatternScalingBox(points));
   NeuronPlacement placement;
   placement.count = std::min(config.neurons, count);
   placement.sigma = config.sigma;

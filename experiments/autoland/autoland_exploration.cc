@@ -104,18 +104,6 @@ void EpsilonController::DoAct(CRef state, std::mt19937_64* rng, Eigen::VectorXd*
   }
 }
 
-// Every labelled pattern (before max_patterns' subset) in SI units, the value function's input:
-// for `vfa compare-fitters` and anyone refitting the value function.
-std::string PatternsCsv(const LabelledPatterns& p) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "d_x_m,d_h_m,alpha_rad,v_x_mps,v_h_mps,value,steps,trajectory\n";
-  for (int j = 0; j < p.size(); ++j) {
-    for (int i = 0; i < p.states.rows(); ++i) out << p.states(i, j) << ',';
-    out << p.values(j) << ',' << p.steps(j) << ',' << p.trajectory(j) << '\n';
-  }
-  return out.str();
-}
 
 // exploration=forward: random-policy episodes on the method's P+ from training starts; the
 // states of those that land are labelled gamma^(steps to touchdown) (eq. 2 forwards).
