@@ -11,6 +11,7 @@ vfa_add_library(core
     src/mlp_fit_objective.cc
     src/mlp_io.cc
     src/projection_network.cc
+    src/local_rbf_network.cc
     src/projected_value.cc
     src/random.cc
     src/rbf_fit_objective.cc

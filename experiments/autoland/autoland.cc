@@ -307,6 +307,20 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
   placement.count = std::min(config.neurons, count);
   placement.sigma = config.sigma;
   PlaceNeuronsOnPatterns(placement, points, targets, &network);
+  if (config.epochs == 0) {
+    // No training: the neurons on the patterns are the value function (w_i = V of the pattern,
+    // theta_i = 0), a sum of Gaussian attractors.
+    Eigen::VectorXd values;
+    network.EvaluateBatch(points, &values);
+    const double rmse = std::sqrt((values - targets).squaredNorm() / std::max(1, count));
+    std::fprintf(stderr, "[3/5] value function: %d neurons on %d patterns, no training, RMSE %g\n",
+                 network.num_neurons(), count, rmse);
+    *info = {{"patterns", count}, {"fitter", "none (epochs=0)"},
+             {"initial_neurons", network.num_neurons()}, {"neurons", network.num_neurons()},
+             {"initial_rmse", rmse}, {"final_rmse", rmse}, {"epochs", 0},
+             {"report", "neurons on patterns, no training"}};
+    return network;
+  }
   solvers::TrainerSettings settings;
   settings.max_iterations = config.epochs;
   const auto trainer = solvers::MakeTrainer(config.fitter, settings);
@@ -405,6 +419,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
   } else if (!(restart_probability >= 0 && restart_probability <= 1) ||
              !(bias_probability >= 0 && bias_probability <= 1)) {
     out << "restart_probability and bias_probability must lie in [0, 1]";
+  } else if (local_neurons < 0) {
+    out << "local_neurons is " << local_neurons << ", expected >= 0";
   } else if (bias_horizon < 0) {
     out << "bias_horizon is " << bias_horizon << ", expected >= 0";
   } else if (restart_tournament < 1 || bias_candidates < 1) {
@@ -413,8 +429,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "failure_patterns is " << failure_patterns << ", expected >= 0";
   } else if (record_every < 1) {
     out << "record_every is " << record_every << ", expected >= 1";
-  } else if (max_patterns < 1 || neurons < 1 || epochs < 1 || rounds < 1 || max_neurons < 1) {
-    out << "max_patterns, neurons, epochs, rounds and max_neurons must be >= 1";
+  } else if (max_patterns < 1 || neurons < 1 || epochs < 0 || rounds < 1 || max_neurons < 1) {
+    out << "max_patterns, neurons, rounds and max_neurons must be >= 1, epochs >= 0";
   } else if (shape != "isotropic" && shape != "diagonal") {
     out << "shape is '" << shape << "', expected isotropic or diagonal";
   } else if (!(sigma > 0) || !(insert_sigma > 0)) {
@@ -510,7 +526,8 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   const std::unique_ptr<dynamics::AircraftDynamics> truth =
       dynamics::MakeAircraftDynamics(config.integrator);
   const std::vector<Eigen::VectorXd> starts = EvaluationStarts(task, config.runs, config.eval_seed);
-  const GreedyController greedy(projections.forward, value_function, config.argmax);
+  const GreedyController greedy(projections.forward, value_function, config.argmax,
+                                config.local_neurons);
   const std::vector<dynamics::AutolandEpisode> episodes =
       FlyEpisodes(*truth, task, greedy, starts, config.eval_seed, config.threads, config.traces,
                   "greedy");

@@ -74,6 +74,7 @@ struct AutolandConfig {
 
   // Stage 4: the greedy policy.
   std::string argmax = "grid-40"; ///< MakeActionMaximizer name.
+  int local_neurons = 2000;       ///< Decisions use a local truncated V from this many neurons on.
 
   std::uint64_t seed = 1;         ///< Seeds projections, backward exploration and the fit.
   AutolandTaskConfig task;
@@ -159,11 +160,16 @@ struct AutolandConfig {
     a->Visit("insert", &insert, "structure adaptation: insert neurons where the error stays high");
     a->Visit("neurons", &neurons, "initial RBF neurons, placed on patterns");
     a->Visit("sigma", &sigma, "initial RBF width (feature space, pattern box = [0, 1]^5)");
-    a->Visit("epochs", &epochs, "trainer iterations per structure-adaptation round");
+    a->Visit("epochs", &epochs,
+             "trainer iterations per structure-adaptation round (0 = no training: the neurons "
+             "placed on the patterns are V)");
     a->Visit("rounds", &rounds, "train/merge/prune/insert rounds");
     a->Visit("insert_sigma", &insert_sigma, "width of inserted neurons");
     a->Visit("max_neurons", &max_neurons, "never insert beyond this many neurons");
     a->Visit("argmax", &argmax, "action maximiser: grid-N, grid+previous-N, random-N, nlopt:ALG");
+    a->Visit("local_neurons", &local_neurons,
+             "value functions with at least this many neurons are evaluated per decision through "
+             "LocalRbfNetwork around the successors (same values to ~1e-14; 0 = never)");
     a->Visit("seed", &seed, "seed of projections, backward exploration and fit");
     SerializeNested(a, "task", &task);
   }

@@ -13,6 +13,7 @@
 #include "common/progress.h"
 #include "vfa/assert.h"
 #include "vfa/dynamics/aircraft_model.h"
+#include "vfa/local_rbf_network.h"
 #include "vfa/projected_value.h"
 #include "vfa/random.h"
 #include "vfa/solvers/make_action_maximizer.h"
@@ -22,11 +23,12 @@ namespace vfa::experiments {
 
 GreedyController::GreedyController(std::shared_ptr<const Dynamics> projection,
                                    std::shared_ptr<const RbfNetwork> value_function,
-                                   std::string argmax)
+                                   std::string argmax, int local_neurons)
     : AircraftController(projection ? projection->action_bounds() : Box()),
       projection_(std::move(projection)),
       value_function_(std::move(value_function)),
-      argmax_name_(std::move(argmax)) {
+      argmax_name_(std::move(argmax)),
+      local_neurons_(local_neurons) {
   VFA_THROW_UNLESS(projection_ != nullptr && value_function_ != nullptr,
                    "GreedyController(): null projection or value function");
   VFA_THROW_UNLESS(value_function_->dim() == projection_->state_size(),
@@ -42,13 +44,34 @@ void GreedyController::Reset() {
 
 std::unique_ptr<dynamics::AircraftController> GreedyController::Clone() const {
   return std::make_unique<GreedyController>(std::shared_ptr<const Dynamics>(projection_->Clone()),
-                                            value_function_, argmax_name_);
+                                            value_function_, argmax_name_, local_neurons_);
 }
 
 void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::VectorXd* action) {
   const Box& bounds = action_bounds();
   if (!has_previous_) previous_ = 0.5 * (bounds.lower + bounds.upper);
-  const ProjectedValue q(*projection_, *value_function_, state);
+  ProjectedValue q(*projection_, *value_function_, state);
+  RbfNetwork local(value_function_->dim());
+  if (local_neurons_ > 0 && value_function_->num_neurons() >= local_neurons_) {
+    // The successors of the action box's corners and centre span where this decision's
+    // successors lie (for the aircraft they are monotone in each action); twice that spread
+    // is the local region, and successors outside it still get the whole network.
+    const int m = bounds.dim();
+    Eigen::MatrixXd probes(m, (1 << m) + 1);
+    for (int c = 0; c < (1 << m); ++c) {
+      for (int i = 0; i < m; ++i) probes(i, c) = (c >> i) & 1 ? bounds.upper(i) : bounds.lower(i);
+    }
+    probes.col(1 << m) = 0.5 * (bounds.lower + bounds.upper);
+    Eigen::MatrixXd successors;
+    projection_->StepMany(state, probes, &successors);
+    if (successors.allFinite()) {
+      const Eigen::VectorXd low = successors.rowwise().minCoeff(), high = successors.rowwise().maxCoeff();
+      const Eigen::VectorXd pad = (high - low).cwiseMax(1e-9 * (1.0 + low.cwiseAbs().maxCoeff()));
+      const Box region(low - pad, high + pad);
+      local = LocalRbfNetwork(*value_function_, region);
+      q.set_local(&local, region);
+    }
+  }
   const ActionChoice choice = argmax_->Maximize(q, has_previous_ ? &previous_ : nullptr);
   if (choice.ok) {
     *action = choice.action;

@@ -26,8 +26,13 @@ namespace vfa::experiments {
 class GreedyController final : public dynamics::AircraftController {
  public:
   /// @throws std::invalid_argument on null pointers, mismatched sizes or an unknown argmax name.
+  /// With `local_neurons` > 0 and at least that many neurons, each decision evaluates V with
+  /// LocalRbfNetwork over a box around the successors of the action bounds' corners and centre
+  /// (twice their spread; successors outside it use the whole network), which gives the same
+  /// values to ~1e-14 and is much faster for value functions of many narrow neurons.
   GreedyController(std::shared_ptr<const Dynamics> projection,
-                   std::shared_ptr<const RbfNetwork> value_function, std::string argmax);
+                   std::shared_ptr<const RbfNetwork> value_function, std::string argmax,
+                   int local_neurons = 0);
   std::string name() const override { return "greedy"; }
   void Reset() override;
   std::unique_ptr<dynamics::AircraftController> Clone() const override;
@@ -39,6 +44,7 @@ class GreedyController final : public dynamics::AircraftController {
   std::shared_ptr<const Dynamics> projection_;  // Clone()d per controller (thread safety).
   std::shared_ptr<const RbfNetwork> value_function_;
   std::string argmax_name_;
+  int local_neurons_ = 0;
   std::unique_ptr<ActionMaximizer> argmax_;
   Eigen::VectorXd previous_;
   bool has_previous_ = false;

@@ -24,6 +24,14 @@ void ProjectedValue::set_state(const Eigen::VectorXd& state) {
   state_ = state;
 }
 
+void ProjectedValue::set_local(const RbfNetwork* local, const Box& region) {
+  VFA_THROW_UNLESS(local == nullptr || (local->dim() == value_function_.dim() &&
+                                        region.dim() == value_function_.dim()),
+                   "ProjectedValue::set_local(): the local network or region has the wrong size");
+  local_ = local;
+  local_region_ = local != nullptr ? region : Box();
+}
+
 void ProjectedValue::DoValues(const Eigen::MatrixXd& actions, Eigen::VectorXd* values) const {
   Eigen::MatrixXd successors;
   dynamics_.StepMany(state_, actions, &successors);
@@ -33,6 +41,23 @@ void ProjectedValue::DoValues(const Eigen::MatrixXd& actions, Eigen::VectorXd* v
   computed.reserve(actions.cols());
   for (Eigen::Index j = 0; j < successors.cols(); ++j) {
     if (successors.col(j).allFinite()) computed.push_back(j);
+  }
+  if (local_ != nullptr) {
+    // Split the batch: successors inside the local region use the truncated network.
+    std::vector<Eigen::Index> inside, outside;
+    for (Eigen::Index j : computed) {
+      (local_region_.Contains(successors.col(j)) ? inside : outside).push_back(j);
+    }
+    values->setConstant(kUndefined);
+    for (const auto* group : {&inside, &outside}) {
+      if (group->empty()) continue;
+      Eigen::MatrixXd points(successors.rows(), static_cast<Eigen::Index>(group->size()));
+      for (size_t i = 0; i < group->size(); ++i) points.col(i) = successors.col((*group)[i]);
+      Eigen::VectorXd group_values;
+      (group == &inside ? *local_ : value_function_).EvaluateBatch(points, &group_values);
+      for (size_t i = 0; i < group->size(); ++i) (*values)((*group)[i]) = group_values(i);
+    }
+    return;
   }
   if (static_cast<Eigen::Index>(computed.size()) == successors.cols()) {
     value_function_.EvaluateBatch(successors, values);
@@ -54,8 +79,10 @@ bool ProjectedValue::DoValueAndGradient(CRef action, double* value,
   const StepStatus status =
       dynamics_.StepWithActionJacobian(state_, action, &successor, &jacobian);
   if (!status.ok || !successor.allFinite() || !jacobian.allFinite()) return false;
-  *value = value_function_.Evaluate(successor);
-  gradient->noalias() = jacobian.transpose() * value_function_.Gradient(successor);
+  const RbfNetwork& v =
+      local_ != nullptr && local_region_.Contains(successor) ? *local_ : value_function_;
+  *value = v.Evaluate(successor);
+  gradient->noalias() = jacobian.transpose() * v.Gradient(successor);
   return true;
 }
 

@@ -35,6 +35,11 @@ class ProjectedValue final : public ActionValue {
   const Eigen::VectorXd& state() const { return state_; }
   /// Moves to the next decision's state. @throws std::invalid_argument as the constructor.
   void set_state(const Eigen::VectorXd& state);
+  /// Successors inside `region` are evaluated with `local` instead of the value function
+  /// (LocalRbfNetwork(value_function, region): the same values there, much cheaper); others, and
+  /// every successor after set_local(nullptr, {}), with the value function. `local` is
+  /// referenced and must outlive its use. @throws std::invalid_argument on sizes.
+  void set_local(const RbfNetwork* local, const Box& region);
 
  private:
   void DoValues(const Eigen::MatrixXd& actions, Eigen::VectorXd* values) const override;
@@ -44,6 +49,8 @@ class ProjectedValue final : public ActionValue {
   const Dynamics& dynamics_;
   const RbfNetwork& value_function_;
   Eigen::VectorXd state_;
+  const RbfNetwork* local_ = nullptr;
+  Box local_region_;
 };
 
 }  // namespace vfa

@@ -1,0 +1,23 @@
+#pragma once
+
+// A truncated view of an RbfNetwork for evaluations inside a region: only the neurons that can
+// matter there. Greedy decisions evaluate V at successors that all lie near the current state,
+// and a value function with tens of thousands of narrow neurons on patterns spends nearly all its
+// time on neurons whose Gaussian factor there is below 1e-14.
+
+#include "vfa/rbf_network.h"
+#include "vfa/types.h"
+
+namespace vfa {
+
+/// A network equal to `network` at every point of `region` (state space) up to the dropped
+/// neurons' Gaussian terms: it keeps every neuron whose centre lies within `cutoff_sigmas` of its
+/// widths of the region (per dimension, in feature space), and folds the thresholds of the
+/// dropped ones into a kept one (thresholds are constants, so that part is exact). A dropped
+/// neuron's term at any point of the region is at most |w_i| exp(-cutoff_sigmas^2 / 2)
+/// (1.3e-14 |w_i| at the default 8). Same shape and input scaling as `network`.
+/// @throws std::invalid_argument on a region of the wrong size, an invalid region or
+/// cutoff_sigmas <= 0.
+RbfNetwork LocalRbfNetwork(const RbfNetwork& network, const Box& region, double cutoff_sigmas = 8.0);
+
+}  // namespace vfa
