@@ -174,17 +174,8 @@ Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task
 // [V_h dt, 0] (touchdown is the first step with d_h <= 0). Predecessors must be airborne.
 LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::AutolandTask& task,
                                   const Projections& p, nlohmann::json* info) {
-  BackwardExploration::Options o;
-  o.num_trajectories = config.trajectories;
-  o.max_steps = config.max_steps_back;
-  o.gamma = config.gamma;
-  o.action_policy = BackwardActionPolicyFromString(config.action_policy);
-  o.persistence = config.persistence;
-  o.ou_theta = config.ou_theta;
-  o.ou_sigma = config.ou_sigma;
+  BackwardExploration::Options o = SearchOptions(config);
   o.record_every = config.record_every;
-  o.retries = config.retries;
-  o.backtrack_steps = config.backtrack_steps;
   o.restart_probability = config.restart_probability;
   o.restart_tournament = config.restart_tournament;
   o.bias_probability = config.bias_probability;
@@ -192,7 +183,6 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   o.bias_horizon = config.bias_horizon;
   // The guide of restarts and biased steps: table 1's start region (the task's definition).
   o.bias_region = task.options().start_region;
-  o.max_backtracks = config.max_backtracks;
   o.seed = config.seed;
   o.state_box = BackwardBox(config, task, p);
   if (config.keep == "start-region") {

@@ -281,13 +281,9 @@ LabelledPatterns JoinTrajectories(const LabelledPatterns& forward, const Labelle
   return out;
 }
 
-LabelledPatterns ExploreBidirectional(const AutolandConfig& config, const dynamics::AutolandTask& task,
-                                      const std::shared_ptr<const Dynamics>& forward,
-                                      const Box& box, const LabelledPatterns& backward,
-                                      nlohmann::json* info) {
-  VFA_THROW_UNLESS(forward != nullptr && info != nullptr, "ExploreBidirectional(): null argument");
+BackwardExploration::Options SearchOptions(const AutolandConfig& config) {
   BackwardExploration::Options o;
-  o.num_trajectories = config.forward_trajectories;
+  o.num_trajectories = config.trajectories;
   o.max_steps = config.max_steps_back;
   o.gamma = config.gamma;
   o.action_policy = BackwardActionPolicyFromString(config.action_policy);
@@ -297,6 +293,16 @@ LabelledPatterns ExploreBidirectional(const AutolandConfig& config, const dynami
   o.retries = config.retries;
   o.backtrack_steps = config.backtrack_steps;
   o.max_backtracks = config.max_backtracks;
+  return o;
+}
+
+LabelledPatterns ExploreBidirectional(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                                      const std::shared_ptr<const Dynamics>& forward,
+                                      const Box& box, const LabelledPatterns& backward,
+                                      nlohmann::json* info) {
+  VFA_THROW_UNLESS(forward != nullptr && info != nullptr, "ExploreBidirectional(): null argument");
+  BackwardExploration::Options o = SearchOptions(config);
+  o.num_trajectories = config.forward_trajectories;
   o.state_box = box;
   o.record_every = 1;
   o.seed = config.seed ^ 0xf0d0ULL;

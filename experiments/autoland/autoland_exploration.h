@@ -44,6 +44,10 @@ void AppendPatterns(const LabelledPatterns& more, LabelledPatterns* patterns);
 LabelledPatterns ExploreForwards(const AutolandConfig& config, const dynamics::AutolandTask& task,
                                  const Dynamics& forward, nlohmann::json* info);
 
+/// The search settings backward exploration and bidirectional exploration share (trajectories,
+/// K, gamma, action policy, retries, backtracking) from the config; the caller adds the rest.
+BackwardExploration::Options SearchOptions(const AutolandConfig& config);
+
 /// exploration=bidirectional: forward trajectories from training starts on `forward` (P+, with
 /// backward exploration's retries, backtracking, persistence and box), joined to the backward
 /// patterns by JoinTrajectories; returns the joined patterns (to add to the backward ones).
