@@ -11,6 +11,7 @@ vfa_add_library(core
     src/mlp_fit_objective.cc
     src/mlp_io.cc
     src/projection_network.cc
+    src/q_learning.cc
     src/projected_value.cc
     src/random.cc
     src/rbf_fit_objective.cc
@@ -23,6 +24,7 @@ vfa_add_library(core
     src/trainer.cc
     src/transition_dataset.cc
     src/types.cc
+    src/uniform_grid.cc
   PUBLIC_DEPS Eigen3::Eigen)
 
 configure_file(include/vfa/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/vfa/version.h @ONLY)

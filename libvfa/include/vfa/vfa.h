@@ -14,6 +14,7 @@
 #include "vfa/mlp_fit_objective.h"
 #include "vfa/projection_network.h"
 #include "vfa/projected_value.h"
+#include "vfa/q_learning.h"
 #include "vfa/random.h"
 #include "vfa/statistics.h"
 #include "vfa/rbf_fit_objective.h"
@@ -23,6 +24,7 @@
 #include "vfa/trainer.h"
 #include "vfa/transition_dataset.h"
 #include "vfa/types.h"
+#include "vfa/uniform_grid.h"
 #include "vfa/version.h"
 
 #include "vfa/solvers/candidate_set_maximizer.h"
