@@ -22,6 +22,7 @@ add_library(vfa_experiments STATIC
   ablate/ablation.cc
   autoland/autoland.cc
   autoland/autoland_evaluation.cc
+  autoland/autoland_qlearning.cc
   autoland/autoland_report.cc
   compare_fitters/compare_fitters.cc
   demo/demo.cc

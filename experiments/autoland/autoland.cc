@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "autoland/autoland_evaluation.h"
+#include "autoland/autoland_qlearning.h"
 #include "autoland/autoland_report.h"
 #include "common/config_archive.h"
 #include "common/output.h"
@@ -355,7 +356,11 @@ bool AutolandConfig::IsValid(std::string* error) const {
     }
     return false;
   };
-  if (runs < 1) {
+  if (!one_of(method, {"rbf", "q-learning"})) {
+    out << "method is '" << method << "', expected rbf or q-learning";
+  } else if (!qlearning.IsValid(&detail)) {
+    out << "qlearning." << detail;
+  } else if (runs < 1) {
     out << "runs is " << runs << ", expected >= 1";
   } else if (!dynamics::FromString(integrator, &unused)) {
     out << "integrator is '" << integrator << "', expected euler or cvode";
@@ -427,6 +432,8 @@ nlohmann::json SavedAutolandConfig(const std::string& dir) {
 
 nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_dir,
                            const std::string& load_dir) {
+  // The discretised eq. 13 baseline (section 5) instead of the paper's method.
+  if (config.method == "q-learning") return RunAutolandQLearning(config, out_dir, load_dir);
   std::string error;
   if (!config.IsValid(&error)) throw std::invalid_argument("autoland: invalid config: " + error);
   EnsureDirectory(out_dir);
@@ -539,6 +546,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
 }
 
 std::string AutolandSummaryText(const nlohmann::json& r) {
+  if (r.value("method", "rbf") == "q-learning") return AutolandQLearningSummaryText(r);
   std::ostringstream out;
   char line[512];
   auto rate_line = [&line](const char* name, const nlohmann::json& s) {

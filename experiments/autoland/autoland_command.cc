@@ -35,6 +35,11 @@ void RegisterAutolandCommand(CLI::App* app) {
     if (!ResolveAndValidate(resolved, &config)) return;
     const nlohmann::json results = RunAutoland(config, flags->out_dir, *load);
     std::printf("%s", AutolandSummaryText(results).c_str());
+    if (config.method == "q-learning") {
+      std::printf("wrote %s/{config.json,results.json,episodes.csv,learning.csv,trajectories.svg}\n",
+                  flags->out_dir.c_str());
+      return;
+    }
     std::printf("wrote %s/{config.json,results.json,episodes.csv,value_function.txt,%s"
                 "value_slices.svg,trajectories.svg}\n",
                 flags->out_dir.c_str(), config.projection == "learned" ? "p_plus.txt,p_minus.txt," : "");

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "autoland/autoland_qlearning_config.h"
 #include "common/aircraft_config.h"
 #include "common/prefixed_archive.h"
 #include "projections/learn_projections.h"
@@ -14,6 +15,11 @@
 namespace vfa::experiments {
 
 struct AutolandConfig {
+  /// rbf (the paper's method: stages 1-4 below) | q-learning (the discretised eq. 13 baseline
+  /// of section 5, keys qlearning.*, docs/q_learning.md; evaluated by the same stage 5).
+  std::string method = "rbf";
+  AutolandQLearningConfig qlearning;
+
   // Stage 5: evaluation on the true simulator.
   int runs = 500;                 ///< Evaluation episodes.
   std::uint64_t eval_seed = 1;    ///< Seeds the evaluation starts only (never used in training).
@@ -74,6 +80,9 @@ struct AutolandConfig {
 
   template <class Archive>
   void Serialize(Archive* a) {
+    a->Visit("method", &method,
+             "rbf (the paper's RBF value function) or q-learning (tabular eq. 13 baseline)");
+    SerializeNested(a, "qlearning", &qlearning);
     a->Visit("runs", &runs, "evaluation episodes on the true simulator");
     a->Visit("eval_seed", &eval_seed, "seed of the evaluation starts (never used in training)");
     a->Visit("integrator", &integrator, "true simulator for evaluation: euler or cvode");

@@ -99,6 +99,25 @@ set_tests_properties(cli_pathplan_rejects_bad_prediction PROPERTIES LABELS smoke
 
 # vfa autoland (docs/autoland.md).
 vfa_add_test(autoland_experiment_test DEPS vfa_experiments LABEL smoke)
+# method=q-learning (docs/q_learning.md).
+vfa_add_test(autoland_qlearning_test DEPS vfa_experiments LABEL smoke)
+add_test(NAME cli_autoland_qlearning_smoke
+         COMMAND vfa_cli autoland --set method=q-learning --set qlearning.bins=4
+                 --set qlearning.episodes=500 --runs 4 --set threads=2
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/autoland_qlearning)
+set_tests_properties(cli_autoland_qlearning_smoke PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "tabular Q-learning .*q-learning +[0-9]+ / 4 .*learning: 500 episodes.*reference .*wrote .*learning.csv")
+add_test(NAME cli_autoland_qlearning_rejects_bad_value
+         COMMAND vfa_cli autoland --set method=q-learning --set qlearning.alpha_schedule=adam)
+set_tests_properties(cli_autoland_qlearning_rejects_bad_value PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "qlearning.alpha_schedule is 'adam'")
+add_test(NAME cli_ablate_autoland_qlearning_bins
+         COMMAND sh -c "rm -rf \"$1\" && \"$0\" ablate autoland --grid qlearning.bins=3,4 \
+                 --set method=q-learning --set qlearning.episodes=300 --set baselines=false \
+                 --runs 4 --jobs 2 --out \"$1\" && cat \"$1/ablation.csv\""
+                 $<TARGET_FILE:vfa_cli> ${CMAKE_CURRENT_BINARY_DIR}/ablate_qlearning)
+set_tests_properties(cli_ablate_autoland_qlearning_bins PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "qlearning.bins.*\n3,.*\n4,")
 add_test(NAME cli_autoland_smoke
          COMMAND vfa_cli autoland --runs 6 --set projections.samples=400 --set projections.test_samples=100
                  --set projections.epochs=20 --set projections.rollout_episodes=2 --set trajectories=100
