@@ -281,6 +281,8 @@ nlohmann::json RunAutolandQLearning(const AutolandConfig& config, const std::str
       {"visited_pairs", learned.visited_pairs},
       {"episodes", learned.episodes},
       {"steps", learned.steps},
+      {"same_cell_fraction",
+       learned.steps > 0 ? static_cast<double>(learned.same_cell_steps) / learned.steps : 0.0},
       {"learning_successes", learned.successes},
       {"first_success_episode", learned.first_success_episode},
       {"learning_outcomes", learning_outcomes},
@@ -331,10 +333,12 @@ std::string AutolandQLearningSummaryText(const nlohmann::json& r) {
   out << rate_line("q-learning", r);
   std::snprintf(line, sizeof(line),
                 "  learning: %d episodes, %lld steps, %d landings; visited %lld of %lld cells "
-                "(%.1f%%); %.1f%% of evaluation decisions in unvisited cells\n",
+                "(%.1f%%); %.1f%% of steps stay in their cell; %.1f%% of evaluation decisions "
+                "in unvisited cells\n",
                 q["episodes"].get<int>(), q["steps"].get<long long>(),
                 q["learning_successes"].get<int>(), q["visited_cells"].get<long long>(),
                 q["cells"].get<long long>(), 100.0 * q["visited_fraction"].get<double>(),
+                100.0 * q["same_cell_fraction"].get<double>(),
                 100.0 * q["evaluation_unvisited_fraction"].get<double>());
   out << line;
   if (r.contains("baselines")) {

@@ -191,6 +191,7 @@ TabularQLearning::Summary TabularQLearning::Learn(const Dynamics& dynamics,
         } else {
           // A cut after max_steps still bootstraps: the state is not terminal.
           next_cell = grid_.CellIndex(next);
+          s.same_cell_steps += next_cell == cell;
           target += options_.gamma * q_.col(next_cell).maxCoeff();
         }
       }

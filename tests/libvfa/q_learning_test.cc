@@ -276,6 +276,22 @@ TEST(TabularQLearningTest, CutsFailuresAndSchedulesAreCounted) {
   }
 }
 
+TEST(TabularQLearningTest, CountsStepsThatStayInTheirCell) {
+  const World world{4, 4};
+  const GridWorld dynamics(4, 4);
+  TabularQLearning::Options o = FastOptions();
+  o.episodes = 50;
+  // One cell for the whole world: every step that does not end the episode stays in it.
+  TabularQLearning one_cell(UniformGrid(Box(V({-0.5, -0.5}), V({3.5, 3.5})), 1), Moves(), o);
+  const auto s = one_cell.Learn(dynamics, world.Task());
+  EXPECT_EQ(s.same_cell_steps, s.steps - s.terminal_episodes);
+  // One cell per position: only moves into a wall stay.
+  TabularQLearning fine(world.Grid(), Moves(), o);
+  const auto t = fine.Learn(dynamics, world.Task());
+  EXPECT_GT(t.same_cell_steps, 0);
+  EXPECT_LT(t.same_cell_steps, t.steps / 2);
+}
+
 TEST(TabularQLearningTest, RejectsBadOptionsAndArguments) {
   const World world{3, 3};
   auto make = [&](TabularQLearning::Options o) {

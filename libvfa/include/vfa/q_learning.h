@@ -106,6 +106,9 @@ class TabularQLearning {
     int terminal_episodes = 0;      ///< Ended by a terminal feedback.
     int cut_episodes = 0;           ///< Cut after max_steps.
     int failed_steps = 0;           ///< Episodes ended by a failed step.
+    /// Non-terminal steps whose successor lies in the same cell: the aliasing of a coarse grid
+    /// (the update bootstraps from the entry's own cell).
+    std::int64_t same_cell_steps = 0;
     std::int64_t cells = 0;         ///< Cells of the grid.
     std::int64_t visited_cells = 0; ///< Cells with at least one update (cumulative over Learn calls).
     std::int64_t visited_pairs = 0; ///< (cell, action) entries with at least one update.
