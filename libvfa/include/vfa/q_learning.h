@@ -126,7 +126,7 @@ class TabularQLearning {
   TabularQLearning(UniformGrid grid, Eigen::MatrixXd actions, Options options);
 
   /// Runs options().episodes episodes on `dynamics`, updating the table (which keeps what earlier
-  /// calls learned; the generator continues too). @throws std::invalid_argument if the task
+  /// calls learned; the generator continues too, while the epsilon schedule starts again). @throws std::invalid_argument if the task
   /// has an empty function, the dynamics' state size differs from the grid's dimension or the
   /// action size from the action set's, an action lies outside dynamics.action_bounds(), or a
   /// start state has the wrong size or is not finite.
