@@ -11,6 +11,7 @@ vfa_add_library(core
     src/mlp_fit_objective.cc
     src/mlp_io.cc
     src/projection_network.cc
+    src/local_rbf_network.cc
     src/q_learning.cc
     src/projected_value.cc
     src/random.cc

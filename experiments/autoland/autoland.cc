@@ -15,6 +15,7 @@
 #include "autoland/autoland_report.h"
 #include "common/config_archive.h"
 #include "common/output.h"
+#include "common/patterns_csv.h"
 #include "vfa/atomic_file.h"
 #include "vfa/backward_exploration.h"
 #include "vfa/dynamics/aircraft_controllers.h"
@@ -180,6 +181,8 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   o.gamma = config.gamma;
   o.action_policy = BackwardActionPolicyFromString(config.action_policy);
   o.persistence = config.persistence;
+  o.ou_theta = config.ou_theta;
+  o.ou_sigma = config.ou_sigma;
   o.record_every = config.record_every;
   o.retries = config.retries;
   o.backtrack_steps = config.backtrack_steps;
@@ -187,6 +190,7 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   o.restart_tournament = config.restart_tournament;
   o.bias_probability = config.bias_probability;
   o.bias_candidates = config.bias_candidates;
+  o.bias_horizon = config.bias_horizon;
   // The guide of restarts and biased steps: table 1's start region (the task's definition).
   o.bias_region = task.options().start_region;
   o.max_backtracks = config.max_backtracks;
@@ -298,19 +302,34 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
     points.col(j) = all.states.col(index[j]);
     targets(j) = all.values(index[j]);
   }
-  RbfNetwork network(5);
-  Eigen::VectorXd low = points.rowwise().minCoeff(), high = points.rowwise().maxCoeff();
-  const Eigen::VectorXd pad = (0.01 * (high - low)).cwiseMax(1e-6);
-  network.set_input_scaling(Box(low - pad, high + pad));
+  RbfNetwork network(5, RbfShapeFromString(config.shape));
+  network.set_input_scaling(PatternScalingBox(points));
   NeuronPlacement placement;
   placement.count = std::min(config.neurons, count);
   placement.sigma = config.sigma;
   PlaceNeuronsOnPatterns(placement, points, targets, &network);
+  if (config.epochs == 0) {
+    // No training: the neurons on the patterns are the value function (w_i = V of the pattern,
+    // theta_i = 0), a sum of Gaussian attractors.
+    Eigen::VectorXd values;
+    network.EvaluateBatch(points, &values);
+    const double rmse = std::sqrt((values - targets).squaredNorm() / std::max(1, count));
+    std::fprintf(stderr, "[3/5] value function: %d neurons on %d patterns, no training, RMSE %g\n",
+                 network.num_neurons(), count, rmse);
+    *info = {{"patterns", count}, {"fitter", "none (epochs=0)"},
+             {"initial_neurons", network.num_neurons()}, {"neurons", network.num_neurons()},
+             {"initial_rmse", rmse}, {"final_rmse", rmse}, {"epochs", 0},
+             {"report", "neurons on patterns, no training"}};
+    return network;
+  }
   solvers::TrainerSettings settings;
   settings.max_iterations = config.epochs;
   const auto trainer = solvers::MakeTrainer(config.fitter, settings);
   RbfFitter::Options fit;
   fit.max_rounds = config.rounds;
+  fit.merge = config.merge;
+  fit.prune = config.prune;
+  fit.insert = config.insert;
   fit.insert_sigma = config.insert_sigma;
   fit.max_neurons = config.max_neurons;
   const RbfFitter::Summary s = RbfFitter(fit).Fit(*trainer, points, targets, &network);
@@ -390,8 +409,10 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "max_steps_back is " << max_steps_back << ", expected >= 1";
   } else if (!(gamma > 0 && gamma <= 1)) {
     out << "gamma is " << gamma << ", expected in (0, 1]";
-  } else if (!one_of(action_policy, {"random", "persistent"})) {
-    out << "action_policy is '" << action_policy << "', expected random or persistent";
+  } else if (!one_of(action_policy, {"random", "persistent", "ou"})) {
+    out << "action_policy is '" << action_policy << "', expected random, persistent or ou";
+  } else if (!(ou_theta >= 0 && ou_theta <= 1) || !(ou_sigma >= 0)) {
+    out << "ou_theta must lie in [0, 1] and ou_sigma be >= 0";
   } else if (!(persistence >= 0 && persistence <= 1)) {
     out << "persistence is " << persistence << ", expected in [0, 1]";
   } else if (!one_of(backward_box, {"task", "hull", "domain"})) {
@@ -403,14 +424,20 @@ bool AutolandConfig::IsValid(std::string* error) const {
   } else if (!(restart_probability >= 0 && restart_probability <= 1) ||
              !(bias_probability >= 0 && bias_probability <= 1)) {
     out << "restart_probability and bias_probability must lie in [0, 1]";
+  } else if (local_neurons < 0) {
+    out << "local_neurons is " << local_neurons << ", expected >= 0";
+  } else if (bias_horizon < 0) {
+    out << "bias_horizon is " << bias_horizon << ", expected >= 0";
   } else if (restart_tournament < 1 || bias_candidates < 1) {
     out << "restart_tournament and bias_candidates must be >= 1";
   } else if (failure_patterns < 0) {
     out << "failure_patterns is " << failure_patterns << ", expected >= 0";
   } else if (record_every < 1) {
     out << "record_every is " << record_every << ", expected >= 1";
-  } else if (max_patterns < 1 || neurons < 1 || epochs < 1 || rounds < 1 || max_neurons < 1) {
-    out << "max_patterns, neurons, epochs, rounds and max_neurons must be >= 1";
+  } else if (max_patterns < 1 || neurons < 1 || epochs < 0 || rounds < 1 || max_neurons < 1) {
+    out << "max_patterns, neurons, rounds and max_neurons must be >= 1, epochs >= 0";
+  } else if (shape != "isotropic" && shape != "diagonal") {
+    out << "shape is '" << shape << "', expected isotropic or diagonal";
   } else if (!(sigma > 0) || !(insert_sigma > 0)) {
     out << "sigma and insert_sigma must be > 0";
   } else if (!task.IsValid(&detail)) {
@@ -506,7 +533,8 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   const std::unique_ptr<dynamics::AircraftDynamics> truth =
       dynamics::MakeAircraftDynamics(config.integrator);
   const std::vector<Eigen::VectorXd> starts = EvaluationStarts(task, config.runs, config.eval_seed);
-  const GreedyController greedy(projections.forward, value_function, config.argmax);
+  const GreedyController greedy(projections.forward, value_function, config.argmax,
+                                config.local_neurons);
   const std::vector<dynamics::AutolandEpisode> episodes =
       FlyEpisodes(*truth, task, greedy, starts, config.eval_seed, config.threads, config.traces,
                   "greedy");
@@ -572,6 +600,8 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   }
   WriteValueSlices(out_dir + "/value_slices.svg", *value_function, slices, titles);
   WriteTrajectoryPlots(out_dir, episodes, patterns.size() > 0 ? &patterns : nullptr);
+  results["figures"] = WritePngFigures(out_dir, *value_function, slices, titles,
+                                       config.traces > 0 && !episodes.empty());
   seconds["total"] = Seconds(begin);
   results["seconds"] = seconds;
   WriteJson(out_dir + "/results.json", results);

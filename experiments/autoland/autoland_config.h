@@ -45,8 +45,10 @@ struct AutolandConfig {
   int trajectories = 2000;        ///< Backward trajectories (restarts from target states).
   int max_steps_back = 400;       ///< K.
   double gamma = 0.985;           ///< Discount of eq. 2 (0.985^300 = 0.011).
-  std::string action_policy = "persistent";  ///< random | persistent.
+  std::string action_policy = "persistent";  ///< random | persistent | ou.
   double persistence = 0.95;      ///< Probability of keeping the previous backward action.
+  double ou_theta = 0.15;         ///< action_policy=ou: mean reversion per step.
+  double ou_sigma = 0.2;          ///< action_policy=ou: noise per step (half-widths of the bounds).
   /// task (the task's state box, airborne) | hull (also inside the start and target regions'
   /// bounding box widened by 10%) | domain (the task box and P-'s data box).
   std::string backward_box = "task";
@@ -56,14 +58,19 @@ struct AutolandConfig {
   int max_backtracks = 50;        ///< Per trajectory.
   double restart_probability = 0.9;  ///< Start from a labelled state (eq. 2) instead of a target.
   int restart_tournament = 32;    ///< Labelled states compared per restart.
-  double bias_probability = 0.2;  ///< Steps that take the predecessor closest to the start region.
+  double bias_probability = 0.4;  ///< Steps that take the predecessor closest to the start region.
   int bias_candidates = 10;
+  int bias_horizon = 30;          ///< Biased steps look this many held-action steps further back.
   int record_every = 2;           ///< Keep every k-th backward state as a pattern.
 
   // Stage 3: the value function.
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
   std::string fitter = "irprop+"; ///< MakeTrainer name.
   int max_patterns = 5000;        ///< Random subset of the patterns used for the fit.
+  std::string shape = "isotropic";  ///< Neuron shape: isotropic (the paper) | diagonal (ellipsoid).
+  bool merge = true;              ///< Structure adaptation: merge close neurons (RbfFitter).
+  bool prune = true;              ///< Structure adaptation: prune ineffective neurons.
+  bool insert = true;             ///< Structure adaptation: insert neurons where errors stay high.
   int neurons = 300;              ///< Initial neurons, placed on patterns.
   double sigma = 0.08;            ///< Initial width, feature space (the pattern box scaled to [0, 1]^5).
   int epochs = 100;               ///< Trainer iterations per round.
@@ -73,6 +80,7 @@ struct AutolandConfig {
 
   // Stage 4: the greedy policy.
   std::string argmax = "grid-40"; ///< MakeActionMaximizer name.
+  int local_neurons = 2000;       ///< Decisions use a local truncated V from this many neurons on.
 
   std::uint64_t seed = 1;         ///< Seeds projections, backward exploration and the fit.
   AutolandTaskConfig task;
@@ -126,8 +134,10 @@ struct AutolandConfig {
     a->Visit("trajectories", &trajectories, "backward trajectories from target states");
     a->Visit("max_steps_back", &max_steps_back, "K: longest backward trajectory");
     a->Visit("gamma", &gamma, "discount of eq. 2 (V = gamma^k)");
-    a->Visit("action_policy", &action_policy, "backward exploration actions: random or persistent");
+    a->Visit("action_policy", &action_policy, "backward exploration actions: random, persistent or ou (Ornstein-Uhlenbeck)");
     a->Visit("persistence", &persistence, "probability of keeping the previous backward action");
+    a->Visit("ou_theta", &ou_theta, "action_policy=ou: mean reversion towards the bounds' centre per step");
+    a->Visit("ou_sigma", &ou_sigma, "action_policy=ou: noise per step, in half-widths of the action bounds");
     a->Visit("backward_box", &backward_box,
              "predecessors must stay in: task (state box, airborne), hull (also the start/target "
              "regions' bounding box + 10%) or domain (also P-'s data box)");
@@ -144,19 +154,31 @@ struct AutolandConfig {
     a->Visit("bias_probability", &bias_probability,
              "backward steps that take the predecessor closest to the start region");
     a->Visit("bias_candidates", &bias_candidates, "actions compared by a biased step");
+    a->Visit("bias_horizon", &bias_horizon,
+             "biased steps compare candidates by the closest approach to the start region over "
+             "this many further steps back holding the action (0 = the predecessor only)");
     a->Visit("record_every", &record_every, "keep every k-th backward state as a pattern");
     a->Visit("failure_patterns", &failure_patterns,
              "touchdown states outside the target region added with V = 0 (0 = none, the paper)");
     a->Visit("fitter", &fitter, "value function trainer: rprop+, rprop-, irprop+, irprop-, "
                                 "ceres-lm[:solver[:layout]], ceres-dogleg[...]");
     a->Visit("max_patterns", &max_patterns, "random subset of the patterns used for the fit");
+    a->Visit("shape", &shape, "neuron shape: isotropic (the paper) or diagonal (ellipsoidal)");
+    a->Visit("merge", &merge, "structure adaptation: merge neurons with close centres");
+    a->Visit("prune", &prune, "structure adaptation: prune ineffective neurons");
+    a->Visit("insert", &insert, "structure adaptation: insert neurons where the error stays high");
     a->Visit("neurons", &neurons, "initial RBF neurons, placed on patterns");
     a->Visit("sigma", &sigma, "initial RBF width (feature space, pattern box = [0, 1]^5)");
-    a->Visit("epochs", &epochs, "trainer iterations per structure-adaptation round");
+    a->Visit("epochs", &epochs,
+             "trainer iterations per structure-adaptation round (0 = no training: the neurons "
+             "placed on the patterns are V)");
     a->Visit("rounds", &rounds, "train/merge/prune/insert rounds");
     a->Visit("insert_sigma", &insert_sigma, "width of inserted neurons");
     a->Visit("max_neurons", &max_neurons, "never insert beyond this many neurons");
     a->Visit("argmax", &argmax, "action maximiser: grid-N, grid+previous-N, random-N, nlopt:ALG");
+    a->Visit("local_neurons", &local_neurons,
+             "value functions with at least this many neurons are evaluated per decision through "
+             "LocalRbfNetwork around the successors (same values to ~1e-14; 0 = never)");
     a->Visit("seed", &seed, "seed of projections, backward exploration and fit");
     SerializeNested(a, "task", &task);
   }

@@ -104,18 +104,6 @@ void EpsilonController::DoAct(CRef state, std::mt19937_64* rng, Eigen::VectorXd*
   }
 }
 
-// Every labelled pattern (before max_patterns' subset) in SI units, the value function's input:
-// for `vfa compare-fitters` and anyone refitting the value function.
-std::string PatternsCsv(const LabelledPatterns& p) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "d_x_m,d_h_m,alpha_rad,v_x_mps,v_h_mps,value,steps,trajectory\n";
-  for (int j = 0; j < p.size(); ++j) {
-    for (int i = 0; i < p.states.rows(); ++i) out << p.states(i, j) << ',';
-    out << p.values(j) << ',' << p.steps(j) << ',' << p.trajectory(j) << '\n';
-  }
-  return out.str();
-}
 
 // exploration=forward: random-policy episodes on the method's P+ from training starts; the
 // states of those that land are labelled gamma^(steps to touchdown) (eq. 2 forwards).
@@ -155,7 +143,8 @@ nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::
   for (int r = 0; r < config.combined_rounds; ++r) {
     const std::vector<Eigen::VectorXd> starts(all_starts.begin() + r * n, all_starts.begin() + (r + 1) * n);
     const EpsilonController policy(
-        std::make_unique<GreedyController>(forward, *value_function, config.argmax),
+        std::make_unique<GreedyController>(forward, *value_function, config.argmax,
+                                           config.local_neurons),
         config.combined_epsilon);
     const std::vector<dynamics::AutolandEpisode> episodes =
         FlyEpisodes(*forward, task, policy, starts, config.seed + 1 + r, config.threads, n,
@@ -303,6 +292,8 @@ LabelledPatterns ExploreBidirectional(const AutolandConfig& config, const dynami
   o.gamma = config.gamma;
   o.action_policy = BackwardActionPolicyFromString(config.action_policy);
   o.persistence = config.persistence;
+  o.ou_theta = config.ou_theta;
+  o.ou_sigma = config.ou_sigma;
   o.retries = config.retries;
   o.backtrack_steps = config.backtrack_steps;
   o.max_backtracks = config.max_backtracks;

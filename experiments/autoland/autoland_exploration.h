@@ -39,10 +39,6 @@ LabelledPatterns LabelLandedEpisodes(const std::vector<dynamics::AutolandEpisode
 /// Appends `more` to `patterns` (sizes must agree unless one is empty).
 void AppendPatterns(const LabelledPatterns& more, LabelledPatterns* patterns);
 
-/// Every pattern as CSV in SI units (d_x_m, d_h_m, alpha_rad, v_x_mps, v_h_mps, value, steps,
-/// trajectory): DIR/patterns.csv, for `vfa compare-fitters` and anyone refitting V.
-std::string PatternsCsv(const LabelledPatterns& patterns);
-
 /// exploration=forward: config.forward_episodes random-policy episodes on `forward` (the
 /// method's P+) from TrainingStarts(config.seed); the states of those that land become patterns.
 LabelledPatterns ExploreForwards(const AutolandConfig& config, const dynamics::AutolandTask& task,
