@@ -26,6 +26,7 @@ add_library(vfa_experiments STATIC
   autoland/autoland.cc
   autoland/autoland_exploration.cc
   autoland/autoland_evaluation.cc
+  autoland/autoland_qlearning.cc
   autoland/autoland_report.cc
   compare_argmax/compare_argmax.cc
   compare_fitters/compare_fitters.cc

@@ -12,6 +12,7 @@ vfa_add_library(core
     src/mlp_io.cc
     src/projection_network.cc
     src/local_rbf_network.cc
+    src/q_learning.cc
     src/projected_value.cc
     src/random.cc
     src/rbf_fit_objective.cc
@@ -24,6 +25,7 @@ vfa_add_library(core
     src/trainer.cc
     src/transition_dataset.cc
     src/types.cc
+    src/uniform_grid.cc
   PUBLIC_DEPS Eigen3::Eigen)
 
 configure_file(include/vfa/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/vfa/version.h @ONLY)
