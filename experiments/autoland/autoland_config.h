@@ -35,11 +35,13 @@ struct AutolandConfig {
   LearnProjectionsConfig projections = DefaultProjections();
 
   // Stage 2: exploration (docs/autoland.md).
-  std::string exploration = "backward";  ///< backward (the paper) | forward | combined.
+  /// backward (the paper) | forward | combined (default: backward, then greedy episodes on P+
+  /// labelled and refitted, the paper's future work) | bidirectional.
+  std::string exploration = "combined";
   int forward_episodes = 2000;    ///< exploration=forward: random-policy episodes on P+.
   int forward_trajectories = 2000;  ///< exploration=bidirectional: forward trajectories on P+.
   double join_radius = 0.02;      ///< exploration=bidirectional: join distance (box widths).
-  int combined_rounds = 2;        ///< exploration=combined: greedy-episode / refit rounds.
+  int combined_rounds = 3;        ///< exploration=combined: greedy-episode / refit rounds.
   int combined_episodes = 500;    ///< Greedy episodes on P+ per round (training starts).
   double combined_epsilon = 0.1;  ///< Probability of a uniform random action per step.
   int trajectories = 2000;        ///< Backward trajectories (restarts from target states).
@@ -66,14 +68,17 @@ struct AutolandConfig {
   // Stage 3: the value function.
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
   std::string fitter = "irprop+"; ///< MakeTrainer name.
-  int max_patterns = 5000;        ///< Random subset of the patterns used for the fit.
+  int max_patterns = 100000;      ///< Random subset of the patterns used for the fit (all by default).
   std::string shape = "isotropic";  ///< Neuron shape: isotropic (the paper) | diagonal (ellipsoid).
   bool merge = true;              ///< Structure adaptation: merge close neurons (RbfFitter).
   bool prune = true;              ///< Structure adaptation: prune ineffective neurons.
   bool insert = true;             ///< Structure adaptation: insert neurons where errors stay high.
-  int neurons = 300;              ///< Initial neurons, placed on patterns.
-  double sigma = 0.08;            ///< Initial width, feature space (the pattern box scaled to [0, 1]^5).
-  int epochs = 100;               ///< Trainer iterations per round.
+  int neurons = 100000;           ///< Initial neurons, placed on patterns (one per pattern by default).
+  double sigma = 0.01;            ///< Initial width, feature space (the pattern box scaled to [0, 1]^5).
+  /// Trainer iterations per round; 0 (default) = no training: one neuron per pattern with
+  /// w = its label is V, a sum of narrow Gaussian attractors (docs/autoland.md: the fitted
+  /// 300-neuron network, epochs=100 neurons=300 sigma=0.08 max_patterns=5000, lands none).
+  int epochs = 0;
   int rounds = 3;                 ///< Train / merge / prune / insert rounds.
   double insert_sigma = 0.05;
   int max_neurons = 800;

@@ -20,6 +20,7 @@ namespace {
 AutolandConfig SmallConfig() {
   AutolandConfig c;
   c.projection = "true";
+  c.exploration = "backward";  // The paper's pipeline with a trained 60-neuron network: fast.
   c.runs = 24;
   c.eval_seed = 5;
   c.threads = 2;

@@ -192,6 +192,7 @@ TEST(AutolandExplorationTest, TimeReversedSwapsStepAndStepBack) {
 
 AutolandConfig Reduced() {
   AutolandConfig c;
+  c.exploration = "backward";
   c.projection = "true";
   c.runs = 8;
   c.eval_seed = 5;
@@ -282,6 +283,33 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   c.combined_epsilon = 2.0;
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("combined_epsilon"), std::string::npos) << error;
+}
+
+TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
+  // The defaults (combined exploration, one neuron per pattern, no training) with the true
+  // projections and smaller budgets: 600 backward trajectories, 2 rounds of 80 greedy episodes,
+  // 30 evaluation runs from eval seed 5. Measured: 2 and 5 of 80 model episodes landed in the
+  // rounds, 5 of 30 evaluation runs landed (random and constant policies: 0 of 500,
+  // docs/autoland.md). A regression in any stage (exploration, labels, the value function, the
+  // greedy policy) shows as fewer than 2.
+  AutolandConfig c;
+  c.projection = "true";
+  c.trajectories = 600;
+  c.combined_rounds = 2;
+  c.combined_episodes = 80;
+  c.runs = 30;
+  c.eval_seed = 5;
+  c.threads = 2;
+  c.baselines = false;
+  c.traces = 0;
+  const std::string dir = TempDir("default_pipeline");
+  const nlohmann::json r = RunAutoland(c, dir, "");
+  EXPECT_GE(r["successes"].get<int>(), 2) << r["outcomes"].dump();
+  const nlohmann::json& rounds = r["combined_exploration"]["rounds"];
+  ASSERT_EQ(rounds.size(), 2u);
+  EXPECT_GT(rounds[1]["landed"].get<int>(), 0);
+  EXPECT_EQ(r["value_function"]["neurons"].get<int>(), r["combined_exploration"]["patterns"].get<int>());
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
