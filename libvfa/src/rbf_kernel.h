@@ -191,4 +191,91 @@ inline double SumLanes(const double* lanes) {
   return total;
 }
 
+/// A Gaussian factor exp(-q) with q above this (exp(-460) = 1e-200) counts as exactly 0 in
+/// RbfNetwork::SquaredError. Such a factor changes no cost or gradient entry at double
+/// precision, but its products with residuals and weights are subnormal numbers, which x86 cores
+/// handle in microcode assists at about 100x the cost of a normal operation: one centre that
+/// Rprop pushed far from the data made every epoch 2.4x slower (docs/fitter_comparison.md).
+constexpr double kNegligibleExponent = 460.0;
+
+/// Per-call scratch and accumulators of SquaredErrorPointFixedDim, for `total` (padded) neurons.
+/// Accumulator arrays are column-major, `total` rows: acc_mu has D columns
+/// (sum_k r_k w_i g_ik (u_k - mu_i)), acc_sigma 1 (isotropic: sum r w g |u - mu|^2) or D
+/// (diagonal: per dimension), acc_w 1 (sum r g).
+struct SquaredErrorScratch {
+  double* g;          // total: the Gaussian factors of the current point
+  double* dist2;      // total: |u - mu_i|^2 (isotropic only)
+  double* acc_mu;     // total x D
+  double* acc_sigma;  // total x (1 or D)
+  double* acc_w;      // total
+  double* e;          // total: r w_i g_i of the current point
+};
+
+/// One pattern of the fused cost-and-gradient kernel, D a compile-time constant: a first pass
+/// over the neurons computes the factors and V(u) (lane sums, as EvaluateFeature), a second,
+/// if `gradient`, adds the pattern's residual-weighted terms to the accumulators. Both loops
+/// vectorise over neurons with no allocation. Returns the residual V(u) - target.
+template <int D, bool kDiagonal>
+inline double SquaredErrorPointFixedDim(const double* centers, const double* precision,
+                                        const double* weights, long stride, int total,
+                                        double threshold_sum, const double* u, double target,
+                                        bool gradient, const SquaredErrorScratch& s) {
+  // Simple loops, one array per statement: GCC vectorises these at full width, where one loop
+  // over neurons reading D columns through an array of pointers was left scalar (3x slower).
+  double* __restrict g = s.g;
+  double* __restrict dist2 = s.dist2;
+  const double* __restrict w = weights;
+  for (int i = 0; i < total; ++i) g[i] = 0.0;
+  for (int k = 0; k < D; ++k) {
+    const double* __restrict c = centers + k * stride;
+    const double* __restrict p = precision + (kDiagonal ? k * stride : 0);
+    const double uk = u[k];
+    for (int i = 0; i < total; ++i) {
+      const double t = c[i] - uk;
+      if constexpr (kDiagonal) {
+        g[i] = VFA_FMA(t * t, p[i], g[i]);
+      } else {
+        g[i] = VFA_FMA(t, t, g[i]);
+      }
+    }
+  }
+  if constexpr (!kDiagonal) {
+    const double* __restrict p = precision;
+    for (int i = 0; i < total; ++i) {
+      dist2[i] = g[i];
+      g[i] *= p[i];
+    }
+  }
+  for (int i = 0; i < total; ++i) g[i] = g[i] > kNegligibleExponent ? 0.0 : ExpNegative(g[i]);
+  alignas(64) double lanes[kRbfPacket] = {};
+  for (int i = 0; i < total; i += kRbfPacket) {
+    for (int l = 0; l < kRbfPacket; ++l) lanes[l] = VFA_FMA(w[i + l], g[i + l], lanes[l]);
+  }
+  const double r = SumLanes(lanes) - threshold_sum - target;
+  if (!gradient) return r;
+  double* __restrict acc_w = s.acc_w;
+  double* __restrict e = s.e;
+  for (int i = 0; i < total; ++i) {
+    const double rg = r * g[i];
+    acc_w[i] += rg;
+    e[i] = rg * w[i];
+  }
+  if constexpr (!kDiagonal) {
+    double* __restrict acc_sigma = s.acc_sigma;
+    for (int i = 0; i < total; ++i) acc_sigma[i] = VFA_FMA(e[i], dist2[i], acc_sigma[i]);
+  }
+  for (int k = 0; k < D; ++k) {
+    const double* __restrict c = centers + k * stride;
+    double* __restrict acc_mu = s.acc_mu + k * total;
+    double* __restrict acc_sigma = s.acc_sigma + (kDiagonal ? k * total : 0);
+    const double uk = u[k];
+    for (int i = 0; i < total; ++i) {
+      const double t = uk - c[i];
+      acc_mu[i] = VFA_FMA(e[i], t, acc_mu[i]);
+      if constexpr (kDiagonal) acc_sigma[i] = VFA_FMA(e[i] * t, t, acc_sigma[i]);
+    }
+  }
+  return r;
+}
+
 }  // namespace vfa::internal

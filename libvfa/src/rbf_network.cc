@@ -346,11 +346,92 @@ double RbfNetwork::SquaredError(const Eigen::Ref<const Eigen::MatrixXd>& points,
                                                   << points.cols() << " points");
   VFA_THROW_UNLESS(points.allFinite() && targets.allFinite(),
                    "RbfNetwork::SquaredError(): points or targets are not finite");
+  constexpr int kStackDim = 8;  // the fixed-dimension kernels' range
+  if (dim_ > kStackDim) return SquaredErrorGeneric(points, targets, gradient);
   const int total = padded_count();
   const int s = sigma_size();
-  // Per-call scratch (not per point): g_i = exp(-q_i) for the current point, and accumulators
-  // for sum_k r_k g_ik (w), sum_k r_k w_i g_ik (u_k - mu_i) (mu) and its squared-distance
-  // analogue (sigma). The constant factors 1/sigma^2 and 1/sigma^3 are applied once at the end.
+  const bool want_gradient = gradient != nullptr;
+  const bool diagonal = shape_ == Shape::kDiagonal;
+  // Per-call scratch (not per point): the factors g_i = exp(-q_i) and squared distances of the
+  // current point, and accumulators for sum_k r_k g_ik (w), sum_k r_k w_i g_ik (u_k - mu_i) (mu)
+  // and its squared-distance analogue (sigma). The constant factors 1/sigma^2 and 1/sigma^3 are
+  // applied once at the end.
+  std::vector<double> scratch(static_cast<std::size_t>(total) * (2 + dim_ + s + 2), 0.0);
+  internal::SquaredErrorScratch buffers{scratch.data(), scratch.data() + total,
+                                        scratch.data() + 2 * total,
+                                        scratch.data() + (2 + dim_) * total,
+                                        scratch.data() + (2 + dim_ + s) * total,
+                                        scratch.data() + (3 + dim_ + s) * total};
+  double residual_sum = 0.0;
+  double cost = 0.0;
+  const long stride = static_cast<long>(centers_.rows());
+  double u[kStackDim];
+  auto one_point = [&](Eigen::Index j) -> double {
+    for (int k = 0; k < dim_; ++k) u[k] = (points(k, j) - input_offset_(k)) * input_scale_(k);
+#define VFA_RBF_CASE(D)                                                                         \
+  case D:                                                                                       \
+    return diagonal ? internal::SquaredErrorPointFixedDim<D, true>(                             \
+                          centers_.data(), precision_.data(), weights_.data(), stride, total,   \
+                          threshold_sum_, u, targets(j), want_gradient, buffers)                \
+                    : internal::SquaredErrorPointFixedDim<D, false>(                            \
+                          centers_.data(), precision_.data(), weights_.data(), stride, total,   \
+                          threshold_sum_, u, targets(j), want_gradient, buffers);
+    switch (dim_) {
+      VFA_RBF_CASE(1)
+      VFA_RBF_CASE(2)
+      VFA_RBF_CASE(3)
+      VFA_RBF_CASE(4)
+      VFA_RBF_CASE(5)
+      VFA_RBF_CASE(6)
+      VFA_RBF_CASE(7)
+      VFA_RBF_CASE(8)
+      default:
+        return 0.0;  // unreachable: larger dimensions take SquaredErrorGeneric
+    }
+#undef VFA_RBF_CASE
+  };
+  for (Eigen::Index j = 0; j < points.cols(); ++j) {
+    const double r = one_point(j);
+    cost += 0.5 * r * r;
+    residual_sum += r;
+  }
+  if (want_gradient) {
+    const Eigen::Map<const Eigen::ArrayXXd> acc_mu(buffers.acc_mu, total, dim_);
+    const Eigen::Map<const Eigen::ArrayXXd> acc_sigma(buffers.acc_sigma, total, s);
+    const Eigen::Map<const Eigen::ArrayXd> acc_w(buffers.acc_w, total);
+    WriteSquaredErrorGradient(acc_mu, acc_sigma, acc_w, residual_sum, gradient);
+  }
+  return cost;
+}
+
+void RbfNetwork::WriteSquaredErrorGradient(const Eigen::Ref<const Eigen::ArrayXXd>& acc_mu,
+                                           const Eigen::Ref<const Eigen::ArrayXXd>& acc_sigma,
+                                           const Eigen::Ref<const Eigen::ArrayXd>& acc_w,
+                                           double residual_sum, Eigen::VectorXd* gradient) const {
+  const int block = parameters_per_neuron();
+  const int s = sigma_size();
+  gradient->resize(num_parameters());
+  for (int i = 0; i < num_neurons_; ++i) {
+    auto out = gradient->segment(i * block, block);
+    for (int k = 0; k < dim_; ++k) {
+      const double sig = sigmas_(i, shape_ == Shape::kIsotropic ? 0 : k);
+      out(k) = acc_mu(i, k) / (sig * sig);
+    }
+    for (int k = 0; k < s; ++k) {
+      const double sig = sigmas_(i, k);
+      out(dim_ + k) = acc_sigma(i, k) / (sig * sig * sig);
+    }
+    out(dim_ + s) = acc_w(i);
+    out(dim_ + s + 1) = -residual_sum;
+  }
+}
+
+// Inputs beyond 8 dimensions (no fixed-dimension kernel): Eigen array code, same sums.
+double RbfNetwork::SquaredErrorGeneric(const Eigen::Ref<const Eigen::MatrixXd>& points,
+                                       const Eigen::Ref<const Eigen::VectorXd>& targets,
+                                       Eigen::VectorXd* gradient) const {
+  const int total = padded_count();
+  const int s = sigma_size();
   Eigen::ArrayXd g(total), dist2(total);
   Eigen::ArrayXXd acc_mu, acc_sigma;
   Eigen::ArrayXd acc_w;
@@ -363,6 +444,7 @@ double RbfNetwork::SquaredError(const Eigen::Ref<const Eigen::MatrixXd>& points,
   double residual_sum = 0.0;
   double cost = 0.0;
   Eigen::VectorXd u(dim_);
+  Eigen::ArrayXd e(total), diff(total), q(total);
   for (Eigen::Index j = 0; j < points.cols(); ++j) {
     u = ((points.col(j) - input_offset_).array() * input_scale_.array()).matrix();
     dist2.setZero();
@@ -376,38 +458,24 @@ double RbfNetwork::SquaredError(const Eigen::Ref<const Eigen::MatrixXd>& points,
       }
     }
     if (shape_ == Shape::kIsotropic) g = dist2 * precision_.col(0).head(total).array();
+    q = g;
     internal::ExpNegativeInPlace(total, g.data());
+    g = (q > internal::kNegligibleExponent).select(0.0, g);
     const double value = (weights_.head(total).array() * g).sum() - threshold_sum_;
     const double r = value - targets(j);
     cost += 0.5 * r * r;
     if (!want_gradient) continue;
     residual_sum += r;
     acc_w += r * g;
-    const Eigen::ArrayXd e = r * weights_.head(total).array() * g;
+    e = r * weights_.head(total).array() * g;
     for (int k = 0; k < dim_; ++k) {
-      const Eigen::ArrayXd diff = u(k) - centers_.col(k).head(total).array();
+      diff = u(k) - centers_.col(k).head(total).array();
       acc_mu.col(k) += e * diff;
       if (shape_ == Shape::kDiagonal) acc_sigma.col(k) += e * diff.square();
     }
     if (shape_ == Shape::kIsotropic) acc_sigma.col(0) += e * dist2;
   }
-  if (want_gradient) {
-    const int block = parameters_per_neuron();
-    gradient->resize(num_parameters());
-    for (int i = 0; i < num_neurons_; ++i) {
-      auto out = gradient->segment(i * block, block);
-      for (int k = 0; k < dim_; ++k) {
-        const double sig = sigmas_(i, shape_ == Shape::kIsotropic ? 0 : k);
-        out(k) = acc_mu(i, k) / (sig * sig);
-      }
-      for (int k = 0; k < s; ++k) {
-        const double sig = sigmas_(i, k);
-        out(dim_ + k) = acc_sigma(i, k) / (sig * sig * sig);
-      }
-      out(dim_ + s) = acc_w(i);
-      out(dim_ + s + 1) = -residual_sum;
-    }
-  }
+  if (want_gradient) WriteSquaredErrorGradient(acc_mu, acc_sigma, acc_w, residual_sum, gradient);
   return cost;
 }
 

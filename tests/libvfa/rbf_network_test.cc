@@ -185,6 +185,59 @@ TEST_P(RbfNetworkShapeTest, SquaredErrorGradientMatchesCentralDifferences) {
   EXPECT_LT(testing::MaxRelativeError(analytic, summed), 1e-12);
 }
 
+// SquaredError has a fixed-dimension kernel for 1 to 8 inputs and a generic one beyond, and
+// pads neuron counts to SIMD packets: check both kernels, with a count that is not a multiple
+// of the packet, against the per-point gradients and finite differences.
+TEST_P(RbfNetworkShapeTest, SquaredErrorMatchesPointwiseSumsInEveryKernel) {
+  for (int dim : {1, 5, 9}) {
+    const RbfNetwork network = testing::RandomNetwork(dim, GetParam(), 13, 70 + dim);
+    const Eigen::MatrixXd points = testing::UniformPoints(dim, 25, 80 + dim);
+    Eigen::VectorXd targets(points.cols());
+    for (Eigen::Index j = 0; j < points.cols(); ++j) targets(j) = std::sin(3 * points.col(j).sum());
+    Eigen::VectorXd analytic;
+    const double cost = network.SquaredError(points, targets, &analytic);
+    EXPECT_DOUBLE_EQ(cost, network.SquaredError(points, targets)) << "dim " << dim;
+    Eigen::VectorXd values;
+    network.EvaluateBatch(points, &values);
+    EXPECT_NEAR(cost, 0.5 * (values - targets).squaredNorm(), 1e-12) << "dim " << dim;
+    Eigen::VectorXd summed = Eigen::VectorXd::Zero(network.num_parameters());
+    for (int j = 0; j < points.cols(); ++j) {
+      summed += (values(j) - targets(j)) * network.ParameterGradient(points.col(j));
+    }
+    EXPECT_LT(testing::MaxRelativeError(analytic, summed), 1e-12) << "dim " << dim;
+    const Eigen::VectorXd numeric = testing::CentralDifferenceGradient(
+        [&](const Eigen::VectorXd& params) {
+          RbfNetwork copy = network;
+          copy.set_parameters(params);
+          return copy.SquaredError(points, targets);
+        },
+        network.parameters());
+    EXPECT_LT(testing::MaxRelativeError(analytic, numeric), 1e-7) << "dim " << dim;
+  }
+}
+
+// A neuron far from every point (Gaussian factor below exp(-460)) contributes exactly 0 to the
+// cost and its gradient entries (except the threshold's, -sum r), and leaves the others as they
+// were without it: its factors are flushed to 0 rather than carried as subnormal numbers.
+TEST_P(RbfNetworkShapeTest, SquaredErrorIgnoresAFarNeuronExactly) {
+  for (int dim : {2, 9}) {
+    RbfNetwork network = testing::RandomNetwork(dim, GetParam(), 6, 90 + dim);
+    const Eigen::MatrixXd points = testing::UniformPoints(dim, 20, 95 + dim);
+    const Eigen::VectorXd targets = Eigen::VectorXd::Constant(points.cols(), 0.3);
+    Eigen::VectorXd without;
+    const double cost_without = network.SquaredError(points, targets, &without);
+    // q >= 30^2 / (2 * 0.2^2) = 11250 at every point in [0, 1]^dim.
+    network.AddNeuron(Eigen::VectorXd::Constant(dim, -30.0),
+                      Eigen::VectorXd::Constant(network.sigma_size(), 0.2), 0.7, 0.0);
+    Eigen::VectorXd with;
+    EXPECT_EQ(network.SquaredError(points, targets, &with), cost_without) << "dim " << dim;
+    const int block = network.parameters_per_neuron();
+    EXPECT_EQ(with.head(without.size()), without) << "dim " << dim;
+    EXPECT_TRUE(with.segment(without.size(), block - 1).isZero(0.0)) << "dim " << dim;
+    EXPECT_EQ(with(with.size() - 1), without(without.size() - 1)) << "dim " << dim;
+  }
+}
+
 TEST(RbfNetworkTest, SigmaDerivativeIsRSquaredOverSigmaCubed) {
   // The paper's eq. 20 prints an extra factor 1/2; the true derivative has none.
   RbfNetwork network(1);

@@ -114,7 +114,9 @@ class RbfNetwork {
       const;
 
   /// E = 1/2 sum_k (V(points.col(k)) - targets(k))^2 (eq. 7) and, if `gradient` is non-null,
-  /// dE/dparameters (eq. 19-22 summed over the patterns), in one fused pass.
+  /// dE/dparameters (eq. 19-22 summed over the patterns), in one fused pass. A Gaussian factor
+  /// below exp(-460) = 1e-200 counts as 0 here (its products would be subnormal numbers, which
+  /// are slow on x86; rbf_kernel.h kNegligibleExponent).
   /// @throws std::invalid_argument on a size mismatch or non-finite inputs.
   double SquaredError(const Eigen::Ref<const Eigen::MatrixXd>& points,
                       const Eigen::Ref<const Eigen::VectorXd>& targets,
@@ -145,6 +147,14 @@ class RbfNetwork {
   void EvaluateBatchRef(const Eigen::Ref<const Eigen::MatrixXd>& points,
                         Eigen::VectorXd* values) const;
   void Reserve(int capacity);
+  double SquaredErrorGeneric(const Eigen::Ref<const Eigen::MatrixXd>& points,
+                             const Eigen::Ref<const Eigen::VectorXd>& targets,
+                             Eigen::VectorXd* gradient) const;
+  // Scales SquaredError's accumulators into the gradient (1/sigma^2, 1/sigma^3; eq. 19-22).
+  void WriteSquaredErrorGradient(const Eigen::Ref<const Eigen::ArrayXXd>& acc_mu,
+                                 const Eigen::Ref<const Eigen::ArrayXXd>& acc_sigma,
+                                 const Eigen::Ref<const Eigen::ArrayXd>& acc_w,
+                                 double residual_sum, Eigen::VectorXd* gradient) const;
   double EvaluateFeature(const double* u) const;
   void CheckIndex(int index, const char* method) const;
   void UpdatePrecision(int index);
