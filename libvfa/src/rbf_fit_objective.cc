@@ -1,6 +1,8 @@
 #include "vfa/rbf_fit_objective.h"
 
+#include <algorithm>
 #include <atomic>
+#include <numeric>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -24,6 +26,44 @@ std::uint64_t NextObjectiveId() {
   return next.fetch_add(1);
 }
 
+// The leaves of a k-d tree over the points, in order: each split halves the range at the median
+// of its widest coordinate, until a range has at most max_leaf points.
+void SplitRange(const Eigen::MatrixXd& points, int max_leaf, int begin, int end,
+                std::vector<int>* order, std::vector<int>* starts) {
+  if (end - begin <= max_leaf) {
+    starts->push_back(begin);
+    return;
+  }
+  Eigen::Index widest = 0;
+  double widest_spread = -1;
+  for (Eigen::Index k = 0; k < points.rows(); ++k) {
+    double lo = points(k, (*order)[begin]), hi = lo;
+    for (int j = begin; j < end; ++j) {
+      lo = std::min(lo, points(k, (*order)[j]));
+      hi = std::max(hi, points(k, (*order)[j]));
+    }
+    if (hi - lo > widest_spread) {
+      widest_spread = hi - lo;
+      widest = k;
+    }
+  }
+  const int mid = begin + (end - begin) / 2;
+  std::nth_element(order->begin() + begin, order->begin() + mid, order->begin() + end,
+                   [&](int a, int b) { return points(widest, a) < points(widest, b); });
+  SplitRange(points, max_leaf, begin, mid, order, starts);
+  SplitRange(points, max_leaf, mid, end, order, starts);
+}
+
+void SpatialOrder(const Eigen::MatrixXd& points, int max_leaf, std::vector<int>* order,
+                  std::vector<int>* starts) {
+  const int count = static_cast<int>(points.cols());
+  order->resize(count);
+  std::iota(order->begin(), order->end(), 0);
+  starts->clear();
+  SplitRange(points, max_leaf, 0, count, order, starts);
+  starts->push_back(count);
+}
+
 }  // namespace
 
 RbfFitObjective::RbfFitObjective(const RbfNetwork& network, Eigen::MatrixXd points,
@@ -42,6 +82,7 @@ RbfFitObjective::RbfFitObjective(const RbfNetwork& network, Eigen::MatrixXd poin
   VFA_THROW_UNLESS(points_.allFinite() && targets_.allFinite(),
                    "RbfFitObjective::RbfFitObjective(): patterns are not finite");
   is_sigma_ = SigmaMask(network_);
+  SpatialOrder(points_, kMaxChunk, &pattern_order_, &chunk_starts_);
 }
 
 Eigen::VectorXd RbfFitObjective::ThetaFromNetwork(const RbfNetwork& network) {
@@ -118,71 +159,112 @@ bool RbfFitObjective::EvaluateNormalEquations(CRef theta, double* cost, Eigen::V
   const int block = network->parameters_per_neuron();
   const int local = block - 1;  // centre, widths, weight; the threshold is last
   const bool isotropic = network->shape() == RbfNetwork::Shape::kIsotropic;
-  Eigen::MatrixXd centers(n, d), sigmas(n, s);
+  // Neuron constants, column-major over neurons so the factor loop below vectorises.
+  Eigen::MatrixXd centers(n, d), precision(n, s), inv_s2(n, s);
   Eigen::VectorXd weights(n);
   for (int i = 0; i < n; ++i) {
     centers.row(i) = network->center(i).transpose();
-    sigmas.row(i) = network->sigma(i).transpose();
+    const Eigen::ArrayXd sigma = network->sigma(i).array();
+    inv_s2.row(i) = sigma.square().inverse().matrix().transpose();
+    precision.row(i) = 0.5 * inv_s2.row(i);
     weights(i) = network->weight(i);
   }
-  const Eigen::MatrixXd inv_s2 = sigmas.array().square().inverse().matrix();
   const int p = num_parameters();
-  // Accumulated per neuron pair as contiguous local x local blocks (upper triangle of the pair
-  // grid), then copied into *normal: a pattern touches k neurons, and writing k^2 small dense
-  // blocks is cache-friendly where scattering into the p x p matrix is not.
-  const std::size_t pair_size = static_cast<std::size_t>(local) * local;
-  std::vector<double> pairs(static_cast<std::size_t>(n) * n * pair_size, 0.0);
+  // Every entry of the upper triangle is written below (pair blocks, then the threshold rows
+  // and columns), and the lower one is mirrored: no 20 MB setZero first.
+  normal->resize(p, p);
   Eigen::VectorXd column_sums = Eigen::VectorXd::Zero(p);
+  // The upper triangle of the neuron-pair grid as contiguous local x local blocks (column-major
+  // within a block), packed by column: pair (i, j), i <= j, at PairIndex(0, j) + i. Scattering
+  // into these 8 MB (200 neurons) keeps the chunks' working sets within a few hundred pages,
+  // where scattering straight into the 20 MB column-major normal matrix spent half the time on
+  // cache and TLB misses; one sequential copy into *normal follows.
+  const std::size_t pair_size = static_cast<std::size_t>(local) * local;
+  auto PairIndex = [](int i, int j) {
+    return static_cast<std::size_t>(j) * (j + 1) / 2 + static_cast<std::size_t>(i);
+  };
+  thread_local std::vector<double> pairs;  // reused: no fresh pages per call
+  pairs.assign(PairIndex(0, n) * pair_size, 0.0);
+  // Per chunk of nearby patterns (chunk_starts_, a k-d tree's leaves): the factors of every
+  // neuron at every pattern, the union of the chunk's supports, the chunk's dense Jacobian over
+  // that union's local parameters, and its Gram matrix by Eigen's blocked rank update. Nearby
+  // patterns share most of their supports, so the union is barely larger than one support, and
+  // the product runs as one cache-friendly GEMM instead of per-pattern scattered 7 x 7 updates.
+  Eigen::MatrixXd factors(n, kMaxChunk);
+  Eigen::VectorXd q(n);
+  Eigen::MatrixXd u(d, kMaxChunk);
+  std::vector<char> active(n);
   std::vector<int> support;
-  std::vector<double> values;  // local entries per supported neuron, in support order
-  Eigen::VectorXd diff(d);
-  for (int k = 0; k < num_samples(); ++k) {
-    const Eigen::VectorXd u = network->ToFeatureSpace(points_.col(k));
-    support.clear();
-    values.clear();
-    for (int i = 0; i < n; ++i) {
-      double q = 0;
-      for (int c = 0; c < d; ++c) {
-        diff(c) = u(c) - centers(i, c);
-        q += diff(c) * diff(c) * 0.5 * inv_s2(i, isotropic ? 0 : c);
+  Eigen::MatrixXd jacobian, gram;
+  const double* c = centers.data();
+  for (std::size_t chunk = 0; chunk + 1 < chunk_starts_.size(); ++chunk) {
+    const int first = chunk_starts_[chunk];
+    const int m = chunk_starts_[chunk + 1] - first;
+    std::fill(active.begin(), active.end(), 0);
+    for (int t = 0; t < m; ++t) {
+      u.col(t) = network->ToFeatureSpace(points_.col(pattern_order_[first + t]));
+      q.setZero();
+      for (int k = 0; k < d; ++k) {
+        const double uk = u(k, t);
+        const double* ck = c + static_cast<std::ptrdiff_t>(k) * n;
+        const double* pk = precision.data() + (isotropic ? 0 : static_cast<std::ptrdiff_t>(k) * n);
+        for (int i = 0; i < n; ++i) q(i) += (ck[i] - uk) * (ck[i] - uk) * pk[i];
       }
-      const double g = std::exp(-q);
-      if (g < support_cutoff_) continue;
-      const double e = weights(i) * g;
-      support.push_back(i);
-      double r2 = 0;
-      for (int c = 0; c < d; ++c) {  // eq. 19
-        values.push_back(e * diff(c) * inv_s2(i, isotropic ? 0 : c));
-        r2 += diff(c) * diff(c);
-      }
-      // eq. 20 times sigma (the trained variable is log sigma): e r^2 / sigma^2.
-      if (isotropic) {
-        values.push_back(e * r2 * inv_s2(i, 0));
-      } else {
-        for (int c = 0; c < d; ++c) values.push_back(e * diff(c) * diff(c) * inv_s2(i, c));
-      }
-      values.push_back(g);  // eq. 21
+      factors.col(t) = (-q.array()).exp().matrix();
+      for (int i = 0; i < n; ++i) active[i] |= factors(i, t) >= support_cutoff_;
     }
-    const int m = static_cast<int>(support.size());
-    for (int a = 0; a < m; ++a) {
-      const double* va = &values[static_cast<std::size_t>(a) * local];
-      for (int c = 0; c < local; ++c) column_sums(support[a] * block + c) += va[c];
-      for (int b = a; b < m; ++b) {
-        const double* vb = &values[static_cast<std::size_t>(b) * local];
-        double* out =
-            &pairs[(static_cast<std::size_t>(support[a]) * n + support[b]) * pair_size];
-        for (int r = 0; r < local; ++r) {
-          for (int c = 0; c < local; ++c) out[r * local + c] += va[r] * vb[c];
+    support.clear();
+    for (int i = 0; i < n; ++i) {
+      if (active[i]) support.push_back(i);
+    }
+    const int k_count = static_cast<int>(support.size());
+    if (k_count == 0) continue;
+    jacobian.resize(m, static_cast<Eigen::Index>(k_count) * local);
+    for (int a = 0; a < k_count; ++a) {
+      const int i = support[a];
+      const int col = a * local;
+      for (int t = 0; t < m; ++t) {
+        const double g = factors(i, t);
+        const double e = weights(i) * g;
+        double r2 = 0;
+        for (int k = 0; k < d; ++k) {  // eq. 19
+          const double diff = u(k, t) - centers(i, k);
+          jacobian(t, col + k) = e * diff * inv_s2(i, isotropic ? 0 : k);
+          r2 += diff * diff;
+          // eq. 20 times sigma (the trained variable is log sigma): e diff^2 / sigma^2.
+          if (!isotropic) jacobian(t, col + d + k) = e * diff * diff * inv_s2(i, k);
+        }
+        if (isotropic) jacobian(t, col + d) = e * r2 * inv_s2(i, 0);
+        jacobian(t, col + d + s) = g;  // eq. 21
+      }
+    }
+    gram.setZero(jacobian.cols(), jacobian.cols());
+    gram.selfadjointView<Eigen::Upper>().rankUpdate(jacobian.transpose());
+    const Eigen::RowVectorXd sums = jacobian.colwise().sum();
+    // Scatter the upper triangle into the pair blocks: support is ascending, so gram's upper
+    // triangle holds pairs (support[a], support[b]) with a <= b.
+    for (int b = 0; b < k_count; ++b) {
+      const std::size_t column_pairs = PairIndex(0, support[b]);
+      for (int cc = 0; cc < local; ++cc) {
+        const int gc = b * local + cc;
+        column_sums(support[b] * block + cc) += sums(gc);
+        for (int a = 0; a <= b; ++a) {
+          double* out = &pairs[(column_pairs + support[a]) * pair_size + cc * local];
+          const int rows = a == b ? cc + 1 : local;
+          const double* in = &gram(a * local, gc);
+          for (int r = 0; r < rows; ++r) out[r] += in[r];
         }
       }
     }
   }
-  normal->setZero(p, p);
-  for (int i = 0; i < n; ++i) {
-    for (int j = i; j < n; ++j) {
-      const double* block_ij = &pairs[(static_cast<std::size_t>(i) * n + j) * pair_size];
-      for (int c = 0; c < local; ++c) {
-        for (int r = 0; r < local; ++r) (*normal)(i * block + r, j * block + c) = block_ij[r * local + c];
+  // Copy the pair blocks into normal's upper triangle, column by column (sequential writes).
+  for (int j = 0; j < n; ++j) {
+    for (int cc = 0; cc < local; ++cc) {
+      double* out = &(*normal)(0, j * block + cc);
+      for (int i = 0; i <= j; ++i) {
+        const double* in = &pairs[(PairIndex(0, j) + i) * pair_size + cc * local];
+        const int rows = i == j ? cc + 1 : local;
+        for (int r = 0; r < rows; ++r) out[i * block + r] = in[r];
       }
     }
   }

@@ -118,6 +118,37 @@ TEST_P(RbfFitObjectiveTest, SparseNormalEquationsEqualTheDenseProduct) {
   EXPECT_LT((normal - dense_normal).lpNorm<Eigen::Infinity>(), 1e-2 * dense_normal.lpNorm<Eigen::Infinity>());
 }
 
+// The normal equations are accumulated over chunks of nearby patterns (k-d tree leaves of at
+// most 64): with several chunks, a neuron count that is not a multiple of the SIMD packet, and
+// *normal holding garbage beforehand (every entry must be written), they still equal J^T J.
+TEST_P(RbfFitObjectiveTest, ChunkedNormalEquationsEqualTheDenseProductAndOverwriteAll) {
+  const RbfNetwork network = testing::RandomNetwork(4, GetParam(), 11, 41);
+  const Eigen::MatrixXd points = testing::UniformPoints(4, 333, 12);
+  Eigen::VectorXd targets(points.cols());
+  for (Eigen::Index j = 0; j < points.cols(); ++j) targets(j) = std::cos(2 * points.col(j).sum());
+  RbfFitObjective objective(network, points, targets);
+  objective.set_support_cutoff(0.0);
+  const Eigen::VectorXd theta = RbfFitObjective::ThetaFromNetwork(network);
+  double cost, dense_cost;
+  Eigen::VectorXd gradient, dense_gradient;
+  const int p = objective.num_parameters();
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Constant(p, p, std::nan("")), dense_normal;
+  ASSERT_TRUE(objective.EvaluateNormalEquations(theta, &cost, &gradient, &normal));
+  ASSERT_TRUE(objective.LeastSquaresObjective::EvaluateNormalEquations(theta, &dense_cost,
+                                                                       &dense_gradient, &dense_normal));
+  EXPECT_NEAR(cost, dense_cost, 1e-12 * dense_cost);
+  EXPECT_LT(testing::MaxRelativeError(gradient, dense_gradient), 1e-12);
+  ASSERT_TRUE(normal.allFinite());
+  EXPECT_LT((normal - dense_normal).lpNorm<Eigen::Infinity>(), 1e-12 * dense_normal.lpNorm<Eigen::Infinity>());
+  EXPECT_EQ(normal, normal.transpose());
+  // With a cutoff, the entries dropped are those of neurons negligible at a whole chunk.
+  objective.set_support_cutoff(1e-3);
+  normal.setConstant(std::nan(""));
+  ASSERT_TRUE(objective.EvaluateNormalEquations(theta, &cost, &gradient, &normal));
+  ASSERT_TRUE(normal.allFinite());
+  EXPECT_LT((normal - dense_normal).lpNorm<Eigen::Infinity>(), 1e-2 * dense_normal.lpNorm<Eigen::Infinity>());
+}
+
 TEST(RbfFitObjectiveTest, RejectsBadPatternsAndReportsBadTheta) {
   const RbfNetwork network = testing::RandomNetwork(2, RbfNetwork::Shape::kIsotropic, 3, 1);
   EXPECT_THAT([&] { RbfFitObjective(network, Eigen::MatrixXd::Zero(3, 5), Eigen::VectorXd::Zero(5)); },

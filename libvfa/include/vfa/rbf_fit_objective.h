@@ -28,11 +28,13 @@ class RbfFitObjective final : public LeastSquaresObjective {
   /// One copy of the network for all samples (EvaluateSample makes one per call).
   bool EvaluateResiduals(CRef theta, Eigen::Ref<Eigen::VectorXd> residuals,
                          Eigen::Ref<RowMajorMatrix>* jacobian) const override;
-  /// J^T J accumulated per pattern over only the neurons whose Gaussian factor there is at
-  /// least support_cutoff() (the others' entries are below the cutoff times |w| / sigma), plus
-  /// the threshold rows and columns in closed form (dr/dtheta_i = -1 for every pattern). The
-  /// cost and gradient are exact (the fused kernel). O(p k^2) for k neurons per pattern,
-  /// instead of O(p P^2) for the dense product.
+  /// J^T J accumulated over chunks of up to 64 nearby patterns (the leaves of a k-d tree over
+  /// the points, built once): for each chunk, over only the neurons whose Gaussian factor is at
+  /// least support_cutoff() at one or more of its patterns (the others' entries are below the
+  /// cutoff times |w| / sigma), as one dense product of the chunk's Jacobian; plus the
+  /// threshold rows and columns in closed form (dr/dtheta_i = -1 for every pattern). Exact at
+  /// cutoff 0. The cost and gradient are exact (the fused kernel). O(p k^2) for k neurons per
+  /// chunk, instead of O(p P^2) for the dense product.
   bool EvaluateNormalEquations(CRef theta, double* cost, Eigen::VectorXd* gradient,
                                Eigen::MatrixXd* normal) const override;
 
@@ -67,11 +69,17 @@ class RbfFitObjective final : public LeastSquaresObjective {
   // The network at theta (nullptr if theta is not applicable), cached per thread.
   const RbfNetwork* NetworkAt(CRef theta) const;
 
+  // Patterns per chunk of EvaluateNormalEquations (at most; k-d tree leaves hold 32 to 64).
+  static constexpr int kMaxChunk = 64;
+
   RbfNetwork network_;
   std::uint64_t id_;  // Unique per constructed objective (copies share it: same data), for NetworkAt.
   Eigen::MatrixXd points_;
   Eigen::VectorXd targets_;
   Eigen::ArrayXd is_sigma_;  // 1 where theta holds a log sigma, 0 elsewhere.
+  // Pattern indices in k-d tree leaf order, and where each leaf starts (one past the end last).
+  std::vector<int> pattern_order_;
+  std::vector<int> chunk_starts_;
   // exp(-q) below this counts as no dependence (1e-9: below double-precision noise of a sum of
   // O(1) terms, times the weight).
   double support_cutoff_ = 1e-9;
