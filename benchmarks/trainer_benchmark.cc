@@ -4,6 +4,7 @@
 //
 // A Ceres "iteration" here is CeresTrainer::Train with max_iterations = 1 from the same start,
 // so it includes building the Ceres problem (small next to the solve) and two evaluations.
+// BM_Fit_* time whole fits (the 2 s target): run them with --benchmark_repetitions=5.
 
 #include <cmath>
 #include <map>
@@ -16,6 +17,7 @@
 #include "vfa/rbf_network.h"
 #include "vfa/solvers/ceres_trainer.h"
 #include "vfa/solvers/levenberg_marquardt_trainer.h"
+#include "vfa/solvers/make_trainer.h"
 #include "vfa/structure_adaptation.h"
 
 namespace {
@@ -26,6 +28,8 @@ constexpr int kPatterns = 5000;
 struct Problem {
   Eigen::MatrixXd points;
   Eigen::VectorXd targets;
+  Eigen::MatrixXd held_out;  // the next 5000 draws, as vfa compare-fitters makes them
+  Eigen::VectorXd held_out_targets;
   vfa::RbfNetwork start{kDim};
 };
 
@@ -37,10 +41,16 @@ const Problem& GetProblem(int neurons) {
   vfa::Rng rng(1);
   p.points = vfa::UniformPoints(vfa::Box(Eigen::VectorXd::Zero(kDim), Eigen::VectorXd::Ones(kDim)),
                                 kPatterns, &rng);
+  p.held_out = vfa::UniformPoints(
+      vfa::Box(Eigen::VectorXd::Zero(kDim), Eigen::VectorXd::Ones(kDim)), kPatterns, &rng);
+  auto target = [](const Eigen::VectorXd& z) {
+    return std::exp(-3 * (z.array() - 0.5).square().sum()) * (1 + 0.5 * std::sin(6 * z(0)));
+  };
   p.targets.resize(kPatterns);
+  p.held_out_targets.resize(kPatterns);
   for (int j = 0; j < kPatterns; ++j) {
-    const Eigen::VectorXd z = p.points.col(j);
-    p.targets(j) = std::exp(-3 * (z.array() - 0.5).square().sum()) * (1 + 0.5 * std::sin(6 * z(0)));
+    p.targets(j) = target(p.points.col(j));
+    p.held_out_targets(j) = target(p.held_out.col(j));
   }
   vfa::NeuronPlacement placement;
   placement.selection = vfa::NeuronPlacement::Selection::kFirst;
@@ -95,6 +105,29 @@ void BM_VfaLm(benchmark::State& state) {
   state.counters["parameters"] = objective.num_parameters();
 }
 
+// A whole fit from the start, by MakeTrainer name, single-threaded: the 2 s target
+// (docs/fitter_comparison.md). "irprop+" with 500 epochs is the configuration measured before;
+// "rprop-lm" the one that meets the target. CPU time per fit; the held-out RMSE is a counter.
+void WholeFit(benchmark::State& state, const std::string& name, int max_iterations) {
+  const Problem& p = GetProblem(200);
+  vfa::RbfFitObjective objective(p.start, p.points, p.targets);
+  objective.set_support_cutoff(1e-3);  // vfa compare-fitters' default (lm's normal equations)
+  vfa::solvers::TrainerSettings settings;
+  settings.max_iterations = max_iterations;
+  const auto trainer = vfa::solvers::MakeTrainer(name, settings);
+  Eigen::VectorXd theta;
+  for (auto _ : state) {
+    theta = vfa::RbfFitObjective::ThetaFromNetwork(p.start);
+    benchmark::DoNotOptimize(trainer->Train(objective, &theta));
+  }
+  vfa::RbfNetwork fitted = p.start;
+  objective.ApplyTheta(theta, &fitted);
+  state.counters["held_out_rmse"] =
+      std::sqrt(2 * fitted.SquaredError(p.held_out, p.held_out_targets) / kPatterns);
+}
+void BM_Fit_Irprop500(benchmark::State& state) { WholeFit(state, "irprop+", 500); }
+void BM_Fit_RpropLm(benchmark::State& state) { WholeFit(state, "rprop-lm", 0); }
+
 using LinearSolver = vfa::solvers::CeresTrainer::LinearSolver;
 using Layout = vfa::solvers::CeresTrainer::Layout;
 
@@ -119,5 +152,8 @@ BENCHMARK(BM_CeresLm_DenseNormalCholesky)->Arg(50)->Arg(200)->Unit(benchmark::kM
 BENCHMARK(BM_CeresLm_Cgnr)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CeresLm_CgnrSparse)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CeresLm_SparseNormalCholeskySparse)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond);
+
+BENCHMARK(BM_Fit_Irprop500)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Fit_RpropLm)->Unit(benchmark::kSecond)->Iterations(1);
 
 BENCHMARK_MAIN();

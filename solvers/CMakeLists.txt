@@ -14,5 +14,6 @@ vfa_add_library(solvers
     src/make_trainer.cc
     src/nlopt_action_maximizer.cc
     src/rprop_trainer.cc
+    src/sequence_trainer.cc
   PUBLIC_DEPS vfa_core
   PRIVATE_DEPS Ceres::ceres NLopt::nlopt)

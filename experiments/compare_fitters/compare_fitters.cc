@@ -50,6 +50,7 @@ bool CompareFittersConfig::IsValid(std::string* error) const {
   if (!(ceres_initial_radius > 0)) return fail("ceres_initial_radius must be > 0");
   if (ceres_max_cg_iterations < 1) return fail("ceres_max_cg_iterations must be >= 1");
   if (ceres_structure_update < 1) return fail("ceres_structure_update must be >= 1");
+  if (!(support_cutoff >= 0 && support_cutoff < 1)) return fail("support_cutoff must be in [0, 1)");
   if (FitterList().empty()) return fail("fitters is empty");
   try {
     for (const std::string& name : FitterList()) solvers::MakeTrainer(name, {});
@@ -84,7 +85,8 @@ nlohmann::json RunCompareFitters(const CompareFittersConfig& config, const std::
   placement.count = config.neurons;
   placement.sigma = config.sigma;
   PlaceNeuronsOnPatterns(placement, train, train_v, &start);
-  const RbfFitObjective objective(start, train, train_v);
+  RbfFitObjective objective(start, train, train_v);
+  objective.set_support_cutoff(config.support_cutoff);  // only lm's normal equations use it
   // The sparse layout needs the thresholds (which touch every residual) in their own block.
   RbfFitObjective sparse_objective(start, train, train_v);
   sparse_objective.set_separate_thresholds(true);

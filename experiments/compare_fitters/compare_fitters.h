@@ -20,7 +20,7 @@ struct CompareFittersConfig {
   std::string shape = "isotropic";
   std::string fitters =
       "rprop+,rprop-,irprop+,irprop-,lm,ceres-lm:dense-normal-cholesky,ceres-lm:cgnr,"
-      "ceres-dogleg:dense-normal-cholesky,ceres-lm:cgnr:sparse";
+      "ceres-dogleg:dense-normal-cholesky,ceres-lm:cgnr:sparse,rprop-lm";
   int rprop_epochs = 500;
   int ceres_iterations = 100;
   double max_seconds = 20;
@@ -29,6 +29,7 @@ struct CompareFittersConfig {
   double ceres_initial_radius = 1e4;
   int ceres_max_cg_iterations = 50;
   int ceres_structure_update = 10;
+  double support_cutoff = 1e-3;
   std::uint64_t seed = 1;
 
   template <class Archive>
@@ -50,6 +51,8 @@ struct CompareFittersConfig {
              "CGNR iterations per Ceres step (max_linear_solver_iterations)");
     a->Visit("ceres_structure_update", &ceres_structure_update,
              "sparse layout: Ceres iterations between rebuilds of the supports");
+    a->Visit("support_cutoff", &support_cutoff,
+             "Gaussian factor below which lm's normal equations drop a neuron (RbfFitObjective)");
     a->Visit("seed", &seed, "seed of the training and held-out points");
   }
   bool IsValid(std::string* error) const;

@@ -238,6 +238,8 @@ bool RbfFitObjective::EvaluateNormalEquations(CRef theta, double* cost, Eigen::V
         jacobian(t, col + d + s) = g;  // eq. 21
       }
     }
+    // Only the upper triangle is computed and read. (rankUpdate on a zeroed matrix measured
+    // faster than assigning the product to gram.triangularView<Eigen::Upper>().)
     gram.setZero(jacobian.cols(), jacobian.cols());
     gram.selfadjointView<Eigen::Upper>().rankUpdate(jacobian.transpose());
     const Eigen::RowVectorXd sums = jacobian.colwise().sum();
