@@ -191,14 +191,17 @@ inline double SumLanes(const double* lanes) {
   return total;
 }
 
-/// A Gaussian factor exp(-q) with q above this (exp(-460) = 1e-200) counts as exactly 0 in
+/// A Gaussian factor exp(-q) with q above this (exp(-700) = 1e-304) counts as exactly 0 in
 /// RbfNetwork::SquaredError. Such a factor changes no cost or gradient entry at double
-/// precision, but its products with residuals and weights are subnormal numbers, which x86 cores
-/// handle in microcode assists at about 100x the cost of a normal operation: one centre that
-/// Rprop pushed far from the data made every epoch 2.4x slower (docs/fitter_comparison.md).
-constexpr double kNegligibleExponent = 460.0;
+/// precision, but ExpNegative clamps it to exp(-708) = 3e-308 and its products with residuals
+/// and weights are subnormal numbers, which x86 cores handle in microcode assists at about 100x
+/// the cost of a normal operation: one centre that Rprop pushed far from the data made every
+/// epoch 2.4x slower (docs/fitter_comparison.md). 700 rather than a smaller bound: factors
+/// above it keep their (tiny) gradients, whose signs Rprop follows (a flush below exp(-460)
+/// changed the trajectory of a structure-adaptation test; at 700 it is bit-identical).
+constexpr double kNegligibleExponent = 700.0;
 
-/// Per-call scratch and accumulators of SquaredErrorPointFixedDim, for `total` (padded) neurons.
+/// Per-call scratch and accumulators of the SquaredError*FixedDim kernels, for `total` (padded) neurons.
 /// Accumulator arrays are column-major, `total` rows: acc_mu has D columns
 /// (sum_k r_k w_i g_ik (u_k - mu_i)), acc_sigma 1 (isotropic: sum r w g |u - mu|^2) or D
 /// (diagonal: per dimension), acc_w 1 (sum r g).
@@ -211,21 +214,23 @@ struct SquaredErrorScratch {
   double* e;          // total: r w_i g_i of the current point
 };
 
-/// One pattern of the fused cost-and-gradient kernel, D a compile-time constant: a first pass
-/// over the neurons computes the factors and V(u) (lane sums, as EvaluateFeature), a second,
-/// if `gradient`, adds the pattern's residual-weighted terms to the accumulators. Both loops
-/// vectorise over neurons with no allocation. Returns the residual V(u) - target.
+/// The fused cost-and-gradient kernel for one pattern, D a compile-time constant, in two
+/// halves around the caller's sum of V(u) = sum_i w_i g_i - sum theta (RbfNetwork::SquaredError
+/// sums with Eigen, as before this kernel existed, so that training trajectories did not change):
+/// SquaredErrorFactorsFixedDim writes g_i = exp(-q_i) (and |u - mu_i|^2, isotropic);
+/// SquaredErrorAccumulateFixedDim adds the residual-weighted terms to the accumulators.
+/// Simple loops, one array per statement, and the same unfused operations in the same order as
+/// the Eigen array code they replace (this file's users are compiled with -ffp-contract=off):
+/// GCC vectorises them at full width, where one loop over neurons reading D columns through an
+/// array of pointers was left scalar (3x slower).
 template <int D, bool kDiagonal>
-inline double SquaredErrorPointFixedDim(const double* centers, const double* precision,
-                                        const double* weights, long stride, int total,
-                                        double threshold_sum, const double* u, double target,
-                                        bool gradient, const SquaredErrorScratch& s) {
-  // Simple loops, one array per statement: GCC vectorises these at full width, where one loop
-  // over neurons reading D columns through an array of pointers was left scalar (3x slower).
+inline void SquaredErrorFactorsFixedDim(const double* centers, const double* precision,
+                                        long stride, int total, const double* u,
+                                        const SquaredErrorScratch& s) {
   double* __restrict g = s.g;
   double* __restrict dist2 = s.dist2;
-  const double* __restrict w = weights;
-  for (int i = 0; i < total; ++i) g[i] = 0.0;
+  double* __restrict q = kDiagonal ? g : dist2;
+  for (int i = 0; i < total; ++i) q[i] = 0.0;
   for (int k = 0; k < D; ++k) {
     const double* __restrict c = centers + k * stride;
     const double* __restrict p = precision + (kDiagonal ? k * stride : 0);
@@ -233,36 +238,31 @@ inline double SquaredErrorPointFixedDim(const double* centers, const double* pre
     for (int i = 0; i < total; ++i) {
       const double t = c[i] - uk;
       if constexpr (kDiagonal) {
-        g[i] = VFA_FMA(t * t, p[i], g[i]);
+        q[i] += t * t * p[i];
       } else {
-        g[i] = VFA_FMA(t, t, g[i]);
+        q[i] += t * t;
       }
     }
   }
   if constexpr (!kDiagonal) {
     const double* __restrict p = precision;
-    for (int i = 0; i < total; ++i) {
-      dist2[i] = g[i];
-      g[i] *= p[i];
-    }
+    for (int i = 0; i < total; ++i) g[i] = dist2[i] * p[i];
   }
   for (int i = 0; i < total; ++i) g[i] = g[i] > kNegligibleExponent ? 0.0 : ExpNegative(g[i]);
-  alignas(64) double lanes[kRbfPacket] = {};
-  for (int i = 0; i < total; i += kRbfPacket) {
-    for (int l = 0; l < kRbfPacket; ++l) lanes[l] = VFA_FMA(w[i + l], g[i + l], lanes[l]);
-  }
-  const double r = SumLanes(lanes) - threshold_sum - target;
-  if (!gradient) return r;
+}
+
+template <int D, bool kDiagonal>
+inline void SquaredErrorAccumulateFixedDim(const double* centers, const double* weights,
+                                           long stride, int total, const double* u, double r,
+                                           const SquaredErrorScratch& s) {
+  const double* __restrict g = s.g;
+  const double* __restrict dist2 = s.dist2;
+  const double* __restrict w = weights;
   double* __restrict acc_w = s.acc_w;
   double* __restrict e = s.e;
   for (int i = 0; i < total; ++i) {
-    const double rg = r * g[i];
-    acc_w[i] += rg;
-    e[i] = rg * w[i];
-  }
-  if constexpr (!kDiagonal) {
-    double* __restrict acc_sigma = s.acc_sigma;
-    for (int i = 0; i < total; ++i) acc_sigma[i] = VFA_FMA(e[i], dist2[i], acc_sigma[i]);
+    acc_w[i] += r * g[i];
+    e[i] = r * w[i] * g[i];
   }
   for (int k = 0; k < D; ++k) {
     const double* __restrict c = centers + k * stride;
@@ -271,11 +271,14 @@ inline double SquaredErrorPointFixedDim(const double* centers, const double* pre
     const double uk = u[k];
     for (int i = 0; i < total; ++i) {
       const double t = uk - c[i];
-      acc_mu[i] = VFA_FMA(e[i], t, acc_mu[i]);
-      if constexpr (kDiagonal) acc_sigma[i] = VFA_FMA(e[i] * t, t, acc_sigma[i]);
+      acc_mu[i] += e[i] * t;
+      if constexpr (kDiagonal) acc_sigma[i] += e[i] * (t * t);
     }
   }
-  return r;
+  if constexpr (!kDiagonal) {
+    double* __restrict acc_sigma = s.acc_sigma;
+    for (int i = 0; i < total; ++i) acc_sigma[i] += e[i] * dist2[i];
+  }
 }
 
 }  // namespace vfa::internal

@@ -355,45 +355,51 @@ double RbfNetwork::SquaredError(const Eigen::Ref<const Eigen::MatrixXd>& points,
   // Per-call scratch (not per point): the factors g_i = exp(-q_i) and squared distances of the
   // current point, and accumulators for sum_k r_k g_ik (w), sum_k r_k w_i g_ik (u_k - mu_i) (mu)
   // and its squared-distance analogue (sigma). The constant factors 1/sigma^2 and 1/sigma^3 are
-  // applied once at the end.
-  std::vector<double> scratch(static_cast<std::size_t>(total) * (2 + dim_ + s + 2), 0.0);
-  internal::SquaredErrorScratch buffers{scratch.data(), scratch.data() + total,
-                                        scratch.data() + 2 * total,
-                                        scratch.data() + (2 + dim_) * total,
-                                        scratch.data() + (2 + dim_ + s) * total,
-                                        scratch.data() + (3 + dim_ + s) * total};
+  // applied once at the end. g is an Eigen array so that V's sum below is Eigen's reduction.
+  Eigen::ArrayXd g(total);
+  std::vector<double> scratch(static_cast<std::size_t>(total) * (1 + dim_ + s + 2), 0.0);
+  const internal::SquaredErrorScratch buffers{g.data(), scratch.data(),
+                                              scratch.data() + total,
+                                              scratch.data() + (1 + dim_) * total,
+                                              scratch.data() + (1 + dim_ + s) * total,
+                                              scratch.data() + (2 + dim_ + s) * total};
   double residual_sum = 0.0;
   double cost = 0.0;
   const long stride = static_cast<long>(centers_.rows());
   double u[kStackDim];
-  auto one_point = [&](Eigen::Index j) -> double {
-    for (int k = 0; k < dim_; ++k) u[k] = (points(k, j) - input_offset_(k)) * input_scale_(k);
-#define VFA_RBF_CASE(D)                                                                         \
-  case D:                                                                                       \
-    return diagonal ? internal::SquaredErrorPointFixedDim<D, true>(                             \
-                          centers_.data(), precision_.data(), weights_.data(), stride, total,   \
-                          threshold_sum_, u, targets(j), want_gradient, buffers)                \
-                    : internal::SquaredErrorPointFixedDim<D, false>(                            \
-                          centers_.data(), precision_.data(), weights_.data(), stride, total,   \
-                          threshold_sum_, u, targets(j), want_gradient, buffers);
-    switch (dim_) {
-      VFA_RBF_CASE(1)
-      VFA_RBF_CASE(2)
-      VFA_RBF_CASE(3)
-      VFA_RBF_CASE(4)
-      VFA_RBF_CASE(5)
-      VFA_RBF_CASE(6)
-      VFA_RBF_CASE(7)
-      VFA_RBF_CASE(8)
-      default:
-        return 0.0;  // unreachable: larger dimensions take SquaredErrorGeneric
-    }
+  void (*factors)(const double*, const double*, long, int, const double*,
+                  const internal::SquaredErrorScratch&) = nullptr;
+  void (*accumulate)(const double*, const double*, long, int, const double*, double,
+                     const internal::SquaredErrorScratch&) = nullptr;
+#define VFA_RBF_CASE(D)                                                                   \
+  case D:                                                                                 \
+    factors = diagonal ? &internal::SquaredErrorFactorsFixedDim<D, true>                  \
+                       : &internal::SquaredErrorFactorsFixedDim<D, false>;                \
+    accumulate = diagonal ? &internal::SquaredErrorAccumulateFixedDim<D, true>            \
+                          : &internal::SquaredErrorAccumulateFixedDim<D, false>;          \
+    break;
+  switch (dim_) {
+    VFA_RBF_CASE(1)
+    VFA_RBF_CASE(2)
+    VFA_RBF_CASE(3)
+    VFA_RBF_CASE(4)
+    VFA_RBF_CASE(5)
+    VFA_RBF_CASE(6)
+    VFA_RBF_CASE(7)
+    VFA_RBF_CASE(8)
+    default:
+      break;  // unreachable: larger dimensions took SquaredErrorGeneric
+  }
 #undef VFA_RBF_CASE
-  };
   for (Eigen::Index j = 0; j < points.cols(); ++j) {
-    const double r = one_point(j);
+    for (int k = 0; k < dim_; ++k) u[k] = (points(k, j) - input_offset_(k)) * input_scale_(k);
+    factors(centers_.data(), precision_.data(), stride, total, u, buffers);
+    const double value = (weights_.head(total).array() * g).sum() - threshold_sum_;
+    const double r = value - targets(j);
     cost += 0.5 * r * r;
+    if (!want_gradient) continue;
     residual_sum += r;
+    accumulate(centers_.data(), weights_.data(), stride, total, u, r, buffers);
   }
   if (want_gradient) {
     const Eigen::Map<const Eigen::ArrayXXd> acc_mu(buffers.acc_mu, total, dim_);

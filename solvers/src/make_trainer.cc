@@ -57,6 +57,7 @@ std::unique_ptr<Trainer> MakeTrainer(const std::string& name, const TrainerSetti
     SequenceTrainer::Options options;
     options.stages = {std::make_shared<RpropTrainer>(std::move(rprop)),
                       std::make_shared<LevenbergMarquardtTrainer>(std::move(lm))};
+    options.name = "rprop-lm";
     return std::make_unique<SequenceTrainer>(std::move(options));
   }
   if (name.find('>') != std::string::npos || name.find('@') != std::string::npos) {

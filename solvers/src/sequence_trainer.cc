@@ -23,8 +23,11 @@ bool SequenceTrainer::Options::IsValid(std::string* error) const {
 SequenceTrainer::SequenceTrainer(Options options) : options_(std::move(options)) {
   std::string error;
   VFA_THROW_UNLESS(options_.IsValid(&error), "SequenceTrainer::SequenceTrainer(): " << error);
-  for (const auto& stage : options_.stages) {
-    name_ += (name_.empty() ? "" : ">") + std::string(stage->name());
+  name_ = options_.name;
+  if (name_.empty()) {
+    for (const auto& stage : options_.stages) {
+      name_ += (name_.empty() ? "" : ">") + std::string(stage->name());
+    }
   }
 }
 

@@ -65,6 +65,12 @@ add_test(NAME cli_compare_fitters_rejects_unknown_fitter
                  --out ${CMAKE_CURRENT_BINARY_DIR}/compare_fitters_bad)
 set_tests_properties(cli_compare_fitters_rejects_unknown_fitter PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "unknown trainer 'adam'")
+add_test(NAME cli_compare_fitters_runs_sequences
+         COMMAND vfa_cli compare-fitters --set train_points=200 --set test_points=100
+                 --set neurons=10 "--set" "fitters=irprop+@5>lm@2,rprop-lm"
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/compare_fitters_sequences)
+set_tests_properties(cli_compare_fitters_runs_sequences PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "irprop\\+@5>lm@2 +0\\.[0-9]+.*rprop-lm +0\\.[0-9]+.*wrote .*results.json")
 vfa_add_test(ablation_test DEPS vfa_experiments LABEL unit)
 add_test(NAME cli_ablate_sweep_resume_shard_merge
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ablate_cli_test.sh $<TARGET_FILE:vfa_cli>

@@ -216,7 +216,7 @@ TEST_P(RbfNetworkShapeTest, SquaredErrorMatchesPointwiseSumsInEveryKernel) {
   }
 }
 
-// A neuron far from every point (Gaussian factor below exp(-460)) contributes exactly 0 to the
+// A neuron far from every point (Gaussian factor below exp(-700)) contributes exactly 0 to the
 // cost and its gradient entries (except the threshold's, -sum r), and leaves the others as they
 // were without it: its factors are flushed to 0 rather than carried as subnormal numbers.
 TEST_P(RbfNetworkShapeTest, SquaredErrorIgnoresAFarNeuronExactly) {

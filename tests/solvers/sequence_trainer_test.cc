@@ -30,11 +30,20 @@ std::shared_ptr<const Trainer> Lm(int steps) {
   return std::make_shared<LevenbergMarquardtTrainer>(options);
 }
 
+SequenceTrainer::Options Stages(std::vector<std::shared_ptr<const Trainer>> stages,
+                                std::string name = "") {
+  SequenceTrainer::Options options;
+  options.stages = std::move(stages);
+  options.name = std::move(name);
+  return options;
+}
+
 TEST(SequenceTrainerTest, RpropThenLmReachesTheKnownOptimumAndFillsTheSummary) {
   const testing::KnownOptimumFit fit;
   const RbfFitObjective objective(fit.truth, fit.points, fit.Targets(fit.points));
-  const SequenceTrainer trainer({{Rprop(50), Lm(200)}});
+  const SequenceTrainer trainer(Stages({Rprop(50), Lm(200)}));
   EXPECT_EQ(trainer.name(), "irprop+>lm");
+  EXPECT_EQ(SequenceTrainer(Stages({Rprop(50), Lm(200)}, "mine")).name(), "mine");
   Eigen::VectorXd theta = fit.Start();
   const TrainerSummary summary = trainer.Train(objective, &theta);
   ASSERT_TRUE(summary.IsUsable()) << summary.BriefReport();
@@ -51,7 +60,9 @@ TEST(SequenceTrainerTest, RpropThenLmReachesTheKnownOptimumAndFillsTheSummary) {
   ASSERT_EQ(summary.records.size(), static_cast<size_t>(summary.iterations) + 1);
   for (size_t k = 0; k < summary.records.size(); ++k) {
     EXPECT_EQ(summary.records[k].iteration, static_cast<int>(k));
-    if (k > 0) EXPECT_GE(summary.records[k].elapsed_seconds, summary.records[k - 1].elapsed_seconds);
+    if (k > 0) {
+      EXPECT_GE(summary.records[k].elapsed_seconds, summary.records[k - 1].elapsed_seconds);
+    }
   }
   double cost = 0;
   ASSERT_TRUE(objective.EvaluateCostAndGradient(theta, &cost, nullptr));
@@ -69,7 +80,7 @@ TEST(SequenceTrainerTest, AStageStoppedByACallbackEndsTheSequence) {
   const IterationCallback abort_at_7 = [](const IterationRecord& r) {
     return r.iteration >= 7 ? CallbackResult::kAbort : CallbackResult::kContinue;
   };
-  const SequenceTrainer trainer({{Rprop(50, {abort_at_7}), Lm(200)}});
+  const SequenceTrainer trainer(Stages({Rprop(50, {abort_at_7}), Lm(200)}));
   Eigen::VectorXd theta = fit.Start();
   const TrainerSummary summary = trainer.Train(objective, &theta);
   EXPECT_EQ(summary.termination, TerminationType::kUserAbort);
@@ -79,9 +90,9 @@ TEST(SequenceTrainerTest, AStageStoppedByACallbackEndsTheSequence) {
 }
 
 TEST(SequenceTrainerTest, RejectsBadOptionsAndBadNames) {
-  EXPECT_THAT([] { SequenceTrainer({}); },
+  EXPECT_THAT([] { SequenceTrainer(Stages({})); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("stages is empty")));
-  EXPECT_THAT([] { SequenceTrainer({{Rprop(1), nullptr}}); },
+  EXPECT_THAT([] { SequenceTrainer(Stages({Rprop(1), nullptr})); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("stage 1 is null")));
   EXPECT_THAT([] { MakeTrainer("irprop+@x>lm", {}); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("'x' in 'irprop+@x>lm' is not an iteration count")));
@@ -108,7 +119,7 @@ TEST(SequenceTrainerTest, IsBuiltByNameWithPerStageBudgets) {
   TrainerSettings settings;
   settings.max_iterations = 1;
   const auto rprop_lm = MakeTrainer("rprop-lm", settings);
-  EXPECT_EQ(rprop_lm->name(), "irprop+>lm");
+  EXPECT_EQ(rprop_lm->name(), "rprop-lm");
   const auto& stages = dynamic_cast<const SequenceTrainer&>(*rprop_lm).options().stages;
   ASSERT_EQ(stages.size(), 2u);
   EXPECT_EQ(dynamic_cast<const RpropTrainer&>(*stages[0]).options().max_iterations, kRpropLmEpochs);

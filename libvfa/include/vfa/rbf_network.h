@@ -115,7 +115,7 @@ class RbfNetwork {
 
   /// E = 1/2 sum_k (V(points.col(k)) - targets(k))^2 (eq. 7) and, if `gradient` is non-null,
   /// dE/dparameters (eq. 19-22 summed over the patterns), in one fused pass. A Gaussian factor
-  /// below exp(-460) = 1e-200 counts as 0 here (its products would be subnormal numbers, which
+  /// below exp(-700) = 1e-304 counts as 0 here (its products would be subnormal numbers, which
   /// are slow on x86; rbf_kernel.h kNegligibleExponent).
   /// @throws std::invalid_argument on a size mismatch or non-finite inputs.
   double SquaredError(const Eigen::Ref<const Eigen::MatrixXd>& points,

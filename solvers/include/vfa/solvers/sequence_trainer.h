@@ -27,13 +27,15 @@ class SequenceTrainer final : public Trainer {
   struct Options {
     /// Run in order; at least one, none null.
     std::vector<std::shared_ptr<const Trainer>> stages;
+    /// name(); empty (default): the stages' names joined by '>' (e.g. "irprop+>lm").
+    std::string name;
     bool IsValid(std::string* error) const;
   };
 
   /// @throws std::invalid_argument if the options are invalid.
   explicit SequenceTrainer(Options options);
   const Options& options() const { return options_; }
-  /// The stages' names joined by '>' (e.g. "irprop+>lm").
+  /// Options::name, or the stages' names joined by '>'.
   std::string_view name() const override { return name_; }
 
  private:
