@@ -7,6 +7,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   zlib1g-dev
+  gnuplot-nox
+  python3
 )
 missing=()
 for p in "${packages[@]}"; do

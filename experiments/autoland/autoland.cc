@@ -10,9 +10,11 @@
 #include <vector>
 
 #include "autoland/autoland_evaluation.h"
+#include "autoland/autoland_exploration.h"
 #include "autoland/autoland_report.h"
 #include "common/config_archive.h"
 #include "common/output.h"
+#include "common/patterns_csv.h"
 #include "vfa/atomic_file.h"
 #include "vfa/backward_exploration.h"
 #include "vfa/dynamics/aircraft_controllers.h"
@@ -154,34 +156,35 @@ Projections MakeProjections(const AutolandConfig& config, const std::string& out
   return p;
 }
 
+// The box backward (and bidirectional forward) exploration must stay in (key backward_box).
+Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task, const Projections& p) {
+  Box box = task.options().state_box;
+  box.lower(dynamics::kDh) = 0.0;
+  if (config.backward_box == "hull") {
+    const Box hull = ProjectionDataBox();
+    box = Box(box.lower.cwiseMax(hull.lower), box.upper.cwiseMin(hull.upper));
+  } else if (config.backward_box == "domain" && p.learned != nullptr) {
+    const Box& domain = p.learned->inverse().domain();
+    box = Box(box.lower.cwiseMax(domain.lower), box.upper.cwiseMin(domain.upper));
+  }
+  return box;
+}
+
 // Stage 2. Target states: uniform in table 1's target region at touchdown, d_h in
 // [V_h dt, 0] (touchdown is the first step with d_h <= 0). Predecessors must be airborne.
 LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::AutolandTask& task,
                                   const Projections& p, nlohmann::json* info) {
-  BackwardExploration::Options o;
-  o.num_trajectories = config.trajectories;
-  o.max_steps = config.max_steps_back;
-  o.gamma = config.gamma;
-  o.action_policy = BackwardActionPolicyFromString(config.action_policy);
-  o.persistence = config.persistence;
+  BackwardExploration::Options o = SearchOptions(config);
   o.record_every = config.record_every;
-  o.retries = config.retries;
-  o.backtrack_steps = config.backtrack_steps;
   o.restart_probability = config.restart_probability;
   o.restart_tournament = config.restart_tournament;
   o.bias_probability = config.bias_probability;
   o.bias_candidates = config.bias_candidates;
+  o.bias_horizon = config.bias_horizon;
   // The guide of restarts and biased steps: table 1's start region (the task's definition).
   o.bias_region = task.options().start_region;
-  o.max_backtracks = config.max_backtracks;
   o.seed = config.seed;
-  Box box = task.options().state_box;
-  box.lower(dynamics::kDh) = 0.0;
-  if (config.backward_box == "domain" && p.learned != nullptr) {
-    const Box& domain = p.learned->inverse().domain();
-    box = Box(box.lower.cwiseMax(domain.lower), box.upper.cwiseMin(domain.upper));
-  }
-  o.state_box = box;
+  o.state_box = BackwardBox(config, task, p);
   if (config.keep == "start-region") {
     o.reach_region = task.options().start_region;
     o.stop_at_reach_region = true;
@@ -265,7 +268,12 @@ void AddFailurePatterns(const AutolandConfig& config, const dynamics::AutolandTa
 RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns& all,
                             nlohmann::json* info) {
   if (all.size() == 0) {
-    throw std::runtime_error("autoland: backward exploration produced no patterns");
+    // Nothing to fit (e.g. forward exploration that never landed): V = 0 everywhere, so the
+    // greedy policy has no preference. Reported, not an error, so that ablations get a row.
+    std::fprintf(stderr, "[3/5] value function: no patterns, V = 0 everywhere\n");
+    *info = {{"patterns", 0}, {"fitter", config.fitter}, {"neurons", 0},
+             {"report", "no patterns: V = 0"}};
+    return RbfNetwork(5);
   }
   // A seeded random subset of max_patterns patterns (partial Fisher-Yates).
   std::vector<int> index(all.size());
@@ -283,19 +291,34 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
     points.col(j) = all.states.col(index[j]);
     targets(j) = all.values(index[j]);
   }
-  RbfNetwork network(5);
-  Eigen::VectorXd low = points.rowwise().minCoeff(), high = points.rowwise().maxCoeff();
-  const Eigen::VectorXd pad = (0.01 * (high - low)).cwiseMax(1e-6);
-  network.set_input_scaling(Box(low - pad, high + pad));
+  RbfNetwork network(5, RbfShapeFromString(config.shape));
+  network.set_input_scaling(PatternScalingBox(points));
   NeuronPlacement placement;
   placement.count = std::min(config.neurons, count);
   placement.sigma = config.sigma;
   PlaceNeuronsOnPatterns(placement, points, targets, &network);
+  if (config.epochs == 0) {
+    // No training: the neurons on the patterns are the value function (w_i = V of the pattern,
+    // theta_i = 0), a sum of Gaussian attractors.
+    Eigen::VectorXd values;
+    network.EvaluateBatch(points, &values);
+    const double rmse = std::sqrt((values - targets).squaredNorm() / std::max(1, count));
+    std::fprintf(stderr, "[3/5] value function: %d neurons on %d patterns, no training, RMSE %g\n",
+                 network.num_neurons(), count, rmse);
+    *info = {{"patterns", count}, {"fitter", "none (epochs=0)"},
+             {"initial_neurons", network.num_neurons()}, {"neurons", network.num_neurons()},
+             {"initial_rmse", rmse}, {"final_rmse", rmse}, {"epochs", 0},
+             {"report", "neurons on patterns, no training"}};
+    return network;
+  }
   solvers::TrainerSettings settings;
   settings.max_iterations = config.epochs;
   const auto trainer = solvers::MakeTrainer(config.fitter, settings);
   RbfFitter::Options fit;
   fit.max_rounds = config.rounds;
+  fit.merge = config.merge;
+  fit.prune = config.prune;
+  fit.insert = config.insert;
   fit.insert_sigma = config.insert_sigma;
   fit.max_neurons = config.max_neurons;
   const RbfFitter::Summary s = RbfFitter(fit).Fit(*trainer, points, targets, &network);
@@ -308,19 +331,6 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
            {"merged", s.merged},         {"pruned", s.pruned},
            {"inserted", s.inserted},     {"report", s.BriefReport()}};
   return network;
-}
-
-// Every labelled pattern (before max_patterns' subset) in SI units, the value function's input:
-// for `vfa compare-fitters` and anyone refitting the value function.
-std::string PatternsCsv(const LabelledPatterns& p) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "d_x_m,d_h_m,alpha_rad,v_x_mps,v_h_mps,value,steps,trajectory\n";
-  for (int j = 0; j < p.size(); ++j) {
-    for (int i = 0; i < p.states.rows(); ++i) out << p.states(i, j) << ',';
-    out << p.values(j) << ',' << p.steps(j) << ',' << p.trajectory(j) << '\n';
-  }
-  return out.str();
 }
 
 // Medians of (alpha, V_x, V_h) in paper units over the patterns with steps in [lo, hi).
@@ -369,18 +379,29 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "projection_data is '" << projection_data << "', expected episodes or box";
   } else if (!projections.IsValid(&detail)) {
     out << "projections." << detail;
+  } else if (!one_of(exploration, {"backward", "forward", "combined", "bidirectional"})) {
+    out << "exploration is '" << exploration
+        << "', expected backward, forward, combined or bidirectional";
+  } else if (forward_trajectories < 1 || !(join_radius > 0 && join_radius < 1)) {
+    out << "forward_trajectories must be >= 1 and join_radius in (0, 1)";
+  } else if (forward_episodes < 1 || combined_rounds < 0 || combined_episodes < 1) {
+    out << "forward_episodes and combined_episodes must be >= 1, combined_rounds >= 0";
+  } else if (!(combined_epsilon >= 0 && combined_epsilon <= 1)) {
+    out << "combined_epsilon is " << combined_epsilon << ", expected in [0, 1]";
   } else if (trajectories < 1) {
     out << "trajectories is " << trajectories << ", expected >= 1";
   } else if (max_steps_back < 1) {
     out << "max_steps_back is " << max_steps_back << ", expected >= 1";
   } else if (!(gamma > 0 && gamma <= 1)) {
     out << "gamma is " << gamma << ", expected in (0, 1]";
-  } else if (!one_of(action_policy, {"random", "persistent"})) {
-    out << "action_policy is '" << action_policy << "', expected random or persistent";
+  } else if (!one_of(action_policy, {"random", "persistent", "ou"})) {
+    out << "action_policy is '" << action_policy << "', expected random, persistent or ou";
+  } else if (!(ou_theta >= 0 && ou_theta <= 1) || !(ou_sigma >= 0)) {
+    out << "ou_theta must lie in [0, 1] and ou_sigma be >= 0";
   } else if (!(persistence >= 0 && persistence <= 1)) {
     out << "persistence is " << persistence << ", expected in [0, 1]";
-  } else if (!one_of(backward_box, {"task", "domain"})) {
-    out << "backward_box is '" << backward_box << "', expected task or domain";
+  } else if (!one_of(backward_box, {"task", "hull", "domain"})) {
+    out << "backward_box is '" << backward_box << "', expected task, hull or domain";
   } else if (!one_of(keep, {"all", "start-region"})) {
     out << "keep is '" << keep << "', expected all or start-region";
   } else if (retries < 0 || backtrack_steps < 0 || max_backtracks < 0) {
@@ -388,14 +409,20 @@ bool AutolandConfig::IsValid(std::string* error) const {
   } else if (!(restart_probability >= 0 && restart_probability <= 1) ||
              !(bias_probability >= 0 && bias_probability <= 1)) {
     out << "restart_probability and bias_probability must lie in [0, 1]";
+  } else if (local_neurons < 0) {
+    out << "local_neurons is " << local_neurons << ", expected >= 0";
+  } else if (bias_horizon < 0) {
+    out << "bias_horizon is " << bias_horizon << ", expected >= 0";
   } else if (restart_tournament < 1 || bias_candidates < 1) {
     out << "restart_tournament and bias_candidates must be >= 1";
   } else if (failure_patterns < 0) {
     out << "failure_patterns is " << failure_patterns << ", expected >= 0";
   } else if (record_every < 1) {
     out << "record_every is " << record_every << ", expected >= 1";
-  } else if (max_patterns < 1 || neurons < 1 || epochs < 1 || rounds < 1 || max_neurons < 1) {
-    out << "max_patterns, neurons, epochs, rounds and max_neurons must be >= 1";
+  } else if (max_patterns < 1 || neurons < 1 || epochs < 0 || rounds < 1 || max_neurons < 1) {
+    out << "max_patterns, neurons, rounds and max_neurons must be >= 1, epochs >= 0";
+  } else if (shape != "isotropic" && shape != "diagonal") {
+    out << "shape is '" << shape << "', expected isotropic or diagonal";
   } else if (!(sigma > 0) || !(insert_sigma > 0)) {
     out << "sigma and insert_sigma must be > 0";
   } else if (!task.IsValid(&detail)) {
@@ -443,6 +470,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   seconds["projections"] = Seconds(t0);
 
   nlohmann::json backward_info = nlohmann::json::object(), fit_info = nlohmann::json::object();
+  nlohmann::json results_combined;
   LabelledPatterns patterns;
   std::shared_ptr<RbfNetwork> value_function;
   if (!load_dir.empty()) {
@@ -451,13 +479,33 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     fit_info = {{"source", load_dir}, {"neurons", value_function->num_neurons()}};
   } else {
     t0 = Clock::now();
-    patterns = ExploreBackwards(config, task, projections, &backward_info);
+    if (config.exploration == "forward") {
+      patterns = ExploreForwards(config, task, *projections.forward, &backward_info);
+    } else {
+      patterns = ExploreBackwards(config, task, projections, &backward_info);
+    }
+    if (config.exploration == "bidirectional") {
+      nlohmann::json info;
+      const LabelledPatterns joined = ExploreBidirectional(
+          config, task, projections.forward, BackwardBox(config, task, projections), patterns, &info);
+      AppendPatterns(joined, &patterns);
+      backward_info["bidirectional"] = info;
+    }
     AddFailurePatterns(config, task, &patterns, &backward_info);
-    WriteFileAtomically(out_dir + "/patterns.csv", PatternsCsv(patterns));
     seconds["backward_exploration"] = Seconds(t0);
     t0 = Clock::now();
     value_function = std::make_shared<RbfNetwork>(FitValueFunction(config, patterns, &fit_info));
     seconds["value_fit"] = Seconds(t0);
+    if (config.exploration == "combined") {
+      t0 = Clock::now();
+      auto refit = [&config](const LabelledPatterns& all, nlohmann::json* info) {
+        return FitValueFunction(config, all, info);
+      };
+      results_combined = CombineExploration(config, task, projections.forward, refit, &patterns,
+                                            &value_function, &fit_info);
+      seconds["combined_exploration"] = Seconds(t0);
+    }
+    WriteFileAtomically(out_dir + "/patterns.csv", PatternsCsv(patterns));
   }
   value_function->Save(out_dir + "/value_function.txt");
 
@@ -468,7 +516,8 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   const std::unique_ptr<dynamics::AircraftDynamics> truth =
       dynamics::MakeAircraftDynamics(config.integrator);
   const std::vector<Eigen::VectorXd> starts = EvaluationStarts(task, config.runs, config.eval_seed);
-  const GreedyController greedy(projections.forward, value_function, config.argmax);
+  const GreedyController greedy(projections.forward, value_function, config.argmax,
+                                config.local_neurons);
   const std::vector<dynamics::AutolandEpisode> episodes =
       FlyEpisodes(*truth, task, greedy, starts, config.eval_seed, config.threads, config.traces,
                   "greedy");
@@ -499,7 +548,9 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     seconds["baselines"] = Seconds(t0);
   }
   results["projections"] = projections.info;
+  results["exploration"] = config.exploration;
   results["backward_exploration"] = backward_info;
+  if (!results_combined.is_null()) results["combined_exploration"] = results_combined;
   results["value_function"] = fit_info;
   results["neurons"] = value_function->num_neurons();
   results["patterns"] = fit_info.value("patterns", 0);
@@ -532,6 +583,8 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   }
   WriteValueSlices(out_dir + "/value_slices.svg", *value_function, slices, titles);
   WriteTrajectoryPlots(out_dir, episodes, patterns.size() > 0 ? &patterns : nullptr);
+  results["figures"] = WritePngFigures(out_dir, *value_function, slices, titles,
+                                       config.traces > 0 && !episodes.empty());
   seconds["total"] = Seconds(begin);
   results["seconds"] = seconds;
   WriteJson(out_dir + "/results.json", results);

@@ -28,27 +28,43 @@ struct AutolandConfig {
   std::string projection_dir;     ///< Load p_plus.txt / p_minus.txt from here instead of training.
   LearnProjectionsConfig projections = DefaultProjections();
 
-  // Stage 2: backward exploration.
+  // Stage 2: exploration (docs/autoland.md).
+  std::string exploration = "backward";  ///< backward (the paper) | forward | combined.
+  int forward_episodes = 2000;    ///< exploration=forward: random-policy episodes on P+.
+  int forward_trajectories = 2000;  ///< exploration=bidirectional: forward trajectories on P+.
+  double join_radius = 0.02;      ///< exploration=bidirectional: join distance (box widths).
+  int combined_rounds = 2;        ///< exploration=combined: greedy-episode / refit rounds.
+  int combined_episodes = 500;    ///< Greedy episodes on P+ per round (training starts).
+  double combined_epsilon = 0.1;  ///< Probability of a uniform random action per step.
   int trajectories = 2000;        ///< Backward trajectories (restarts from target states).
   int max_steps_back = 400;       ///< K.
   double gamma = 0.985;           ///< Discount of eq. 2 (0.985^300 = 0.011).
-  std::string action_policy = "persistent";  ///< random | persistent.
+  std::string action_policy = "persistent";  ///< random | persistent | ou.
   double persistence = 0.95;      ///< Probability of keeping the previous backward action.
-  std::string backward_box = "task";  ///< task (the task's state box, airborne) | domain (and P-'s data box).
+  double ou_theta = 0.15;         ///< action_policy=ou: mean reversion per step.
+  double ou_sigma = 0.2;          ///< action_policy=ou: noise per step (half-widths of the bounds).
+  /// task (the task's state box, airborne) | hull (also inside the start and target regions'
+  /// bounding box widened by 10%) | domain (the task box and P-'s data box).
+  std::string backward_box = "task";
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
   int backtrack_steps = 1;        ///< On a dead end, back up this many states and explore anew.
   int max_backtracks = 50;        ///< Per trajectory.
   double restart_probability = 0.9;  ///< Start from a labelled state (eq. 2) instead of a target.
   int restart_tournament = 32;    ///< Labelled states compared per restart.
-  double bias_probability = 0.2;  ///< Steps that take the predecessor closest to the start region.
+  double bias_probability = 0.4;  ///< Steps that take the predecessor closest to the start region.
   int bias_candidates = 10;
+  int bias_horizon = 30;          ///< Biased steps look this many held-action steps further back.
   int record_every = 2;           ///< Keep every k-th backward state as a pattern.
 
   // Stage 3: the value function.
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
   std::string fitter = "irprop+"; ///< MakeTrainer name.
   int max_patterns = 5000;        ///< Random subset of the patterns used for the fit.
+  std::string shape = "isotropic";  ///< Neuron shape: isotropic (the paper) | diagonal (ellipsoid).
+  bool merge = true;              ///< Structure adaptation: merge close neurons (RbfFitter).
+  bool prune = true;              ///< Structure adaptation: prune ineffective neurons.
+  bool insert = true;             ///< Structure adaptation: insert neurons where errors stay high.
   int neurons = 300;              ///< Initial neurons, placed on patterns.
   double sigma = 0.08;            ///< Initial width, feature space (the pattern box scaled to [0, 1]^5).
   int epochs = 100;               ///< Trainer iterations per round.
@@ -58,6 +74,7 @@ struct AutolandConfig {
 
   // Stage 4: the greedy policy.
   std::string argmax = "grid-40"; ///< MakeActionMaximizer name.
+  int local_neurons = 2000;       ///< Decisions use a local truncated V from this many neurons on.
 
   std::uint64_t seed = 1;         ///< Seeds projections, backward exploration and the fit.
   AutolandTaskConfig task;
@@ -87,13 +104,34 @@ struct AutolandConfig {
     a->Visit("projection_dir", &projection_dir,
              "load p_plus.txt and p_minus.txt from this directory instead of training");
     SerializeNested(a, "projections", &projections);
+    a->Visit("exploration", &exploration,
+             "backward (the paper: P- from the target), forward (label landed random-policy "
+             "episodes on P+), combined (backward, then label landed greedy episodes on P+ "
+             "and refit: the paper's future work) or bidirectional (backward, plus forward "
+             "trajectories from training starts joined to the backward patterns)");
+    a->Visit("forward_episodes", &forward_episodes,
+             "exploration=forward: random-policy episodes on P+ from training starts");
+    a->Visit("forward_trajectories", &forward_trajectories,
+             "exploration=bidirectional: forward trajectories on P+ from training starts (with "
+             "the backward search's retries, backtracking, persistence and box)");
+    a->Visit("join_radius", &join_radius,
+             "exploration=bidirectional: a forward state this close (max-norm, in widths of the "
+             "backward box) to a backward pattern joins it");
+    a->Visit("combined_rounds", &combined_rounds, "exploration=combined: greedy/refit rounds");
+    a->Visit("combined_episodes", &combined_episodes,
+             "exploration=combined: greedy episodes on P+ per round, from training starts");
+    a->Visit("combined_epsilon", &combined_epsilon,
+             "exploration=combined: probability of a uniform random action per greedy step");
     a->Visit("trajectories", &trajectories, "backward trajectories from target states");
     a->Visit("max_steps_back", &max_steps_back, "K: longest backward trajectory");
     a->Visit("gamma", &gamma, "discount of eq. 2 (V = gamma^k)");
-    a->Visit("action_policy", &action_policy, "backward exploration actions: random or persistent");
+    a->Visit("action_policy", &action_policy, "backward exploration actions: random, persistent or ou (Ornstein-Uhlenbeck)");
     a->Visit("persistence", &persistence, "probability of keeping the previous backward action");
+    a->Visit("ou_theta", &ou_theta, "action_policy=ou: mean reversion towards the bounds' centre per step");
+    a->Visit("ou_sigma", &ou_sigma, "action_policy=ou: noise per step, in half-widths of the action bounds");
     a->Visit("backward_box", &backward_box,
-             "predecessors must stay in: task (state box, airborne) or domain (also P-'s data box)");
+             "predecessors must stay in: task (state box, airborne), hull (also the start/target "
+             "regions' bounding box + 10%) or domain (also P-'s data box)");
     a->Visit("keep", &keep, "backward trajectories kept: all or start-region (those entering it)");
     a->Visit("retries", &retries,
              "new random actions tried when a predecessor is missing or inadmissible");
@@ -107,19 +145,31 @@ struct AutolandConfig {
     a->Visit("bias_probability", &bias_probability,
              "backward steps that take the predecessor closest to the start region");
     a->Visit("bias_candidates", &bias_candidates, "actions compared by a biased step");
+    a->Visit("bias_horizon", &bias_horizon,
+             "biased steps compare candidates by the closest approach to the start region over "
+             "this many further steps back holding the action (0 = the predecessor only)");
     a->Visit("record_every", &record_every, "keep every k-th backward state as a pattern");
     a->Visit("failure_patterns", &failure_patterns,
              "touchdown states outside the target region added with V = 0 (0 = none, the paper)");
     a->Visit("fitter", &fitter, "value function trainer: rprop+, rprop-, irprop+, irprop-, "
                                 "ceres-lm[:solver[:layout]], ceres-dogleg[...]");
     a->Visit("max_patterns", &max_patterns, "random subset of the patterns used for the fit");
+    a->Visit("shape", &shape, "neuron shape: isotropic (the paper) or diagonal (ellipsoidal)");
+    a->Visit("merge", &merge, "structure adaptation: merge neurons with close centres");
+    a->Visit("prune", &prune, "structure adaptation: prune ineffective neurons");
+    a->Visit("insert", &insert, "structure adaptation: insert neurons where the error stays high");
     a->Visit("neurons", &neurons, "initial RBF neurons, placed on patterns");
     a->Visit("sigma", &sigma, "initial RBF width (feature space, pattern box = [0, 1]^5)");
-    a->Visit("epochs", &epochs, "trainer iterations per structure-adaptation round");
+    a->Visit("epochs", &epochs,
+             "trainer iterations per structure-adaptation round (0 = no training: the neurons "
+             "placed on the patterns are V)");
     a->Visit("rounds", &rounds, "train/merge/prune/insert rounds");
     a->Visit("insert_sigma", &insert_sigma, "width of inserted neurons");
     a->Visit("max_neurons", &max_neurons, "never insert beyond this many neurons");
     a->Visit("argmax", &argmax, "action maximiser: grid-N, grid+previous-N, random-N, nlopt:ALG");
+    a->Visit("local_neurons", &local_neurons,
+             "value functions with at least this many neurons are evaluated per decision through "
+             "LocalRbfNetwork around the successors (same values to ~1e-14; 0 = never)");
     a->Visit("seed", &seed, "seed of projections, backward exploration and fit");
     SerializeNested(a, "task", &task);
   }

@@ -10,8 +10,10 @@
 #include <thread>
 #include <utility>
 
+#include "common/progress.h"
 #include "vfa/assert.h"
 #include "vfa/dynamics/aircraft_model.h"
+#include "vfa/local_rbf_network.h"
 #include "vfa/projected_value.h"
 #include "vfa/random.h"
 #include "vfa/solvers/make_action_maximizer.h"
@@ -21,11 +23,12 @@ namespace vfa::experiments {
 
 GreedyController::GreedyController(std::shared_ptr<const Dynamics> projection,
                                    std::shared_ptr<const RbfNetwork> value_function,
-                                   std::string argmax)
+                                   std::string argmax, int local_neurons)
     : AircraftController(projection ? projection->action_bounds() : Box()),
       projection_(std::move(projection)),
       value_function_(std::move(value_function)),
-      argmax_name_(std::move(argmax)) {
+      argmax_name_(std::move(argmax)),
+      local_neurons_(local_neurons) {
   VFA_THROW_UNLESS(projection_ != nullptr && value_function_ != nullptr,
                    "GreedyController(): null projection or value function");
   VFA_THROW_UNLESS(value_function_->dim() == projection_->state_size(),
@@ -41,13 +44,34 @@ void GreedyController::Reset() {
 
 std::unique_ptr<dynamics::AircraftController> GreedyController::Clone() const {
   return std::make_unique<GreedyController>(std::shared_ptr<const Dynamics>(projection_->Clone()),
-                                            value_function_, argmax_name_);
+                                            value_function_, argmax_name_, local_neurons_);
 }
 
 void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::VectorXd* action) {
   const Box& bounds = action_bounds();
   if (!has_previous_) previous_ = 0.5 * (bounds.lower + bounds.upper);
-  const ProjectedValue q(*projection_, *value_function_, state);
+  ProjectedValue q(*projection_, *value_function_, state);
+  RbfNetwork local(value_function_->dim());
+  if (local_neurons_ > 0 && value_function_->num_neurons() >= local_neurons_) {
+    // The successors of the action box's corners and centre span where this decision's
+    // successors lie (for the aircraft they are monotone in each action); twice that spread
+    // is the local region, and successors outside it still get the whole network.
+    const int m = bounds.dim();
+    Eigen::MatrixXd probes(m, (1 << m) + 1);
+    for (int c = 0; c < (1 << m); ++c) {
+      for (int i = 0; i < m; ++i) probes(i, c) = (c >> i) & 1 ? bounds.upper(i) : bounds.lower(i);
+    }
+    probes.col(1 << m) = 0.5 * (bounds.lower + bounds.upper);
+    Eigen::MatrixXd successors;
+    projection_->StepMany(state, probes, &successors);
+    if (successors.allFinite()) {
+      const Eigen::VectorXd low = successors.rowwise().minCoeff(), high = successors.rowwise().maxCoeff();
+      const Eigen::VectorXd pad = (high - low).cwiseMax(1e-9 * (1.0 + low.cwiseAbs().maxCoeff()));
+      const Box region(low - pad, high + pad);
+      local = LocalRbfNetwork(*value_function_, region);
+      q.set_local(&local, region);
+    }
+  }
   const ActionChoice choice = argmax_->Maximize(q, has_previous_ ? &previous_ : nullptr);
   if (choice.ok) {
     *action = choice.action;
@@ -61,10 +85,15 @@ void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::Vector
 
 std::vector<Eigen::VectorXd> EvaluationStarts(const dynamics::AutolandTask& task, int runs,
                                               std::uint64_t seed) {
+  return SeededStarts(task, runs, seed, 0x5eedu);
+}
+
+std::vector<Eigen::VectorXd> SeededStarts(const dynamics::AutolandTask& task, int runs,
+                                          std::uint64_t seed, std::uint32_t stream) {
   std::vector<Eigen::VectorXd> starts;
   for (int k = 0; k < runs; ++k) {
     std::seed_seq seeds{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                        0x5eedu, static_cast<std::uint32_t>(k)};
+                        stream, static_cast<std::uint32_t>(k)};
     Rng rng(seeds);
     starts.push_back(task.SampleStart(&rng));
   }
@@ -81,10 +110,10 @@ std::vector<dynamics::AutolandEpisode> FlyEpisodes(const Dynamics& truth,
   int workers = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
   workers = std::max(1, std::min(workers, runs));
   std::vector<dynamics::AutolandEpisode> episodes(starts.size());
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> next{0};
   std::mutex error_mutex;
   std::string error;
-  const int report_every = std::max(1, runs / 10);
+  ProgressReporter progress(label + " episodes", runs);
   auto work = [&]() {
     try {
       const std::unique_ptr<Dynamics> model = truth.Clone();
@@ -95,10 +124,7 @@ std::vector<dynamics::AutolandEpisode> FlyEpisodes(const Dynamics& truth,
         Rng rng(seeds);
         episodes[k] = dynamics::RunAutolandEpisode(*model, task, policy.get(), starts[k], &rng,
                                                    k < traces);
-        const int finished = ++done;
-        if (finished % report_every == 0 || finished == runs) {
-          std::fprintf(stderr, "  %s: %d/%d episodes\n", label.c_str(), finished, runs);
-        }
+        progress.Tick();
       }
     } catch (const std::exception& e) {
       std::lock_guard<std::mutex> lock(error_mutex);

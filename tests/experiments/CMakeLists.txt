@@ -71,6 +71,22 @@ add_test(NAME cli_compare_fitters_runs_sequences
                  --out ${CMAKE_CURRENT_BINARY_DIR}/compare_fitters_sequences)
 set_tests_properties(cli_compare_fitters_runs_sequences PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "irprop\\+@5>lm@2 +0\\.[0-9]+.*rprop-lm +0\\.[0-9]+.*wrote .*results.json")
+vfa_add_test(patterns_csv_test DEPS vfa_experiments LABEL unit)
+add_test(NAME cli_compare_fitters_patterns_needs_file
+         COMMAND vfa_cli compare-fitters --set problem=patterns
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/compare_fitters_bad)
+set_tests_properties(cli_compare_fitters_patterns_needs_file PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "problem=patterns needs patterns_file")
+vfa_add_test(compare_argmax_test DEPS vfa_experiments LABEL unit)
+add_test(NAME cli_compare_argmax_needs_load
+         COMMAND vfa_cli compare-argmax --out ${CMAKE_CURRENT_BINARY_DIR}/compare_argmax_bad)
+set_tests_properties(cli_compare_argmax_needs_load PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "--load DIR is required")
+add_test(NAME cli_compare_argmax_rejects_unknown_maximizer
+         COMMAND vfa_cli compare-argmax --load . --set maximizers=grid-40,newton
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/compare_argmax_bad)
+set_tests_properties(cli_compare_argmax_rejects_unknown_maximizer PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "maximizers: MakeActionMaximizer\\(\\).*newton")
 vfa_add_test(ablation_test DEPS vfa_experiments LABEL unit)
 add_test(NAME cli_ablate_sweep_resume_shard_merge
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ablate_cli_test.sh $<TARGET_FILE:vfa_cli>
@@ -105,6 +121,7 @@ set_tests_properties(cli_pathplan_rejects_bad_prediction PROPERTIES LABELS smoke
 
 # vfa autoland (docs/autoland.md).
 vfa_add_test(autoland_experiment_test DEPS vfa_experiments LABEL smoke)
+vfa_add_test(autoland_exploration_test DEPS vfa_experiments LABEL smoke)
 add_test(NAME cli_autoland_smoke
          COMMAND vfa_cli autoland --runs 6 --set projections.samples=400 --set projections.test_samples=100
                  --set projections.epochs=20 --set projections.rollout_episodes=2 --set trajectories=100
