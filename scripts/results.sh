@@ -20,22 +20,28 @@ vfa=build/bin/vfa
 if [ $quick = 1 ]; then
   out=runs/results-quick; report=$out/RESULTS.md
   runs=40; trials=200; seeds=1; sweep_runs=20; ref_runs=200
+  # The default pipeline with smaller combined-exploration budgets.
+  budget=(--set combined_rounds=2 --set combined_episodes=100)
   fitters=(--set rprop_epochs=100 --set ceres_iterations=5 --set max_seconds=5
            --set fitters=rprop+,irprop+,lm,ceres-lm:cgnr)
   argmax_budget=(--set pattern_states=20 --set episode_states=10 --set start_states=10 --set repeats=1)
-  qbins=4,6; qepisodes=(--set qlearning.episodes=2000)
+  qbins=4,6; qepisodes=(--set qlearning.episodes=20000)
 else
   out=runs/results; report=docs/RESULTS.md
   runs=500; trials=3000; seeds=3; sweep_runs=200; ref_runs=1000
-  fitters=(); argmax_budget=(); qbins=6,10; qepisodes=()
+  budget=(); fitters=(); argmax_budget=(); qbins=6,10; qepisodes=()
 fi
+# The paper's fitted network (backward exploration, 300 trained neurons), for the ablations
+# that concern the fit itself (shape, structure adaptation, trainer, neuron count).
+fitted=(--set exploration=backward --set epochs=100 --set neurons=300 --set sigma=0.08
+        --set max_patterns=5000 --set max_neurons=800)
 rm -rf "$out"
 mkdir -p "$out"
 begin=$(date +%s)
 step() { echo "== $* ($(( $(date +%s) - begin )) s)" >&2; }
 
 step "autoland, the paper's headline (section 4.2)"
-"$vfa" autoland --runs "$runs" --out "$out/autoland"
+"$vfa" autoland --runs "$runs" "${budget[@]}" --out "$out/autoland"
 P=(--set "projection_dir=$out/autoland/projections")  # the sweeps reuse its trained P+ / P-
 step "path planning (section 4.1)"
 "$vfa" pathplan --trials "$trials" --out "$out/pathplan"
@@ -48,20 +54,23 @@ step "argmax comparison on the aircraft with the trained value function"
 step "Euler vs CVODE: the reference controller on both, and the method's evaluation on both"
 "$vfa" simulate aircraft --integrator euler --runs "$ref_runs" --out "$out/reference-euler"
 "$vfa" simulate aircraft --integrator cvode --runs "$ref_runs" --out "$out/reference-cvode"
-sweep() {  # name, then the grid arguments
+sweep() {  # name, then the grid (and any fixed --set) arguments
   local name=$1; shift
   step "sweep $name"
   "$vfa" ablate autoland "$@" "${P[@]}" --seeds "$seeds" --runs "$sweep_runs" --out "$out/abl-$name"
 }
-sweep integrator --grid integrator=euler,cvode
-sweep projection --grid projection=learned,true
-sweep shape --grid shape=isotropic,diagonal
-sweep structure --grid merge=true,false --grid prune=true,false --grid insert=true,false
-sweep neurons --grid neurons=100,300,600
-sweep exploration --grid exploration=backward,forward,combined,bidirectional
-sweep argmax --grid 'argmax=grid-40,grid+previous-40,random-40,nlopt:LN_BOBYQA'
-sweep fitter --grid fitter=irprop+,rprop+,lm
-sweep gamma --grid gamma=0.98,0.985,0.99
+# The method as it runs by default.
+sweep integrator --grid integrator=euler,cvode "${budget[@]}"
+sweep projection --grid projection=learned,true "${budget[@]}"
+sweep exploration --grid exploration=backward,forward,combined,bidirectional "${budget[@]}"
+sweep argmax --grid 'argmax=grid-40,grid+previous-40,random-40,nlopt:LN_BOBYQA' "${budget[@]}"
+sweep gamma --grid gamma=0.98,0.985,0.99 "${budget[@]}"
+sweep value-function --grid epochs=0,100 --set neurons=300 --set sigma=0.08 --set max_patterns=5000 "${budget[@]}"
+# The fitted network of the paper.
+sweep shape --grid shape=isotropic,diagonal "${fitted[@]}"
+sweep structure --grid merge=true,false --grid prune=true,false --grid insert=true,false "${fitted[@]}"
+sweep neurons --grid neurons=100,300,600 "${fitted[@]}"
+sweep fitter --grid fitter=irprop+,rprop+,lm "${fitted[@]}"
 sweep qlearning --grid method=q-learning --grid "qlearning.bins=$qbins" "${qepisodes[@]}"
 elapsed=$(( $(date +%s) - begin ))
 step "writing $report"

@@ -131,13 +131,14 @@ def main():
     sweeps = [
         ("integrator", "Euler vs CVODE in the method's evaluation"),
         ("projection", "learned vs true projections"),
-        ("shape", "isotropic vs ellipsoidal (diagonal) neurons"),
-        ("structure", "structure adaptation: merge, prune, insert on and off"),
-        ("neurons", "number of initial neurons"),
+        ("shape", "isotropic vs ellipsoidal (diagonal) neurons (the paper's fitted network)"),
+        ("structure", "structure adaptation: merge, prune, insert on and off (fitted network)"),
+        ("neurons", "number of initial neurons (fitted network)"),
         ("exploration", "backward vs forward vs combined vs bidirectional exploration"),
         ("argmax", "the argmax inside the method"),
-        ("fitter", "the value-function trainer inside the method"),
         ("gamma", "the discount gamma"),
+        ("value-function", "an untrained neuron per pattern (epochs=0) vs 300 trained neurons"),
+        ("fitter", "the value-function trainer (the paper's fitted network)"),
         ("qlearning", "the discretised Q-learning baseline of eq. 13 (`docs/q_learning.md`)"),
     ]
     w("## Ablations of the autoland method (`vfa ablate`, `docs/ablation.md`)\n")
@@ -148,12 +149,14 @@ def main():
         if not os.path.exists(table):
             w(f"### {title}\n\n(not run)\n")
             continue
-        manifest = load(p(f"abl-{name}", "manifest.json"))
-        grid = " ".join(f"--grid {k}={','.join(map(str, v))}"
-                        for k, v in manifest.get("axes_spec", {}).items()) if isinstance(
-                            manifest.get("axes_spec"), dict) else ""
+        plan = load(p(f"abl-{name}", "manifest.json")).get("plan", {})
+        grid = " ".join(f"--grid {a['key']}={','.join(map(str, a['values']))}"
+                        for a in plan.get("axes", []))
+        fixed = " ".join(f"--set {kv}" for kv in plan.get("set", []))
+        runs = f" --runs {plan['runs']}" if plan.get("runs") else ""
         w(f"### {title}\n")
-        w(f"`vfa ablate autoland ... --out {out}/abl-{name}` (see `scripts/results.sh`) {grid}\n")
+        w(f"`vfa ablate autoland {grid} {fixed} --seeds {plan.get('seeds', '-')}{runs} "
+          f"--out {out}/abl-{name}`\n")
         with open(table) as f:
             w(f.read().strip() + "\n")
     text = "\n".join(lines) + "\n"
