@@ -537,21 +537,8 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   std::vector<std::vector<dynamics::AutolandEpisode>> baseline_episodes;
   if (config.baselines) {
     t0 = Clock::now();
-    const Box& bounds = truth->action_bounds();
-    std::vector<std::pair<std::string, std::unique_ptr<dynamics::AircraftController>>> policies;
-    policies.emplace_back("random", std::make_unique<dynamics::RandomController>(bounds));
-    policies.emplace_back("constant", std::make_unique<dynamics::ConstantController>(
-                                          bounds, Eigen::VectorXd::Zero(2)));
-    policies.emplace_back("reference",
-                          std::make_unique<dynamics::ReferenceController>(truth->model()));
-    nlohmann::json baselines = nlohmann::json::object();
-    for (auto& [name, policy] : policies) {
-      baseline_episodes.push_back(FlyEpisodes(*truth, task, *policy, starts, config.eval_seed,
-                                              config.threads, 0, name));
-      baseline_names.push_back(name);
-      baselines[name] = EpisodeStatistics(baseline_episodes.back());
-    }
-    results["baselines"] = baselines;
+    results["baselines"] = FlyBaselines(*truth, task, starts, config.eval_seed, config.threads,
+                                        &baseline_names, &baseline_episodes);
     seconds["baselines"] = Seconds(t0);
   }
   results["projections"] = projections.info;
@@ -567,11 +554,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   results["eval_seed"] = config.eval_seed;
   results["seed"] = config.seed;
 
-  WriteEpisodesCsv(out_dir + "/episodes.csv", episodes, baseline_names, baseline_episodes);
-  for (int k = 0; k < std::min<int>(config.traces, static_cast<int>(episodes.size())); ++k) {
-    WriteFileAtomically(out_dir + "/episode_" + std::to_string(k) + ".csv",
-                        dynamics::AutolandEpisodeCsv(episodes[k]));
-  }
+  WriteEpisodeFiles(out_dir, episodes, baseline_names, baseline_episodes, config.traces);
   std::vector<Eigen::VectorXd> slices;
   std::vector<std::string> titles;
   auto slice_title = [](const char* what, const Eigen::VectorXd& s) {
@@ -602,27 +585,15 @@ std::string AutolandSummaryText(const nlohmann::json& r) {
   if (r.value("method", "rbf") == "q-learning") return AutolandQLearningSummaryText(r);
   std::ostringstream out;
   char line[512];
-  auto rate_line = [&line](const char* name, const nlohmann::json& s) {
-    std::snprintf(line, sizeof(line), "  %-10s %4d / %-4d = %.3f  (95%% Wilson [%.3f, %.3f])",
-                  name, s["successes"].get<int>(), s["runs"].get<int>(),
-                  s["success_rate"].get<double>(), s["ci95_low"].get<double>(),
-                  s["ci95_high"].get<double>());
-    std::string text = line;
-    text += "  outcomes:";
-    for (const auto& [k, v] : s["outcomes"].items()) {
-      if (v.get<int>() > 0) text += " " + k + " " + std::to_string(v.get<int>());
-    }
-    return text + "\n";
-  };
   out << "vfa autoland: greedy policy a = argmax V(P+(z, a)) (" << r["projection"].get<std::string>()
       << " P+, argmax " << r["argmax"].get<std::string>() << ") on the true simulator ("
       << r["integrator"].get<std::string>() << "), eval seed " << r["eval_seed"].get<std::uint64_t>()
       << "\n";
-  out << rate_line("greedy", r);
+  out << SuccessRateLine("greedy", r);
   out << "  paper:     " << r["paper_claim"].get<std::string>() << "\n";
   if (r.contains("baselines")) {
     out << "baselines on the same starts:\n";
-    for (const auto& [name, s] : r["baselines"].items()) out << rate_line(name.c_str(), s);
+    for (const auto& [name, s] : r["baselines"].items()) out << SuccessRateLine(name.c_str(), s);
   }
   const nlohmann::json& td = r["touchdown"];
   if (td["count"].get<int>() > 0) {

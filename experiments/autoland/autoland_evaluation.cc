@@ -140,6 +140,41 @@ std::vector<dynamics::AutolandEpisode> FlyEpisodes(const Dynamics& truth,
   return episodes;
 }
 
+nlohmann::json FlyBaselines(const dynamics::AircraftDynamics& truth,
+                            const dynamics::AutolandTask& task,
+                            const std::vector<Eigen::VectorXd>& starts, std::uint64_t seed,
+                            int threads, std::vector<std::string>* names,
+                            std::vector<std::vector<dynamics::AutolandEpisode>>* episodes) {
+  VFA_THROW_UNLESS(names != nullptr && episodes != nullptr, "FlyBaselines(): null output");
+  const Box& bounds = truth.action_bounds();
+  std::vector<std::pair<std::string, std::unique_ptr<dynamics::AircraftController>>> policies;
+  policies.emplace_back("random", std::make_unique<dynamics::RandomController>(bounds));
+  policies.emplace_back("constant", std::make_unique<dynamics::ConstantController>(
+                                        bounds, Eigen::VectorXd::Zero(2)));
+  policies.emplace_back("reference", std::make_unique<dynamics::ReferenceController>(truth.model()));
+  nlohmann::json baselines = nlohmann::json::object();
+  for (auto& [name, policy] : policies) {
+    episodes->push_back(FlyEpisodes(truth, task, *policy, starts, seed, threads, 0, name));
+    names->push_back(name);
+    baselines[name] = EpisodeStatistics(episodes->back());
+  }
+  return baselines;
+}
+
+std::string SuccessRateLine(const std::string& name, const nlohmann::json& s) {
+  char line[512];
+  std::snprintf(line, sizeof(line), "  %-10s %4d / %-4d = %.3f  (95%% Wilson [%.3f, %.3f])",
+                name.c_str(), s["successes"].get<int>(), s["runs"].get<int>(),
+                s["success_rate"].get<double>(), s["ci95_low"].get<double>(),
+                s["ci95_high"].get<double>());
+  std::string text = line;
+  text += "  outcomes:";
+  for (const auto& [k, v] : s["outcomes"].items()) {
+    if (v.get<int>() > 0) text += " " + k + " " + std::to_string(v.get<int>());
+  }
+  return text + "\n";
+}
+
 nlohmann::json EpisodeStatistics(const std::vector<dynamics::AutolandEpisode>& episodes) {
   const int runs = static_cast<int>(episodes.size());
   nlohmann::json outcomes = nlohmann::json::object();

@@ -14,6 +14,7 @@
 #include "vfa/action_maximizer.h"
 #include "vfa/dynamics.h"
 #include "vfa/dynamics/aircraft_controllers.h"
+#include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/dynamics/autoland.h"
 #include "vfa/dynamics/autoland_episodes.h"
 #include "vfa/rbf_network.h"
@@ -69,6 +70,19 @@ std::vector<dynamics::AutolandEpisode> FlyEpisodes(const Dynamics& truth,
                                                    const std::vector<Eigen::VectorXd>& starts,
                                                    std::uint64_t seed, int threads, int traces,
                                                    const std::string& label);
+
+/// The baselines on the same starts, episode k seeded as FlyEpisodes does: `random` (uniform
+/// actions), `constant` (p = 0, r = 0: the paper's "simple policy") and the hand-made
+/// `reference` controller. Appends their names and episodes; returns {name: EpisodeStatistics}.
+nlohmann::json FlyBaselines(const dynamics::AircraftDynamics& truth,
+                            const dynamics::AutolandTask& task,
+                            const std::vector<Eigen::VectorXd>& starts, std::uint64_t seed,
+                            int threads, std::vector<std::string>* names,
+                            std::vector<std::vector<dynamics::AutolandEpisode>>* episodes);
+
+/// One summary line: "  NAME  s / n = rate  (95% Wilson [lo, hi])  outcomes: ..." for an
+/// EpisodeStatistics block.
+std::string SuccessRateLine(const std::string& name, const nlohmann::json& statistics);
 
 /// success_rate, successes, runs, ci95_low/high, outcomes (every ending), mean_steps, steps of
 /// landed episodes, and touchdown statistics (mean/min/max per state component, paper units).

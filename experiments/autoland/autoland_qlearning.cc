@@ -247,20 +247,8 @@ nlohmann::json RunAutolandQLearning(const AutolandConfig& config, const std::str
   std::vector<std::vector<dynamics::AutolandEpisode>> baseline_episodes;
   if (config.baselines) {
     t0 = Clock::now();
-    const Box& bounds = truth->action_bounds();
-    std::vector<std::pair<std::string, std::unique_ptr<dynamics::AircraftController>>> others;
-    others.emplace_back("random", std::make_unique<dynamics::RandomController>(bounds));
-    others.emplace_back("constant", std::make_unique<dynamics::ConstantController>(
-                                        bounds, Eigen::VectorXd::Zero(2)));
-    others.emplace_back("reference", std::make_unique<dynamics::ReferenceController>(truth->model()));
-    nlohmann::json baselines = nlohmann::json::object();
-    for (auto& [name, other] : others) {
-      baseline_episodes.push_back(
-          FlyEpisodes(*truth, task, *other, starts, config.eval_seed, config.threads, 0, name));
-      baseline_names.push_back(name);
-      baselines[name] = EpisodeStatistics(baseline_episodes.back());
-    }
-    results["baselines"] = baselines;
+    results["baselines"] = FlyBaselines(*truth, task, starts, config.eval_seed, config.threads,
+                                        &baseline_names, &baseline_episodes);
     seconds["baselines"] = Seconds(t0);
   }
   const long decisions = policy.counters().decisions;
@@ -297,11 +285,7 @@ nlohmann::json RunAutolandQLearning(const AutolandConfig& config, const std::str
   results["eval_seed"] = config.eval_seed;
   results["seed"] = config.seed;
 
-  WriteEpisodesCsv(out_dir + "/episodes.csv", episodes, baseline_names, baseline_episodes);
-  for (int k = 0; k < std::min<int>(config.traces, static_cast<int>(episodes.size())); ++k) {
-    WriteFileAtomically(out_dir + "/episode_" + std::to_string(k) + ".csv",
-                        dynamics::AutolandEpisodeCsv(episodes[k]));
-  }
+  WriteEpisodeFiles(out_dir, episodes, baseline_names, baseline_episodes, config.traces);
   WriteTrajectoryPlots(out_dir, episodes, nullptr);
   seconds["total"] = Seconds(begin);
   results["seconds"] = seconds;
@@ -312,25 +296,13 @@ nlohmann::json RunAutolandQLearning(const AutolandConfig& config, const std::str
 std::string AutolandQLearningSummaryText(const nlohmann::json& r) {
   std::ostringstream out;
   char line[512];
-  auto rate_line = [&line](const char* name, const nlohmann::json& s) {
-    std::snprintf(line, sizeof(line), "  %-10s %4d / %-4d = %.3f  (95%% Wilson [%.3f, %.3f])",
-                  name, s["successes"].get<int>(), s["runs"].get<int>(),
-                  s["success_rate"].get<double>(), s["ci95_low"].get<double>(),
-                  s["ci95_high"].get<double>());
-    std::string text = line;
-    text += "  outcomes:";
-    for (const auto& [k, v] : s["outcomes"].items()) {
-      if (v.get<int>() > 0) text += " " + k + " " + std::to_string(v.get<int>());
-    }
-    return text + "\n";
-  };
   const nlohmann::json& q = r["q_learning"];
   out << "vfa autoland: tabular Q-learning (eq. 13), " << q["bins"].get<int>()
       << " bins per dimension (" << q["cells"].get<long long>() << " cells) x "
       << q["actions"].get<int>() << " actions, greedy table policy on the true simulator ("
       << r["integrator"].get<std::string>() << "), eval seed " << r["eval_seed"].get<std::uint64_t>()
       << "\n";
-  out << rate_line("q-learning", r);
+  out << SuccessRateLine("q-learning", r);
   std::snprintf(line, sizeof(line),
                 "  learning: %d episodes, %lld steps, %d landings; visited %lld of %lld cells "
                 "(%.1f%%); %.1f%% of steps stay in their cell; %.1f%% of evaluation decisions "
@@ -343,7 +315,7 @@ std::string AutolandQLearningSummaryText(const nlohmann::json& r) {
   out << line;
   if (r.contains("baselines")) {
     out << "baselines on the same starts:\n";
-    for (const auto& [name, s] : r["baselines"].items()) out << rate_line(name.c_str(), s);
+    for (const auto& [name, s] : r["baselines"].items()) out << SuccessRateLine(name.c_str(), s);
   }
   out << "stage times [s]:";
   for (const auto& [k, v] : r["seconds"].items()) {

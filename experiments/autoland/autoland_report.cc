@@ -59,6 +59,18 @@ void WriteEpisodesCsv(const std::string& path,
   WriteCsv(path, header, rows);
 }
 
+void WriteEpisodeFiles(const std::string& dir,
+                       const std::vector<dynamics::AutolandEpisode>& episodes,
+                       const std::vector<std::string>& baseline_names,
+                       const std::vector<std::vector<dynamics::AutolandEpisode>>& baselines,
+                       int traces) {
+  WriteEpisodesCsv(dir + "/episodes.csv", episodes, baseline_names, baselines);
+  for (int k = 0; k < std::min<int>(traces, static_cast<int>(episodes.size())); ++k) {
+    WriteFileAtomically(dir + "/episode_" + std::to_string(k) + ".csv",
+                        dynamics::AutolandEpisodeCsv(episodes[k]));
+  }
+}
+
 void WriteValueSlices(const std::string& path, const RbfNetwork& value_function,
                       const std::vector<Eigen::VectorXd>& fixed,
                       const std::vector<std::string>& titles) {

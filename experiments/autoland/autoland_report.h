@@ -25,6 +25,13 @@ void WriteEpisodesCsv(const std::string& path,
                       const std::vector<std::string>& baseline_names,
                       const std::vector<std::vector<dynamics::AutolandEpisode>>& baselines);
 
+/// episodes.csv (as WriteEpisodesCsv) and episode_K.csv for the first `traces` episodes.
+void WriteEpisodeFiles(const std::string& dir,
+                       const std::vector<dynamics::AutolandEpisode>& episodes,
+                       const std::vector<std::string>& baseline_names,
+                       const std::vector<std::vector<dynamics::AutolandEpisode>>& baselines,
+                       int traces);
+
 /// value_slices.svg: V over (d_x, d_h) with (alpha, V_x, V_h) fixed at each row of `fixed`
 /// (paper units), like the paper's figure 5. `titles` name the slices.
 void WriteValueSlices(const std::string& path, const RbfNetwork& value_function,
