@@ -51,21 +51,6 @@ struct Projections {
   nlohmann::json info = nlohmann::json::object();
 };
 
-// projection_data=box: states uniform in the union of table 1's start and target regions (d_h
-// from the ground) widened by 10% of each range, actions uniform in the bounds. No policy at all.
-Box ProjectionDataBox() {
-  const Box start = dynamics::AutolandTask::PaperStartRegion();
-  const Box target = dynamics::AutolandTask::PaperTargetRegion();
-  Eigen::VectorXd lower = AircraftStateToPaperUnits(start.lower.cwiseMin(target.lower));
-  Eigen::VectorXd upper = AircraftStateToPaperUnits(start.upper.cwiseMax(target.upper));
-  lower(dynamics::kDh) = 0.0;
-  const Eigen::VectorXd margin = 0.1 * (upper - lower);
-  lower -= margin;
-  upper += margin;
-  lower(dynamics::kDh) = 0.0;
-  lower(dynamics::kVx) = std::max(lower(dynamics::kVx), 0.0);
-  return Box(AircraftStateFromPaperUnits(lower), AircraftStateFromPaperUnits(upper));
-}
 
 // Trains P+ and P- on box data (projection_data=box) into dir, learn-projections' training setup.
 nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const std::string& dir) {
@@ -77,7 +62,8 @@ nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const st
   options.num_transitions = c.samples;
   options.seed = c.seed;
   options.actions_per_state = c.actions_per_state;
-  const Box box = ProjectionDataBox();
+  // projection_data=box: states uniform in the start/target hull, uniform actions, no policy.
+  const Box box = StartTargetHull(dynamics::AutolandTask());
   const ForwardExplorationSummary train_summary = ExploreBox(*model, box, options, &train);
   options.num_transitions = c.test_samples;
   options.seed = c.seed ^ 0x9e3779b97f4a7c15ULL;
@@ -162,7 +148,7 @@ Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task
   Box box = task.options().state_box;
   box.lower(dynamics::kDh) = 0.0;
   if (config.backward_box == "hull") {
-    const Box hull = ProjectionDataBox();
+    const Box hull = StartTargetHull(task);
     box = Box(box.lower.cwiseMax(hull.lower), box.upper.cwiseMin(hull.upper));
   } else if (config.backward_box == "domain" && p.learned != nullptr) {
     const Box& domain = p.learned->inverse().domain();

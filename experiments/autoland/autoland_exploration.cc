@@ -11,6 +11,7 @@
 
 #include "autoland/autoland_evaluation.h"
 #include "vfa/assert.h"
+#include "vfa/dynamics/aircraft_model.h"
 #include "vfa/random.h"
 
 namespace vfa::experiments {
@@ -18,6 +19,20 @@ namespace vfa::experiments {
 std::vector<Eigen::VectorXd> TrainingStarts(const dynamics::AutolandTask& task, int count,
                                             std::uint64_t seed) {
   return SeededStarts(task, count, seed, 0x7a1u);
+}
+
+Box StartTargetHull(const dynamics::AutolandTask& task) {
+  const Box& start = task.options().start_region;
+  const Box& target = task.options().target_region;
+  Eigen::VectorXd lower = dynamics::AircraftStateToPaperUnits(start.lower.cwiseMin(target.lower));
+  Eigen::VectorXd upper = dynamics::AircraftStateToPaperUnits(start.upper.cwiseMax(target.upper));
+  lower(dynamics::kDh) = 0.0;  // The target region's d_h entry is not a height range.
+  const Eigen::VectorXd margin = 0.1 * (upper - lower);
+  lower -= margin;
+  upper += margin;
+  lower(dynamics::kDh) = 0.0;
+  lower(dynamics::kVx) = std::max(lower(dynamics::kVx), 0.0);
+  return Box(dynamics::AircraftStateFromPaperUnits(lower), dynamics::AircraftStateFromPaperUnits(upper));
 }
 
 LabelledPatterns LabelLandedEpisodes(const std::vector<dynamics::AutolandEpisode>& episodes,

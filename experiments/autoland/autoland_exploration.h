@@ -28,6 +28,11 @@ namespace vfa::experiments {
 std::vector<Eigen::VectorXd> TrainingStarts(const dynamics::AutolandTask& task, int count,
                                             std::uint64_t seed);
 
+/// The bounding box of the task's start and target regions, widened by 10% of each range, d_h
+/// and V_x from 0 (SI units): where landings fly. Backward exploration's `backward_box=hull`,
+/// the `projection_data=box` exploration and Q-learning's `regions` grid use it.
+Box StartTargetHull(const dynamics::AutolandTask& task);
+
 /// Eq. 2 along landed episodes: every state of a traced episode that landed after T steps gets
 /// V = gamma^(T - t) (the touchdown state itself V = 1), every record_every-th t kept; episodes
 /// that did not land, or are not traced, add nothing. `trajectory_offset` numbers the episodes'

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "autoland/autoland_evaluation.h"
+#include "autoland/autoland_exploration.h"
 #include "autoland/autoland_report.h"
 #include "common/config_archive.h"
 #include "common/output.h"
@@ -159,19 +160,7 @@ Box QLearningGridBox(const AutolandConfig& config) {
   VFA_THROW_UNLESS(config.qlearning.box == "regions",
                    "QLearningGridBox(): box is '" << config.qlearning.box
                                                   << "', expected regions or task");
-  // The union of the start and target regions, widened by 10% of each range (the same box as
-  // autoland's projection_data=box), d_h and V_x from 0.
-  const Box& start = task.options().start_region;
-  const Box& target = task.options().target_region;
-  Eigen::VectorXd lower = AircraftStateToPaperUnits(start.lower.cwiseMin(target.lower));
-  Eigen::VectorXd upper = AircraftStateToPaperUnits(start.upper.cwiseMax(target.upper));
-  lower(dynamics::kDh) = 0.0;
-  const Eigen::VectorXd margin = 0.1 * (upper - lower);
-  lower -= margin;
-  upper += margin;
-  lower(dynamics::kDh) = 0.0;
-  lower(dynamics::kVx) = std::max(lower(dynamics::kVx), 0.0);
-  return Box(AircraftStateFromPaperUnits(lower), AircraftStateFromPaperUnits(upper));
+  return StartTargetHull(task);
 }
 
 nlohmann::json RunAutolandQLearning(const AutolandConfig& config, const std::string& out_dir,
