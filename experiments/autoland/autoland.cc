@@ -539,6 +539,17 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   results["integrator"] = config.integrator;
   results["eval_seed"] = config.eval_seed;
   results["seed"] = config.seed;
+  // The ablation table's columns (docs/ablation.md): training = everything before the
+  // evaluation except the projections; decision time = evaluation time per greedy step.
+  double training = 0.0;
+  for (const char* stage : {"backward_exploration", "value_fit", "combined_exploration"}) {
+    if (seconds.contains(stage)) training += seconds[stage].get<double>();
+  }
+  results["training_seconds"] = training;
+  long long steps = 0;
+  for (const dynamics::AutolandEpisode& e : episodes) steps += e.steps;
+  results["decision_seconds"] = steps > 0 ? seconds["evaluation"].get<double>() / steps : 0.0;
+  if (fit_info.contains("final_rmse")) results["fit_error"] = fit_info["final_rmse"];
 
   WriteEpisodeFiles(out_dir, episodes, baseline_names, baseline_episodes, config.traces);
   std::vector<Eigen::VectorXd> slices;
