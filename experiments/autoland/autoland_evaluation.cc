@@ -53,21 +53,8 @@ void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::Vector
   ProjectedValue q(*projection_, *value_function_, state);
   RbfNetwork local(value_function_->dim());
   if (local_neurons_ > 0 && value_function_->num_neurons() >= local_neurons_) {
-    // The successors of the action box's corners and centre span where this decision's
-    // successors lie (for the aircraft they are monotone in each action); twice that spread
-    // is the local region, and successors outside it still get the whole network.
-    const int m = bounds.dim();
-    Eigen::MatrixXd probes(m, (1 << m) + 1);
-    for (int c = 0; c < (1 << m); ++c) {
-      for (int i = 0; i < m; ++i) probes(i, c) = (c >> i) & 1 ? bounds.upper(i) : bounds.lower(i);
-    }
-    probes.col(1 << m) = 0.5 * (bounds.lower + bounds.upper);
-    Eigen::MatrixXd successors;
-    projection_->StepMany(state, probes, &successors);
-    if (successors.allFinite()) {
-      const Eigen::VectorXd low = successors.rowwise().minCoeff(), high = successors.rowwise().maxCoeff();
-      const Eigen::VectorXd pad = (high - low).cwiseMax(1e-9 * (1.0 + low.cwiseAbs().maxCoeff()));
-      const Box region(low - pad, high + pad);
+    Box region;
+    if (SuccessorRegion(*projection_, state, &region)) {
       local = LocalRbfNetwork(*value_function_, region);
       q.set_local(&local, region);
     }

@@ -23,6 +23,7 @@
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/dynamics/autoland.h"
 #include "vfa/learned_projection.h"
+#include "vfa/local_rbf_network.h"
 #include "vfa/projected_value.h"
 #include "vfa/random.h"
 #include "vfa/solvers/make_action_maximizer.h"
@@ -221,7 +222,14 @@ nlohmann::json CompareMaximizers(const CompareArgmaxConfig& config, const Dynami
   std::vector<std::string> last_message(m);
   for (int s = 0; s < n; ++s) {
     const DecisionState& d = states[s];
-    const ProjectedValue q(model, value_function, d.state);
+    ProjectedValue q(model, value_function, d.state);
+    // Large per-pattern value functions: the same values through a local truncated network.
+    RbfNetwork local(value_function.dim());
+    Box region;
+    if (value_function.num_neurons() >= 2000 && SuccessorRegion(model, d.state, &region)) {
+      local = LocalRbfNetwork(value_function, region);
+      q.set_local(&local, region);
+    }
     VFA_THROW_UNLESS(d.state.size() == model.state_size(),
                      "CompareMaximizers(): state " << s << " has size " << d.state.size()
                                                    << ", expected " << model.state_size());

@@ -45,4 +45,23 @@ RbfNetwork LocalRbfNetwork(const RbfNetwork& network, const Box& region, double 
   return local;
 }
 
+bool SuccessorRegion(const Dynamics& model, CRef state, Box* region) {
+  VFA_THROW_UNLESS(region != nullptr, "SuccessorRegion(): region is null");
+  const Box& bounds = model.action_bounds();
+  const int m = bounds.dim();
+  VFA_THROW_UNLESS(m < 16, "SuccessorRegion(): " << m << " action dimensions (2^m probes)");
+  Eigen::MatrixXd probes(m, (1 << m) + 1);
+  for (int c = 0; c < (1 << m); ++c) {
+    for (int i = 0; i < m; ++i) probes(i, c) = (c >> i) & 1 ? bounds.upper(i) : bounds.lower(i);
+  }
+  probes.col(1 << m) = 0.5 * (bounds.lower + bounds.upper);
+  Eigen::MatrixXd successors;
+  model.StepMany(state, probes, &successors);
+  if (!successors.allFinite()) return false;
+  const Eigen::VectorXd low = successors.rowwise().minCoeff(), high = successors.rowwise().maxCoeff();
+  const Eigen::VectorXd pad = (high - low).cwiseMax(1e-9 * (1.0 + low.cwiseAbs().maxCoeff()));
+  *region = Box(low - pad, high + pad);
+  return true;
+}
+
 }  // namespace vfa

@@ -105,5 +105,23 @@ TEST(LocalRbfNetworkTest, ProjectedValueWithALocalNetworkGivesTheSameActionValue
                std::invalid_argument);
 }
 
+TEST(LocalRbfNetworkTest, SuccessorRegionHoldsEverySuccessorOfAMonotoneModel) {
+  const Drift drift;
+  const Eigen::VectorXd z = Eigen::Vector3d(5.0, 5.0, 5.0);
+  Box region;
+  ASSERT_TRUE(SuccessorRegion(drift, z, &region));
+  // Successors z + a/10 for a in [-1, 1]: the corners span [4.9, 5.1], widened by 0.2 per side.
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(region.lower(k), 4.7, 1e-12);
+    EXPECT_NEAR(region.upper(k), 5.3, 1e-12);
+  }
+  Eigen::VectorXd next(3);
+  for (int j = 0; j <= 40; ++j) {
+    drift.Step(z, Eigen::VectorXd::Constant(1, -1.0 + j * 0.05), &next);
+    EXPECT_TRUE(region.Contains(next));
+  }
+  EXPECT_THROW(SuccessorRegion(drift, z, nullptr), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace vfa

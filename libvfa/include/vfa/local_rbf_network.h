@@ -5,6 +5,7 @@
 // and a value function with tens of thousands of narrow neurons on patterns spends nearly all its
 // time on neurons whose Gaussian factor there is below 1e-14.
 
+#include "vfa/dynamics.h"
 #include "vfa/rbf_network.h"
 #include "vfa/types.h"
 
@@ -19,5 +20,13 @@ namespace vfa {
 /// @throws std::invalid_argument on a region of the wrong size, an invalid region or
 /// cutoff_sigmas <= 0.
 RbfNetwork LocalRbfNetwork(const RbfNetwork& network, const Box& region, double cutoff_sigmas = 8.0);
+
+/// Where one greedy decision's successors lie: the bounding box of the successors of the action
+/// box's corners and centre, widened on each side by its own extent (a tiny floor for
+/// degenerate directions). For models whose successor is monotone in each action (the aircraft)
+/// it holds every successor; callers evaluate successors outside it with the whole network
+/// (ProjectedValue::set_local does), so it only affects speed. Returns false if a probe step
+/// failed (no region). @throws std::invalid_argument on a null output or a bad state.
+bool SuccessorRegion(const Dynamics& model, CRef state, Box* region);
 
 }  // namespace vfa
