@@ -23,7 +23,7 @@ if [ $quick = 1 ]; then
   # The default pipeline with smaller combined-exploration budgets.
   budget=(--set combined_rounds=2 --set combined_episodes=100)
   fitters=(--set rprop_epochs=100 --set ceres_iterations=5 --set max_seconds=5
-           --set fitters=rprop+,irprop+,lm,ceres-lm:cgnr)
+           --set fitters=rprop+,irprop+,rprop-lm,ceres-lm:cgnr)
   argmax_budget=(--set pattern_states=20 --set episode_states=10 --set start_states=10 --set repeats=1)
   qbins=4,6; qepisodes=(--set qlearning.episodes=20000)
 else

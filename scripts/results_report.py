@@ -107,11 +107,22 @@ def main():
     w("")
 
     w("## Fitting backends (`docs/fitter_comparison.md`)\n")
+    def fitters(name):
+        r = load(p(name, "results.json"))
+        out_rows = ["| fitter | iterations | s | held-out RMSE | training RMSE | time to training RMSE levels |",
+                    "|---|---|---|---|---|---|"]
+        for f in r["fitters"]:
+            levels = ", ".join(
+                f"{x['train_rmse']}: " + (f"{x['seconds']:.2f} s" if x["seconds"] is not None else "-")
+                for x in f.get("seconds_to_train_rmse", []))
+            out_rows.append(f"| {f['fitter']} | {f['iterations']} | {f['seconds']:.2f} | "
+                            f"{f['test_rmse']:.4g} | {f['train_rmse']:.4g} | {levels} |")
+        return "\n".join(out_rows) + f"\n\n(initial held-out RMSE {r.get('initial_test_rmse', '-')})\n"
     w(f"The issue's smooth 5-D target: `vfa compare-fitters --out {out}/compare-fitters`\n")
-    w(csv_table(p("compare-fitters", "comparison.csv")))
+    w(fitters("compare-fitters"))
     w(f"Autoland value-function patterns: `vfa compare-fitters --set problem=patterns "
       f"--set patterns_file={out}/autoland/patterns.csv`\n")
-    w(csv_table(p("compare-fitters-autoland", "comparison.csv")))
+    w(fitters("compare-fitters-autoland"))
 
     w("## Choosing the action (`docs/action_selection.md`)\n")
     w(f"`vfa compare-argmax --load {out}/autoland`: the maximisers on decision states of the "
@@ -137,7 +148,7 @@ def main():
         ("exploration", "backward vs forward vs combined vs bidirectional exploration"),
         ("argmax", "the argmax inside the method"),
         ("gamma", "the discount gamma"),
-        ("value-function", "an untrained neuron per pattern (epochs=0) vs 300 trained neurons"),
+        ("value-function", "300 neurons placed on patterns: untrained (epochs=0) vs trained (epochs=100)"),
         ("fitter", "the value-function trainer (the paper's fitted network)"),
         ("qlearning", "the discretised Q-learning baseline of eq. 13 (`docs/q_learning.md`)"),
     ]
