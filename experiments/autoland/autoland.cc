@@ -606,12 +606,7 @@ std::string AutolandSummaryText(const nlohmann::json& r) {
   std::snprintf(line, sizeof(line), "mean steps %.1f, neurons %d, patterns %d\n",
                 r["mean_steps"].get<double>(), r["neurons"].get<int>(), r["patterns"].get<int>());
   out << line;
-  out << "stage times [s]:";
-  for (const auto& [k, v] : r["seconds"].items()) {
-    std::snprintf(line, sizeof(line), " %s %.1f", k.c_str(), v.get<double>());
-    out << line;
-  }
-  out << "\n";
+  out << StageTimesLine(r["seconds"]);
   return out.str();
 }
 

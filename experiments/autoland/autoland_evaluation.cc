@@ -162,6 +162,16 @@ std::string SuccessRateLine(const std::string& name, const nlohmann::json& s) {
   return text + "\n";
 }
 
+std::string StageTimesLine(const nlohmann::json& seconds) {
+  std::string text = "stage times [s]:";
+  char item[128];
+  for (const auto& [k, v] : seconds.items()) {
+    std::snprintf(item, sizeof(item), " %s %.1f", k.c_str(), v.get<double>());
+    text += item;
+  }
+  return text + "\n";
+}
+
 nlohmann::json EpisodeStatistics(const std::vector<dynamics::AutolandEpisode>& episodes) {
   const int runs = static_cast<int>(episodes.size());
   nlohmann::json outcomes = nlohmann::json::object();

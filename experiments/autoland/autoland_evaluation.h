@@ -84,6 +84,9 @@ nlohmann::json FlyBaselines(const dynamics::AircraftDynamics& truth,
 /// EpisodeStatistics block.
 std::string SuccessRateLine(const std::string& name, const nlohmann::json& statistics);
 
+/// "stage times [s]: NAME T ..." for a results.json `seconds` object, with a newline.
+std::string StageTimesLine(const nlohmann::json& seconds);
+
 /// success_rate, successes, runs, ci95_low/high, outcomes (every ending), mean_steps, steps of
 /// landed episodes, and touchdown statistics (mean/min/max per state component, paper units).
 nlohmann::json EpisodeStatistics(const std::vector<dynamics::AutolandEpisode>& episodes);

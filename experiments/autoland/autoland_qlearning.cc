@@ -306,12 +306,7 @@ std::string AutolandQLearningSummaryText(const nlohmann::json& r) {
     out << "baselines on the same starts:\n";
     for (const auto& [name, s] : r["baselines"].items()) out << SuccessRateLine(name.c_str(), s);
   }
-  out << "stage times [s]:";
-  for (const auto& [k, v] : r["seconds"].items()) {
-    std::snprintf(line, sizeof(line), " %s %.1f", k.c_str(), v.get<double>());
-    out << line;
-  }
-  out << "\n";
+  out << StageTimesLine(r["seconds"]);
   return out.str();
 }
 
