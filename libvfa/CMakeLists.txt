@@ -1,3 +1,4 @@
+find_package(Threads REQUIRED)
 vfa_add_library(core
   SOURCES
     src/action_maximizer.cc
@@ -10,6 +11,7 @@ vfa_add_library(core
     src/mlp.cc
     src/mlp_fit_objective.cc
     src/mlp_io.cc
+    src/pattern_value_iteration.cc
     src/projection_network.cc
     src/local_rbf_network.cc
     src/q_learning.cc
@@ -26,7 +28,8 @@ vfa_add_library(core
     src/transition_dataset.cc
     src/types.cc
     src/uniform_grid.cc
-  PUBLIC_DEPS Eigen3::Eigen)
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS Threads::Threads)
 
 configure_file(include/vfa/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/vfa/version.h @ONLY)
 target_include_directories(vfa_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)

@@ -23,7 +23,9 @@
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/forward_exploration.h"
 #include "vfa/learned_projection.h"
+#include "vfa/pattern_value_iteration.h"
 #include "vfa/rbf_fitter.h"
+#include "vfa/solvers/candidate_set_maximizer.h"
 #include "vfa/solvers/make_action_maximizer.h"
 #include "vfa/solvers/make_trainer.h"
 #include "vfa/structure_adaptation.h"
@@ -252,7 +254,8 @@ void AddFailurePatterns(const AutolandConfig& config, const dynamics::AutolandTa
 }
 
 // Stage 3: neurons on patterns, RbfFitter (merge/prune/insert) with the named trainer.
-RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns& all,
+RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                            const Dynamics* forward, const LabelledPatterns& all,
                             nlohmann::json* info) {
   if (all.size() == 0) {
     // Nothing to fit (e.g. forward exploration that never landed): V = 0 everywhere, so the
@@ -284,18 +287,65 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const LabelledPatterns
   placement.count = std::min(config.neurons, count);
   placement.sigma = config.sigma;
   PlaceNeuronsOnPatterns(placement, points, targets, &network);
+  nlohmann::json iteration_info;
+  if (config.epochs == 0 && config.value_iteration > 0) {
+    PatternValueIteration::Options vi;
+    vi.gamma = config.gamma;
+    vi.max_sweeps = config.value_iteration;
+    vi.threads = config.threads;
+    vi.cutoff_sigmas = config.value_iteration_cutoff;
+    vi.normalized = config.value_average == "normalized";
+    vi.density_floor = config.value_floor;
+    const Eigen::MatrixXd actions =
+        solvers::CandidateSetMaximizer({solvers::CandidateSetMaximizer::Generator::kGrid,
+                                        config.value_iteration_actions})
+            .Candidates(forward->action_bounds(), nullptr);
+    std::vector<int> levels(count);
+    for (int j = 0; j < count; ++j) levels[j] = all.steps(index[j]);
+    auto terminal = [&task](CRef z, double* reward) {
+      const dynamics::AutolandOutcome outcome = task.Classify(z, 1);
+      *reward = outcome == dynamics::AutolandOutcome::kLanded ? 1.0 : 0.0;
+      return outcome != dynamics::AutolandOutcome::kInFlight;
+    };
+    Eigen::VectorXd values = targets;
+    const PatternValueIteration::Summary s =
+        PatternValueIteration(vi).Run(*forward, actions, terminal, points, levels, &values,
+                                      &network);
+    std::fprintf(stderr, "[3/5] value iteration: %s\n", s.BriefReport().c_str());
+    iteration_info = {{"report", s.BriefReport()}, {"sweeps", s.sweeps},
+                      {"max_change", s.max_change}, {"converged", s.converged},
+                      {"mean_value_before", s.mean_value_before},
+                      {"mean_value_after", s.mean_value_after},
+                      {"terminal_successors", s.terminal_successors},
+                      {"rewarded_successors", s.rewarded_successors},
+                      {"mean_neighbours", s.mean_neighbours}};
+    targets = values;  // the RMSE below is against the backed-up values
+  } else if (config.epochs == 0 && config.value_weights == "density") {
+    // With w_i = y_i / D_i a crowd of patterns with equal labels sums to about that label
+    // instead of growing with their number.
+    const Eigen::VectorXd density = NeuronDensity(network, points);
+    network = RbfNetwork(5, RbfShapeFromString(config.shape));
+    network.set_input_scaling(PatternScalingBox(points));
+    PlaceNeuronsOnPatterns(placement, points, targets.cwiseQuotient(density), &network);
+  }
   if (config.epochs == 0) {
-    // No training: the neurons on the patterns are the value function (w_i = V of the pattern,
-    // theta_i = 0), a sum of Gaussian attractors.
+    // No training: the neurons on the patterns are the value function (theta_i = 0, w_i = the
+    // label or the density-weighted label), a sum of Gaussian attractors.
     Eigen::VectorXd values;
     network.EvaluateBatch(points, &values);
+    if (config.greedy_density_floor() > 0.0) {
+      values = values.cwiseQuotient(
+          NeuronDensity(network, points).cwiseMax(config.greedy_density_floor()));
+    }
     const double rmse = std::sqrt((values - targets).squaredNorm() / std::max(1, count));
     std::fprintf(stderr, "[3/5] value function: %d neurons on %d patterns, no training, RMSE %g\n",
                  network.num_neurons(), count, rmse);
     *info = {{"patterns", count}, {"fitter", "none (epochs=0)"},
              {"initial_neurons", network.num_neurons()}, {"neurons", network.num_neurons()},
              {"initial_rmse", rmse}, {"final_rmse", rmse}, {"epochs", 0},
+             {"value_weights", config.value_weights},
              {"report", "neurons on patterns, no training"}};
+    if (!iteration_info.is_null()) (*info)["value_iteration"] = iteration_info;
     return network;
   }
   solvers::TrainerSettings settings;
@@ -412,6 +462,18 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "record_every is " << record_every << ", expected >= 1";
   } else if (max_patterns < 1 || neurons < 1 || epochs < 0 || rounds < 1 || max_neurons < 1) {
     out << "max_patterns, neurons, rounds and max_neurons must be >= 1, epochs >= 0";
+  } else if (!one_of(value_weights, {"label", "density"})) {
+    out << "value_weights is '" << value_weights << "', expected label or density";
+  } else if (!one_of(value_average, {"sum", "normalized"}) || !(value_floor > 0)) {
+    out << "value_average is '" << value_average << "', expected sum or normalized, and "
+        << "value_floor must be > 0";
+  } else if (value_average == "normalized" && (epochs != 0 || value_weights != "label")) {
+    out << "value_average=normalized needs epochs=0 and value_weights=label";
+  } else if (value_iteration < 0 || value_iteration_actions < 1 || !(value_iteration_cutoff > 0)) {
+    out << "value_iteration must be >= 0, value_iteration_actions >= 1 and "
+           "value_iteration_cutoff > 0";
+  } else if (value_iteration > 0 && (epochs != 0 || neurons < max_patterns)) {
+    out << "value_iteration needs epochs=0 and neurons >= max_patterns (one neuron per pattern)";
   } else if (shape != "isotropic" && shape != "diagonal") {
     out << "shape is '" << shape << "', expected isotropic or diagonal";
   } else if (!(sigma > 0) || !(insert_sigma > 0)) {
@@ -487,12 +549,13 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     AddFailurePatterns(config, task, &patterns, &backward_info);
     seconds["backward_exploration"] = Seconds(t0);
     t0 = Clock::now();
-    value_function = std::make_shared<RbfNetwork>(FitValueFunction(config, patterns, &fit_info));
+    value_function = std::make_shared<RbfNetwork>(
+        FitValueFunction(config, task, projections.forward.get(), patterns, &fit_info));
     seconds["value_fit"] = Seconds(t0);
     if (config.exploration == "combined") {
       t0 = Clock::now();
-      auto refit = [&config](const LabelledPatterns& all, nlohmann::json* info) {
-        return FitValueFunction(config, all, info);
+      auto refit = [&](const LabelledPatterns& all, nlohmann::json* info) {
+        return FitValueFunction(config, task, projections.forward.get(), all, info);
       };
       results_combined = CombineExploration(config, task, projections.forward, refit, &patterns,
                                             &value_function, &fit_info);
@@ -510,7 +573,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
       dynamics::MakeAircraftDynamics(config.integrator);
   const std::vector<Eigen::VectorXd> starts = EvaluationStarts(task, config.runs, config.eval_seed);
   const GreedyController greedy(projections.forward, value_function, config.argmax,
-                                config.local_neurons);
+                                config.local_neurons, config.greedy_density_floor());
   const std::vector<dynamics::AutolandEpisode> episodes =
       FlyEpisodes(*truth, task, greedy, starts, config.eval_seed, config.threads, config.traces,
                   "greedy");

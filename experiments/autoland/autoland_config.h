@@ -79,6 +79,22 @@ struct AutolandConfig {
   /// w = its label is V, a sum of narrow Gaussian attractors (docs/autoland.md: the fitted
   /// 300-neuron network, epochs=100 neurons=300 sigma=0.08 max_patterns=5000, lands none).
   int epochs = 0;
+  /// With epochs=0, each neuron's weight: `label` (w_i = its pattern's label) or `density`
+  /// (w_i = label / D_i, D_i = the sum of all unit neurons at pattern i, so V at a pattern is
+  /// about its label however many patterns crowd around it; docs/autoland.md).
+  std::string value_weights = "label";
+  /// With epochs=0: Gauss-Seidel sweeps of value iteration over the patterns with P+ and the
+  /// task's endings (vfa::PatternValueIteration; 0 = none, the paper's labels as they are).
+  int value_iteration = 0;
+  int value_iteration_actions = 40;  ///< Grid candidates of the backups (the greedy's grid-40).
+  double value_iteration_cutoff = 5.0;  ///< Neighbours within this many widths enter a backup.
+  /// How V is read off the neurons: `sum` (V = sum_i w_i g_i, the paper's network) or
+  /// `normalized` (V = sum_i w_i g_i / max(value_floor, sum_i g_i), an average of the pattern
+  /// values where they crowd, the plain sum where they are sparse; vfa::PatternValueIteration).
+  std::string value_average = "sum";
+  double value_floor = 1.0;       ///< value_average=normalized: density where averaging starts.
+  /// The density floor GreedyController takes: value_floor if normalized, else 0 (a plain sum).
+  double greedy_density_floor() const { return value_average == "normalized" ? value_floor : 0.0; }
   int rounds = 3;                 ///< Train / merge / prune / insert rounds.
   double insert_sigma = 0.05;
   int max_neurons = 800;
@@ -177,6 +193,20 @@ struct AutolandConfig {
     a->Visit("epochs", &epochs,
              "trainer iterations per structure-adaptation round (0 = no training: the neurons "
              "placed on the patterns are V)");
+    a->Visit("value_weights", &value_weights,
+             "epochs=0: neuron weights = the labels (label) or the labels divided by the local "
+             "density of patterns (density)");
+    a->Visit("value_iteration", &value_iteration,
+             "epochs=0: sweeps of value iteration over the patterns with P+ (0 = none)");
+    a->Visit("value_iteration_actions", &value_iteration_actions,
+             "value_iteration: grid candidates per backup");
+    a->Visit("value_iteration_cutoff", &value_iteration_cutoff,
+             "value_iteration: neurons within this many widths of the successors enter a backup");
+    a->Visit("value_average", &value_average,
+             "V from the neurons: sum (the paper) or normalized (sum_i w_i g_i / "
+             "max(value_floor, sum_i g_i))");
+    a->Visit("value_floor", &value_floor,
+             "value_average=normalized: the neuron density from which V is an average");
     a->Visit("rounds", &rounds, "train/merge/prune/insert rounds");
     a->Visit("insert_sigma", &insert_sigma, "width of inserted neurons");
     a->Visit("max_neurons", &max_neurons, "never insert beyond this many neurons");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <mutex>
@@ -14,6 +15,7 @@
 #include "vfa/assert.h"
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/local_rbf_network.h"
+#include "vfa/pattern_value_iteration.h"
 #include "vfa/projected_value.h"
 #include "vfa/random.h"
 #include "vfa/solvers/make_action_maximizer.h"
@@ -21,16 +23,59 @@
 
 namespace vfa::experiments {
 
+namespace {
+
+// q(a) = N(P+(z, a)) / max(floor, D(P+(z, a))) from the two projected networks.
+class NormalizedProjectedValue final : public ActionValue {
+ public:
+  NormalizedProjectedValue(const ActionValue& numerator, const ActionValue& density, double floor)
+      : numerator_(numerator), density_(density), floor_(floor) {}
+  const Box& action_bounds() const override { return numerator_.action_bounds(); }
+
+ private:
+  void DoValues(const Eigen::MatrixXd& actions, Eigen::VectorXd* values) const override {
+    Eigen::VectorXd mass;
+    numerator_.Values(actions, values);
+    density_.Values(actions, &mass);
+    *values = values->cwiseQuotient(mass.cwiseMax(floor_));
+  }
+  bool DoHasGradient() const override { return numerator_.has_gradient(); }
+  bool DoValueAndGradient(CRef action, double* value, Eigen::VectorXd* gradient) const override {
+    double n = 0.0, d = 0.0;
+    Eigen::VectorXd gn, gd;
+    if (!numerator_.ValueAndGradient(action, &n, &gn) || !density_.ValueAndGradient(action, &d, &gd)) {
+      return false;
+    }
+    if (d <= floor_) {
+      *value = n / floor_;
+      *gradient = gn / floor_;
+    } else {
+      *value = n / d;
+      *gradient = (gn * d - n * gd) / (d * d);
+    }
+    return true;
+  }
+  const ActionValue& numerator_;
+  const ActionValue& density_;
+  double floor_;
+};
+
+}  // namespace
+
 GreedyController::GreedyController(std::shared_ptr<const Dynamics> projection,
                                    std::shared_ptr<const RbfNetwork> value_function,
-                                   std::string argmax, int local_neurons)
+                                   std::string argmax, int local_neurons, double density_floor)
     : AircraftController(projection ? projection->action_bounds() : Box()),
       projection_(std::move(projection)),
       value_function_(std::move(value_function)),
+      density_floor_(density_floor),
       argmax_name_(std::move(argmax)),
       local_neurons_(local_neurons) {
   VFA_THROW_UNLESS(projection_ != nullptr && value_function_ != nullptr,
                    "GreedyController(): null projection or value function");
+  VFA_THROW_UNLESS(density_floor_ >= 0.0 && std::isfinite(density_floor_),
+                   "GreedyController(): density_floor is " << density_floor_ << ", expected >= 0");
+  if (density_floor_ > 0.0) density_ = std::make_shared<RbfNetwork>(DensityNetwork(*value_function_));
   VFA_THROW_UNLESS(value_function_->dim() == projection_->state_size(),
                    "GreedyController(): the value function has dimension "
                        << value_function_->dim() << ", the state has " << projection_->state_size());
@@ -43,23 +88,35 @@ void GreedyController::Reset() {
 }
 
 std::unique_ptr<dynamics::AircraftController> GreedyController::Clone() const {
-  return std::make_unique<GreedyController>(std::shared_ptr<const Dynamics>(projection_->Clone()),
-                                            value_function_, argmax_name_, local_neurons_);
+  auto copy = std::make_unique<GreedyController>(std::shared_ptr<const Dynamics>(projection_->Clone()),
+                                                 value_function_, argmax_name_, local_neurons_);
+  copy->density_ = density_;  // shared, not rebuilt per clone
+  copy->density_floor_ = density_floor_;
+  return copy;
 }
 
 void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::VectorXd* action) {
   const Box& bounds = action_bounds();
   if (!has_previous_) previous_ = 0.5 * (bounds.lower + bounds.upper);
   ProjectedValue q(*projection_, *value_function_, state);
-  RbfNetwork local(value_function_->dim());
+  RbfNetwork local(value_function_->dim()), local_density(value_function_->dim());
+  std::unique_ptr<ProjectedValue> mass;
+  if (density_ != nullptr) mass = std::make_unique<ProjectedValue>(*projection_, *density_, state);
   if (local_neurons_ > 0 && value_function_->num_neurons() >= local_neurons_) {
     Box region;
     if (SuccessorRegion(*projection_, state, &region)) {
       local = LocalRbfNetwork(*value_function_, region);
       q.set_local(&local, region);
+      if (mass != nullptr) {
+        local_density = LocalRbfNetwork(*density_, region);
+        mass->set_local(&local_density, region);
+      }
     }
   }
-  const ActionChoice choice = argmax_->Maximize(q, has_previous_ ? &previous_ : nullptr);
+  std::unique_ptr<NormalizedProjectedValue> normalized;
+  if (mass != nullptr) normalized = std::make_unique<NormalizedProjectedValue>(q, *mass, density_floor_);
+  const ActionValue& value = normalized ? static_cast<const ActionValue&>(*normalized) : q;
+  const ActionChoice choice = argmax_->Maximize(value, has_previous_ ? &previous_ : nullptr);
   if (choice.ok) {
     *action = choice.action;
   } else {

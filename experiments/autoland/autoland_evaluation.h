@@ -31,9 +31,12 @@ class GreedyController final : public dynamics::AircraftController {
   /// LocalRbfNetwork over a box around the successors of the action bounds' corners and centre
   /// (twice their spread; successors outside it use the whole network), which gives the same
   /// values to ~1e-14 and is much faster for value functions of many narrow neurons.
+  /// With `density_floor` > 0 the value is the floored average
+  /// value_function(z) / max(density_floor, D(z)), D = DensityNetwork(value_function) (the
+  /// `value_average=normalized` reading of vfa::PatternValueIteration), else value_function(z).
   GreedyController(std::shared_ptr<const Dynamics> projection,
                    std::shared_ptr<const RbfNetwork> value_function, std::string argmax,
-                   int local_neurons = 0);
+                   int local_neurons = 0, double density_floor = 0.0);
   std::string name() const override { return "greedy"; }
   void Reset() override;
   std::unique_ptr<dynamics::AircraftController> Clone() const override;
@@ -44,6 +47,8 @@ class GreedyController final : public dynamics::AircraftController {
 
   std::shared_ptr<const Dynamics> projection_;  // Clone()d per controller (thread safety).
   std::shared_ptr<const RbfNetwork> value_function_;
+  std::shared_ptr<const RbfNetwork> density_;  // Null unless density_floor_ > 0.
+  double density_floor_ = 0.0;
   std::string argmax_name_;
   int local_neurons_ = 0;
   std::unique_ptr<ActionMaximizer> argmax_;

@@ -1,0 +1,207 @@
+#include "vfa/pattern_value_iteration.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "vfa/structure_adaptation.h"
+
+namespace vfa {
+namespace {
+
+// x+ = x + a on a line; the episode ends with reward 1 when x+ <= 0.5 (the goal), with 0 when
+// x+ > 10.5 (off the end).
+class Line final : public Dynamics {
+ public:
+  Line() : Dynamics(1, 1, 1.0, Box(Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Ones(1))) {}
+  std::unique_ptr<Dynamics> Clone() const override { return std::make_unique<Line>(); }
+
+ private:
+  void DoStep(CRef state, CRef action, Eigen::VectorXd* next) const override {
+    *next = state + action;
+  }
+};
+
+bool LineEnding(CRef z, double* reward) {
+  if (z(0) <= 0.5) {
+    *reward = 1.0;
+    return true;
+  }
+  if (z(0) > 10.5) {
+    *reward = 0.0;
+    return true;
+  }
+  return false;
+}
+
+struct Problem {
+  Eigen::MatrixXd states;
+  Eigen::MatrixXd actions;
+  std::vector<int> levels;
+  RbfNetwork network{1};
+};
+
+// Patterns on x = 1 .. 10, neurons of width `sigma` (feature space: [1, 10] -> [0, 1]).
+Problem MakeLine(double sigma, RbfNetwork::Shape shape = RbfNetwork::Shape::kIsotropic) {
+  Problem p;
+  p.states.resize(1, 10);
+  for (int j = 0; j < 10; ++j) p.states(0, j) = j + 1.0;
+  p.actions.resize(1, 3);
+  p.actions << -1.0, 0.0, 1.0;
+  p.levels.assign(10, 0);
+  p.network = RbfNetwork(1, shape);
+  p.network.set_input_scaling(Box(Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, 10.0)));
+  NeuronPlacement placement;
+  placement.count = 10;
+  placement.sigma = sigma;
+  PlaceNeuronsOnPatterns(placement, p.states, Eigen::VectorXd::Zero(10), &p.network);
+  return p;
+}
+
+TEST(PatternValueIterationTest, SeparatedPatternsGetGammaToTheStepsToGo) {
+  // Neurons 0.111 apart with width 0.01: each pattern sees only itself, so V(k) = gamma^(k-1).
+  Problem p = MakeLine(0.01);
+  PatternValueIteration::Options options;
+  options.normalized = false;
+  options.gamma = 0.9;
+  options.max_sweeps = 20;
+  options.tolerance = 1e-12;
+  Eigen::VectorXd values = Eigen::VectorXd::Zero(10);
+  const auto summary = PatternValueIteration(options).Run(Line(), p.actions, LineEnding, p.states,
+                                                          p.levels, &values, &p.network);
+  for (int j = 0; j < 10; ++j) {
+    EXPECT_NEAR(values(j), std::pow(0.9, j), 1e-12) << "x = " << j + 1;
+    // The network carries the values: w_i = V_i / D_i with D_i = 1 here.
+    EXPECT_NEAR(p.network.Evaluate(p.states.col(j)), std::pow(0.9, j), 1e-9);
+  }
+  EXPECT_TRUE(summary.converged);
+  // Jacobi-like (one level): the goal's value travels one pattern per sweep, 9 to reach x = 10.
+  EXPECT_GE(summary.sweeps, 10);
+  EXPECT_EQ(summary.terminal_successors, 2);  // x = 1 with a = -1, x = 10 with a = +1
+  EXPECT_EQ(summary.rewarded_successors, 1);
+}
+
+TEST(PatternValueIterationTest, LevelsInStepOrderConvergeInOneSweep) {
+  Problem p = MakeLine(0.01);
+  for (int j = 0; j < 10; ++j) p.levels[j] = j;  // steps to go
+  PatternValueIteration::Options options;
+  options.gamma = 0.9;
+  options.max_sweeps = 1;
+  Eigen::VectorXd values = Eigen::VectorXd::Zero(10);
+  PatternValueIteration(options).Run(Line(), p.actions, LineEnding, p.states, p.levels, &values,
+                                     &p.network);
+  // Normalised (the default): a lone neuron's centre has D = 1 = the floor, so V = its value.
+  for (int j = 0; j < 10; ++j) EXPECT_NEAR(values(j), std::pow(0.9, j), 1e-12);
+  // The network holds the values themselves (w_i = V_i).
+  for (int j = 0; j < 10; ++j) EXPECT_NEAR(p.network.weight(j), values(j), 1e-15);
+}
+
+TEST(PatternValueIterationTest, OverlappingNeuronsDiagonalEqualsIsotropicAndThreadsAgree) {
+  // Wide neurons overlap, so the normalised average and the vectorised isotropic path matter;
+  // a diagonal network with the same widths takes the plain loop.
+  PatternValueIteration::Options options;
+  options.gamma = 0.95;
+  options.max_sweeps = 500;
+  options.tolerance = 1e-13;
+  options.cutoff_sigmas = 12.0;  // no truncation (exp(-72)), so the fixed point is exact
+  Eigen::VectorXd iso_values = Eigen::VectorXd::Zero(10), diag_values = iso_values;
+  Problem iso = MakeLine(0.15), diag = MakeLine(0.15, RbfNetwork::Shape::kDiagonal);
+  const auto summary = PatternValueIteration(options).Run(Line(), iso.actions, LineEnding,
+                                                          iso.states, iso.levels, &iso_values,
+                                                          &iso.network);
+  EXPECT_TRUE(summary.converged) << summary.BriefReport();
+  // A contraction: far fewer sweeps than the 500 allowed.
+  EXPECT_LT(summary.sweeps, 400) << summary.BriefReport();
+  options.threads = 2;
+  PatternValueIteration(options).Run(Line(), diag.actions, LineEnding, diag.states, diag.levels,
+                                     &diag_values, &diag.network);
+  EXPECT_LT((iso_values - diag_values).cwiseAbs().maxCoeff(), 1e-12);
+  // Values fall with the distance to the goal, and each one is a backup of its successors:
+  // V_j = max_a gamma V(x_j + a) with V the network (density-weighted).
+  for (int j = 1; j < 10; ++j) EXPECT_LT(iso_values(j), iso_values(j - 1));
+  const RbfNetwork density = DensityNetwork(iso.network);
+  for (int j = 1; j < 10; ++j) {
+    double best = 0.0;
+    for (double a : {-1.0, 0.0, 1.0}) {
+      const Eigen::VectorXd x = Eigen::VectorXd::Constant(1, j + 1.0 + a);
+      const double v = iso.network.Evaluate(x) / std::max(options.density_floor, density.Evaluate(x));
+      best = std::max(best, x(0) > 10.5 ? 0.0 : 0.95 * v);
+    }
+    EXPECT_NEAR(iso_values(j), std::min(best, 1.0), 1e-9) << "x = " << j + 1;
+  }
+  options.threads = 1;
+  Eigen::VectorXd one_thread = Eigen::VectorXd::Zero(10);
+  Problem again = MakeLine(0.15);
+  PatternValueIteration(options).Run(Line(), again.actions, LineEnding, again.states,
+                                     again.levels, &one_thread, &again.network);
+  options.threads = 2;
+  Eigen::VectorXd two_threads = Eigen::VectorXd::Zero(10);
+  Problem again2 = MakeLine(0.15);
+  PatternValueIteration(options).Run(Line(), again2.actions, LineEnding, again2.states,
+                                     again2.levels, &two_threads, &again2.network);
+  EXPECT_EQ(one_thread, two_threads);
+}
+
+TEST(PatternValueIterationTest, EndingPatternsKeepTheirReward) {
+  Problem p = MakeLine(0.01);
+  p.states(0, 0) = 0.25;  // the first pattern is a goal state itself
+  p.network = RbfNetwork(1);
+  p.network.set_input_scaling(Box(Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 10.0)));
+  NeuronPlacement placement;
+  placement.count = 10;
+  placement.sigma = 0.01;
+  PlaceNeuronsOnPatterns(placement, p.states, Eigen::VectorXd::Zero(10), &p.network);
+  Eigen::VectorXd values = Eigen::VectorXd::Zero(10);
+  const auto summary = PatternValueIteration().Run(Line(), p.actions, LineEnding, p.states,
+                                                   p.levels, &values, &p.network);
+  EXPECT_EQ(summary.terminal_patterns, 1);
+  EXPECT_EQ(values(0), 1.0);
+}
+
+TEST(PatternValueIterationTest, NeuronDensityCountsCrowding) {
+  RbfNetwork network(1);
+  for (int i = 0; i < 3; ++i) network.AddNeuron(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1), 7.0, 0.5);
+  network.AddNeuron(Eigen::VectorXd::Constant(1, 100.0), Eigen::VectorXd::Ones(1), 1.0, 0.0);
+  Eigen::MatrixXd points(1, 2);
+  points << 0.0, 1.0;
+  const Eigen::VectorXd density = NeuronDensity(network, points);
+  EXPECT_NEAR(density(0), 3.0, 1e-12);
+  EXPECT_NEAR(density(1), 3.0 * std::exp(-0.5), 1e-12);
+}
+
+TEST(PatternValueIterationTest, BadInputIsRejectedNamingTheProblem) {
+  Problem p = MakeLine(0.01);
+  Eigen::VectorXd values = Eigen::VectorXd::Zero(10);
+  const PatternValueIteration vi;
+  auto expect_throw = [](auto&& call, const char* needle) {
+    try {
+      call();
+      ADD_FAILURE() << "no exception, expected one mentioning " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  Eigen::VectorXd short_values = Eigen::VectorXd::Zero(9);
+  expect_throw([&] { vi.Run(Line(), p.actions, LineEnding, p.states, p.levels, &short_values, &p.network); },
+               "values");
+  expect_throw([&] { vi.Run(Line(), p.actions, LineEnding, p.states, p.levels, nullptr, &p.network); },
+               "null");
+  Eigen::VectorXd nan_values = values;
+  nan_values(3) = std::nan("");
+  expect_throw([&] { vi.Run(Line(), p.actions, LineEnding, p.states, p.levels, &nan_values, &p.network); },
+               "finite");
+  RbfNetwork thresholded = p.network;
+  thresholded.AddNeuron(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1), 1.0, 0.0);
+  expect_throw([&] { vi.Run(Line(), p.actions, LineEnding, p.states, p.levels, &values, &thresholded); },
+               "neurons");
+  Eigen::MatrixXd moved = p.states;
+  moved(0, 4) += 0.5;
+  expect_throw([&] { vi.Run(Line(), p.actions, LineEnding, moved, p.levels, &values, &p.network); },
+               "not on state 4");
+  PatternValueIteration::Options bad;
+  bad.gamma = 1.5;
+  expect_throw([&] { PatternValueIteration{bad}; }, "gamma");
+}
+
+}  // namespace
+}  // namespace vfa
