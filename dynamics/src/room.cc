@@ -36,6 +36,21 @@ ClosestApproach ComputeClosestApproach(const Eigen::Vector2d& a0, const Eigen::V
   return {(r0 + tau * v).norm(), tau};
 }
 
+std::string ToString(ObstacleMotion value) {
+  return value == ObstacleMotion::kStop ? "stop" : "retarget";
+}
+
+bool FromString(std::string_view name, ObstacleMotion* value) {
+  if (name == "retarget") {
+    *value = ObstacleMotion::kRetarget;
+  } else if (name == "stop") {
+    *value = ObstacleMotion::kStop;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 std::string ToString(RoomOutcome value) { return kRoomOutcomeNames[static_cast<int>(value)]; }
 
 bool FromString(std::string_view name, RoomOutcome* value) {
@@ -65,6 +80,10 @@ bool Room::Options::IsValid(std::string* error) const {
     out << "goal_radius must be > 0, min_start_goal_distance and start_clearance >= 0";
   } else if (max_steps < 1) {
     out << "max_steps is " << max_steps << ", expected >= 1";
+  } else if (obstacle_motion != ObstacleMotion::kRetarget &&
+             obstacle_motion != ObstacleMotion::kStop) {
+    out << "obstacle_motion is " << static_cast<int>(obstacle_motion)
+        << ", expected retarget or stop";
   } else {
     return true;
   }
@@ -169,7 +188,8 @@ RoomOutcome Room::Step(double turn, std::mt19937_64* rng) {
       const double distance = to_target.norm();
       if (distance <= options_.step_length) {
         end = targets_[i];
-        targets_[i] = RandomInside(rng);  // A new target when reached.
+        // A new target when reached; under kStop the target stays, so the obstacle stands on it.
+        if (options_.obstacle_motion == ObstacleMotion::kRetarget) targets_[i] = RandomInside(rng);
       } else {
         end = start + to_target * (options_.step_length / distance);
       }

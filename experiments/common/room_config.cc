@@ -37,6 +37,7 @@ RoomConfig::RoomConfig() {
   start_clearance = o.start_clearance;
   max_steps = o.max_steps;
   collisions = o.continuous_collisions ? "continuous" : "endpoint";
+  obstacle_motion = ToString(o.obstacle_motion);
 }
 
 namespace {
@@ -57,6 +58,7 @@ dynamics::Room::Options Convert(const RoomConfig& c, bool moving) {
   o.start_clearance = c.start_clearance;
   o.max_steps = c.max_steps;
   o.continuous_collisions = c.collisions != "endpoint";
+  dynamics::FromString(c.obstacle_motion, &o.obstacle_motion);  // validated by IsValid
   return o;
 }
 }  // namespace
@@ -66,6 +68,13 @@ bool RoomConfig::IsValid(std::string* error) const {
   if (collisions != "continuous" && collisions != "endpoint") {
     if (error != nullptr) {
       *error = "room: collisions is '" + collisions + "', expected continuous or endpoint";
+    }
+    return false;
+  }
+  dynamics::ObstacleMotion motion;
+  if (!dynamics::FromString(obstacle_motion, &motion)) {
+    if (error != nullptr) {
+      *error = "room: obstacle_motion is '" + obstacle_motion + "', expected retarget or stop";
     }
     return false;
   }

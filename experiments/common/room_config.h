@@ -29,6 +29,7 @@ struct RoomConfig {
   double start_clearance = 0;
   int max_steps = 0;
   std::string collisions;  ///< continuous | endpoint (Room::Options::continuous_collisions).
+  std::string obstacle_motion;  ///< retarget | stop (Room::Options::obstacle_motion).
 
   RoomConfig();  ///< The library's defaults (the paper's room).
 
@@ -50,6 +51,9 @@ struct RoomConfig {
     a->Visit("collisions", &collisions,
              "collision check: continuous (over the cycle, default) or endpoint (end positions "
              "only, a diagnostic variant)");
+    a->Visit("obstacle_motion", &obstacle_motion,
+             "moving obstacles at their target: retarget (a new random target, default) or stop "
+             "(stand on it; a diagnostic variant)");
   }
   bool IsValid(std::string* error) const;
   /// moving: the dynamic variant. @throws std::invalid_argument unless IsValid().

@@ -109,17 +109,34 @@ void RunPathplan(const PathplanConfig& config, const std::string& out_dir,
   } else {
     std::fprintf(stderr, "pathplan: exploring %d single-obstacle start states x %d rollouts\n",
                  config.data.start_states, config.data.rollouts);
-    const V1Data data = MakeV1Data(static_room, config.data);
-    std::fprintf(stderr, "pathplan: %ld patterns (%d of %d rollouts reached the target); fitting V1\n",
+    V1Data data;
+    std::vector<V1RelabelRound> rounds;
+    V1Model model = TrainV1(static_room, config.data, config.fit, &data, &rounds);
+    std::fprintf(stderr, "pathplan: %ld patterns (%d of %d exploration rollouts reached the target)\n",
                  static_cast<long>(data.points.cols()), data.rollouts_reaching_target,
                  data.rollouts);
-    V1Model model = FitV1(static_room, data, config.fit);
+    nlohmann::json round_json = nlohmann::json::array();
+    for (size_t r = 0; r < rounds.size(); ++r) {
+      const V1RelabelRound& g = rounds[r];
+      std::fprintf(stderr,
+                   "pathplan: greedy round %zu: %d start states improved, %d reached, label mean "
+                   "%.3f, RMSE %.4f, %d neurons, %.1f s\n",
+                   r + 1, g.improved, g.reached, g.label_mean, g.rmse, g.neurons, g.seconds);
+      round_json.push_back({{"improved", g.improved},
+                            {"reached", g.reached},
+                            {"start_label_mean", g.label_mean},
+                            {"patterns", g.patterns},
+                            {"rmse", g.rmse},
+                            {"neurons", g.neurons},
+                            {"seconds", g.seconds}});
+    }
     *v1 = model.network;
     std::fprintf(stderr, "pathplan: V1 %s\n", model.fit.BriefReport().c_str());
     training = {{"patterns", data.points.cols()},
                 {"rollouts", data.rollouts},
                 {"rollouts_reaching_target", data.rollouts_reaching_target},
                 {"label_mean", model.label_mean},
+                {"greedy_rounds", round_json},
                 {"rmse_initial", model.fit.initial_rmse},
                 {"rmse_final", model.fit.final_rmse},
                 {"neurons_initial", model.fit.initial_neurons},

@@ -47,7 +47,8 @@ struct PathplanConfig {
     a->Visit("avoidance_candidates", &avoidance_candidates,
              "turns tried to call a collision unavoidable");
     a->Visit("gif_frames", &gif_frames, "cycles at most in pathplan_dynamic.gif");
-    a->Visit("v1.labels", &data.labels, "best-of or trajectory (eq. 2 labels)");
+    a->Visit("v1.labels", &data.labels,
+             "best-of, trajectory or greedy (best-of, then greedy relabelling: eq. 2 labels)");
     a->Visit("v1.start_states", &data.start_states, "single-obstacle start states");
     a->Visit("v1.rollouts", &data.rollouts, "exploration rollouts per start state");
     a->Visit("v1.horizon", &data.horizon, "cycles before a rollout fails");
@@ -57,12 +58,23 @@ struct PathplanConfig {
     a->Visit("v1.collision_patterns", &data.collision_patterns, "add gap < 0 patterns, label 0");
     a->Visit("v1.target_patterns", &data.target_patterns, "add target-state patterns, label 1");
     a->Visit("v1.seed", &data.seed, "training seed (not an evaluation seed)");
+    a->Visit("v1.iterations", &data.iterations, "greedy: relabel-and-refit rounds");
+    a->Visit("v1.greedy_epsilon", &data.greedy_epsilon,
+             "greedy: random-turn probability in rollouts after the first");
+    a->Visit("v1.greedy_candidates", &data.greedy_candidates, "greedy: turns per decision");
+    a->Visit("v1.keep_best", &data.keep_best,
+             "greedy: a start state keeps its best label so far (else the latest round's)");
+    a->Visit("v1.greedy_trajectory_patterns", &data.greedy_trajectory_patterns,
+             "greedy: also fit every state of the reaching greedy rollouts");
     a->Visit("v1.neurons", &fit.neurons, "initial neurons on patterns");
     a->Visit("v1.sigma", &fit.sigma, "initial width (feature space)");
     a->Visit("v1.trainer", &fit.trainer, "MakeTrainer name (irprop+, ceres-lm, ...)");
     a->Visit("v1.epochs", &fit.epochs, "trainer iterations per round");
     a->Visit("v1.rounds", &fit.rounds, "structure adaptation rounds");
     a->Visit("v1.max_neurons", &fit.max_neurons, "neuron cap for insertion");
+    a->Visit("v1.refit", &fit.refit, "greedy: refit warm (from the current V1) or fresh");
+    a->Visit("v1.refit_epochs", &fit.refit_epochs, "greedy: trainer iterations per refit round");
+    a->Visit("v1.refit_rounds", &fit.refit_rounds, "greedy: structure adaptation rounds per refit");
     a->Visit("planner.candidates", &planner.candidates, "candidate turns per decision (paper 40)");
     a->Visit("planner.generator", &planner.generator, "grid, grid+previous or random");
     a->Visit("planner.prediction", &planner.prediction,

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -26,6 +27,9 @@ struct V1DataOptions {
   /// the best explored continuation, eq. 2 with the best known successor.
   /// "trajectory": every perceived state of every rollout gets gamma^(cycles left to the target)
   /// of its own rollout (0 after a collision): the value of the exploration policy itself.
+  /// "greedy": best-of, then `iterations` rounds of fitted value iteration (TrainV1): the start
+  /// states are relabelled with rollouts of the greedy one-obstacle policy under the current V1
+  /// (argmax over `greedy_candidates` turns of V1 at the successor), and V1 is refitted.
   std::string labels = "best-of";
   int start_states = 3000;   ///< Episodes' start states <d, alpha> (uniform over the perceived set).
   int rollouts = 4;          ///< Exploration rollouts per start state (4 vs 16: docs/pathplan.md).
@@ -43,6 +47,20 @@ struct V1DataOptions {
   /// e.g. behind the robot beyond near_range.
   bool target_patterns = true;
   std::uint64_t seed = 1001;  ///< Training seed, distinct from the evaluation seeds (docs).
+  // Greedy relabelling (labels = greedy). Each start state gets `rollouts` greedy rollouts: the
+  // first pure greedy, the others epsilon-greedy (a uniform random turn with probability
+  // greedy_epsilon), so that the best of them can improve on the greedy policy.
+  int iterations = 2;            ///< Relabel-and-refit rounds after the first fit.
+  double greedy_epsilon = 0.1;   ///< Probability of a random turn in rollouts 2..rollouts.
+  int greedy_candidates = 40;    ///< Turns compared per greedy decision (the paper's 40).
+  /// true: a start state keeps its best label so far (each label is gamma^k of a trajectory that
+  /// was actually flown in a deterministic world, so a lower bound of the optimal value, and the
+  /// max of lower bounds is one); false: each round replaces the labels by the greedy rollouts'
+  /// (the value of the current greedy policy, plain fitted value iteration).
+  bool keep_best = true;
+  /// Also add every perceived state of every greedy rollout that reached the target as a
+  /// pattern (gamma^(cycles left)): more patterns along good trajectories, slower fits.
+  bool greedy_trajectory_patterns = false;
   bool IsValid(std::string* error) const;
 };
 
@@ -52,6 +70,16 @@ struct V1Data {
   Eigen::VectorXd labels;
   int rollouts = 0;
   int rollouts_reaching_target = 0;
+  // The start states (best-of and greedy labels), for relabelling: start_points 2 x s, the
+  // column of each start state's pattern and of its mirror (-1: none), and the fewest cycles to
+  // the target found so far (-1: none).
+  Eigen::MatrixXd start_points;
+  std::vector<int> start_columns;
+  std::vector<int> mirror_columns;
+  std::vector<int> best_steps;
+  /// Patterns that no relabelling touches (collision and target patterns, best-of start
+  /// states): TrainV1 appends greedy trajectory patterns after them.
+  Eigen::Index fixed_patterns = 0;
 };
 
 /// Single-obstacle exploration (static obstacle, the room's own step, collision and perception).
@@ -66,6 +94,11 @@ struct V1FitOptions {
   int epochs = 300;             ///< Trainer iterations per round.
   int rounds = 3;               ///< RbfFitter rounds (structure adaptation between them).
   int max_neurons = 200;        ///< Cap for insertion.
+  /// Refits after a greedy relabelling (TrainV1): "warm" (default) continues training the
+  /// current network (the labels change little between rounds), "fresh" places new neurons.
+  std::string refit = "warm";
+  int refit_epochs = 300;       ///< Trainer iterations per round of a refit.
+  int refit_rounds = 2;         ///< RbfFitter rounds of a refit.
   bool IsValid(std::string* error) const;
 };
 
@@ -80,6 +113,30 @@ Box V1InputBox(const dynamics::Room::Options& room);
 
 /// Fits V1 to the data. @throws std::invalid_argument on invalid options or empty data.
 V1Model FitV1(const dynamics::Room::Options& room, const V1Data& data, const V1FitOptions& options);
+
+/// One greedy relabelling round (labels = greedy).
+struct V1RelabelRound {
+  int improved = 0;          ///< Start states whose label rose.
+  int reached = 0;           ///< Start states where some greedy rollout reached the target.
+  double label_mean = 0.0;   ///< Mean label of the start states after the round.
+  Eigen::Index patterns = 0; ///< Patterns fitted after the round.
+  double rmse = -1.0;        ///< Training RMSE of the refit.
+  int neurons = 0;
+  double seconds = 0.0;
+};
+
+/// Relabels the start states of `data` (from MakeV1Data with labels best-of or greedy) with
+/// rollouts of the greedy policy under `v1` (round `round` draws its own generator from the
+/// seed). @throws std::invalid_argument on invalid options or data without start states.
+V1RelabelRound RelabelV1Greedy(const dynamics::Room::Options& room, const V1DataOptions& options,
+                               const RbfNetwork& v1, int round, V1Data* data);
+
+/// The whole training: MakeV1Data, FitV1 and, for labels = greedy, `iterations` rounds of
+/// RelabelV1Greedy + a refit that starts from the current network. @param[out] data (may be null)
+/// gets the final patterns, @param[out] rounds (may be null) one record per round.
+V1Model TrainV1(const dynamics::Room::Options& room, const V1DataOptions& data_options,
+                const V1FitOptions& fit_options, V1Data* data,
+                std::vector<V1RelabelRound>* rounds);
 
 /// V1 as the planner uses it: the network symmetrised in alpha, (V(d, a) + V(d, -a)) / 2 (the
 /// problem is mirror-symmetric, the fit is not exactly), clamped to [0, 1] (the value range of

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -14,6 +16,7 @@ namespace {
 
 using dynamics::DegreesToRadians;
 using dynamics::Room;
+using dynamics::ObstacleMotion;
 using dynamics::RoomOutcome;
 using dynamics::ExplorationPolicy;
 using dynamics::FunctionRoomPolicy;
@@ -171,6 +174,50 @@ TEST(RoomTest, ObstaclesRetargetWhenTheyArrive) {
   const Eigen::Vector2d before = room.obstacles()[0];
   room.Step(0.0, &rng);
   EXPECT_NEAR((room.obstacles()[0] - before).norm(), 1.0, 1e-12);
+}
+
+// obstacle_motion = stop: one random target, then the obstacle stands on it; retarget (the
+// default) moves on from the same start. Both from the same state and generator.
+TEST(RoomTest, ObstacleMotionStopStandsOnTheTarget) {
+  const Eigen::Vector2d start(20, 20);
+  const Eigen::Vector2d target(22.5, 20.0);  // 2.5 m away: arrives on the third cycle
+  std::vector<Eigen::Vector2d> paths[2];
+  for (int stop = 0; stop < 2; ++stop) {
+    Room::Options options;
+    options.num_obstacles = 1;
+    options.obstacle_motion = stop ? ObstacleMotion::kStop : ObstacleMotion::kRetarget;
+    Room room(options);
+    room.SetState(Eigen::Vector2d(5, 5), 0.0, Eigen::Vector2d(5, 35), {start}, {target});
+    std::mt19937_64 rng(4);
+    for (int k = 0; k < 8; ++k) {
+      // The robot circles in place (turns of 45 deg on an 8-gon) far from the obstacle.
+      ASSERT_EQ(room.Step(DegreesToRadians(45.0), &rng), RoomOutcome::kRunning);
+      paths[stop].push_back(room.obstacles()[0]);
+    }
+    EXPECT_EQ(paths[stop][2], target) << "arrives after 2.5 m at 1 m per cycle";
+    if (stop) {
+      for (int k = 2; k < 8; ++k) EXPECT_EQ(paths[stop][static_cast<size_t>(k)], target) << k;
+      EXPECT_EQ(room.obstacle_targets()[0], target);
+    } else {
+      EXPECT_NE(room.obstacle_targets()[0], target);
+      for (int k = 3; k < 8; ++k) {
+        EXPECT_NEAR((paths[stop][static_cast<size_t>(k)] - paths[stop][static_cast<size_t>(k - 1)]).norm(),
+                    1.0, 1e-9)
+            << "keeps moving at 1 m per cycle, cycle " << k;
+      }
+    }
+  }
+  EXPECT_EQ(paths[0][1], paths[1][1]);  // the same until the target
+  ObstacleMotion motion;
+  EXPECT_TRUE(FromString("stop", &motion));
+  EXPECT_EQ(motion, ObstacleMotion::kStop);
+  EXPECT_EQ(ToString(ObstacleMotion::kRetarget), "retarget");
+  EXPECT_FALSE(FromString("wander", &motion));
+  Room::Options bad;
+  bad.obstacle_motion = static_cast<ObstacleMotion>(7);
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("obstacle_motion"), std::string::npos) << error;
 }
 
 TEST(RoomEpisodesTest, StraightToGoalAlwaysArrivesInAnEmptyRoom) {

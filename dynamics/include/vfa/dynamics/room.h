@@ -32,6 +32,15 @@ struct PerceivedObstacle {
   double angle = 0;      ///< alpha [rad] in (-pi, pi]: bearing relative to the robot heading.
 };
 
+/// What a moving obstacle does when it reaches its target (the paper: "They move to randomly
+/// defined targets", no more).
+enum class ObstacleMotion {
+  kRetarget,  ///< It gets a new random target and moves on (default).
+  kStop,      ///< It stays on its target for the rest of the episode (one random target each).
+};
+std::string ToString(ObstacleMotion value);  ///< "retarget" | "stop"
+bool FromString(std::string_view name, ObstacleMotion* value);
+
 /// How a room episode stands.
 enum class RoomOutcome { kRunning, kReachedGoal, kCollision, kLeftRoom, kStepLimit };
 std::string ToString(RoomOutcome value);  ///< "running" | "reached-goal" | "collision" | ...
@@ -69,6 +78,9 @@ class Room {
     /// other mid-cycle counts. false: only at the cycle's end positions, as a simulator that
     /// checks positions once per cycle would (a diagnostic variant: docs/pathplan.md).
     bool continuous_collisions = true;
+    /// Moving obstacles at their target: retarget (default) or stop (a diagnostic variant of the
+    /// paper's ambiguous text: docs/pathplan.md).
+    ObstacleMotion obstacle_motion = ObstacleMotion::kRetarget;
 
     bool IsValid(std::string* error) const;
   };
@@ -86,7 +98,7 @@ class Room {
 
   /// One cycle: the robot turns by `turn` [rad] and moves step_length; obstacles move. Checks
   /// collisions continuously over the cycle, then the goal, then the room walls, then the step
-  /// limit. `rng` draws new obstacle targets.
+  /// limit. `rng` draws new obstacle targets (obstacle_motion = retarget).
   /// @throws std::invalid_argument if |turn| > max_turn, turn is not finite or rng is null;
   /// std::logic_error if the episode is over or Reset was not called.
   RoomOutcome Step(double turn, std::mt19937_64* rng);
