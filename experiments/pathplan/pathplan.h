@@ -57,6 +57,8 @@ struct PathplanConfig {
     a->Visit("v1.mirror", &data.mirror, "add alpha -> -alpha mirrored patterns");
     a->Visit("v1.collision_patterns", &data.collision_patterns, "add gap < 0 patterns, label 0");
     a->Visit("v1.target_patterns", &data.target_patterns, "add target-state patterns, label 1");
+    a->Visit("v1.clearance", &data.clearance,
+             "a cycle passing closer than this [m] fails like a collision (0: collisions only)");
     a->Visit("v1.seed", &data.seed, "training seed (not an evaluation seed)");
     a->Visit("v1.iterations", &data.iterations, "greedy: relabel-and-refit rounds");
     a->Visit("v1.greedy_epsilon", &data.greedy_epsilon,

@@ -97,6 +97,8 @@ bool V1DataOptions::IsValid(std::string* error) const {
     out << "gamma is " << gamma << ", expected in (0, 1)";
   } else if (!std::isfinite(min_start_gap)) {
     out << "min_start_gap must be finite";
+  } else if (!(clearance >= 0.0 && clearance < 2.0)) {
+    out << "clearance is " << clearance << ", expected in [0, 2) m";
   } else if (iterations < 0 || greedy_candidates < 2) {
     out << "iterations must be >= 0 and greedy_candidates >= 2";
   } else if (!(greedy_epsilon >= 0.0 && greedy_epsilon <= 1.0)) {
@@ -141,10 +143,13 @@ V1Data MakeV1Data(const dynamics::Room::Options& room, const V1DataOptions& opti
       int reached_at = -1;
       for (int k = 1; k <= options.horizon; ++k) {
         const double swept = world.Step(turn_dist(rng), &rng);
-        if (world.room().outcome() == dynamics::RoomOutcome::kCollision) {
+        if (world.room().outcome() == dynamics::RoomOutcome::kCollision ||
+            swept < options.clearance) {
           if (options.collision_patterns && (!best_of || !collision_recorded)) {
             // A collision is worth 0 whatever the bearing: the angle is drawn at random so V1
             // learns "negative gap -> 0" over the whole angle range.
+            // (With a clearance, the swept gap is below it: every state closer than the
+            // clearance has failed already, since a cycle's swept gap is at most its start gap.)
             points.emplace_back(swept, Wrap(angle_dist(rng)));
             labels.push_back(0.0);
             collision_recorded = true;
@@ -287,7 +292,7 @@ V1RelabelRound RelabelV1Greedy(const dynamics::Room::Options& room, const V1Data
     for (double turn : turns) {
       Eigen::Vector2d next;
       double value = -1.0;  // A collision: below every V1 value.
-      if (world.Look(turn, &next) >= 0.0) {
+      if (world.Look(turn, &next) >= options.clearance) {
         value = Perceived(room, next.x(), next.y()) ? table(next.x(), next.y()) : 1.0;
       }
       if (value > best) {
@@ -312,8 +317,11 @@ V1RelabelRound RelabelV1Greedy(const dynamics::Room::Options& room, const V1Data
       int reached_at = -1;
       for (int k = 1; k <= options.horizon; ++k) {
         const bool explore = r > 0 && unit(rng) < options.greedy_epsilon;
-        world.Step(explore ? random_turn(rng) : greedy_turn(), &rng);
-        if (world.room().outcome() == dynamics::RoomOutcome::kCollision) break;
+        const double swept = world.Step(explore ? random_turn(rng) : greedy_turn(), &rng);
+        if (world.room().outcome() == dynamics::RoomOutcome::kCollision ||
+            swept < options.clearance) {
+          break;
+        }
         const std::vector<dynamics::PerceivedObstacle> seen = world.room().Perceive();
         if (seen.empty()) {
           reached_at = k;

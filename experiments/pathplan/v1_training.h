@@ -46,6 +46,10 @@ struct V1DataOptions {
   /// perception) with label 1, so V1 is defined (and high) outside the perceived region too,
   /// e.g. behind the robot beyond near_range.
   bool target_patterns = true;
+  /// The failure of eq. 2's episodes: a cycle whose swept gap to the obstacle falls below this
+  /// [m] ends the episode like a collision (V = 0). 0 (default): a collision. > 0: near misses
+  /// fail too, so V1 keeps the robot away from obstacles (docs/pathplan.md).
+  double clearance = 0.0;
   std::uint64_t seed = 1001;  ///< Training seed, distinct from the evaluation seeds (docs).
   // Greedy relabelling (labels = greedy). Each start state gets `rollouts` greedy rollouts: the
   // first pure greedy, the others epsilon-greedy (a uniform random turn with probability

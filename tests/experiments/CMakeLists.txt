@@ -99,6 +99,7 @@ set_tests_properties(cli_ablate_rejects_unknown_key_before_running PROPERTIES LA
                      PASS_REGULAR_EXPRESSION "combination no_such_key=1 is not a valid demo config: .*unknown key 'no_such_key'")
 vfa_add_test(pathplan_image_test DEPS vfa_experiments ZLIB::ZLIB LABEL unit)
 vfa_add_test(pathplan_test DEPS vfa_experiments LABEL unit)
+vfa_add_test(pathplan_v1_labels_test DEPS vfa_experiments LABEL unit)
 add_test(NAME cli_pathplan_smoke
          COMMAND vfa_cli pathplan --trials 8 --seed 3 --set v1.start_states=300 --set v1.rollouts=2
                  --set v1.epochs=40 --set v1.rounds=1 --set traces=1 --set gif_frames=5

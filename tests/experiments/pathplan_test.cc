@@ -26,18 +26,28 @@ using dynamics::kPi;
 using dynamics::Room;
 using dynamics::RoomOutcome;
 
-// A small V1, trained once for all tests (about a second in Release).
+// The reduced training configuration of these tests (about a second in Release).
+V1DataOptions SmallData() {
+  V1DataOptions data;
+  data.start_states = 600;
+  data.rollouts = 4;
+  return data;
+}
+V1FitOptions SmallFit() {
+  V1FitOptions fit;
+  fit.neurons = 40;
+  fit.epochs = 150;
+  fit.rounds = 2;
+  fit.refit_epochs = 150;
+  return fit;
+}
+
+// A small V1, trained once for all tests.
 std::shared_ptr<const RbfNetwork> SmallV1() {
   static const std::shared_ptr<const RbfNetwork> v1 = [] {
-    V1DataOptions data;
-    data.start_states = 600;
-    data.rollouts = 4;
-    V1FitOptions fit;
-    fit.neurons = 40;
-    fit.epochs = 150;
-    fit.rounds = 2;
     const Room::Options room;
-    return std::make_shared<const RbfNetwork>(FitV1(room, MakeV1Data(room, data), fit).network);
+    return std::make_shared<const RbfNetwork>(
+        FitV1(room, MakeV1Data(room, SmallData()), SmallFit()).network);
   }();
   return v1;
 }

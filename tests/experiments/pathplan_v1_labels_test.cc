@@ -1,0 +1,157 @@
+// V1's greedy relabelling (v1.labels = greedy, fitted value iteration): the labels it gives,
+// and what they buy the paper's one-step planner in a reduced configuration.
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "pathplan/pathplan_trials.h"
+#include "pathplan/planner_policy.h"
+#include "pathplan/v1_training.h"
+
+namespace vfa::experiments::pathplan {
+namespace {
+
+using dynamics::kPi;
+using dynamics::Room;
+
+V1DataOptions SmallData(const std::string& labels) {
+  V1DataOptions data;
+  data.labels = labels;
+  data.start_states = 600;
+  data.rollouts = 4;
+  data.iterations = 1;
+  return data;
+}
+
+V1FitOptions SmallFit() {
+  V1FitOptions fit;
+  fit.neurons = 40;
+  fit.epochs = 150;
+  fit.rounds = 2;
+  fit.refit_epochs = 150;
+  return fit;
+}
+
+bool IsDiscountPower(double label, double gamma, int horizon) {
+  const double k = std::log(label) / std::log(gamma);
+  return std::abs(k - std::round(k)) < 1e-9 && std::round(k) >= 1 && std::round(k) <= horizon;
+}
+
+// Relabelling with the greedy policy of a fitted V1 (keep_best off, so nothing forces the new
+// labels up): most start states get a label at least as good as the best of 4 random
+// exploration rollouts, the labels keep the form gamma^k, the other patterns stay, and the
+// round is deterministic.
+TEST(V1GreedyLabelsTest, GreedyRolloutsBeatRandomExploration) {
+  const Room::Options room;
+  V1DataOptions options = SmallData("greedy");
+  options.keep_best = false;
+  const V1Data data = MakeV1Data(room, options);
+  ASSERT_EQ(data.start_points.cols(), options.start_states);
+  const V1Model model = FitV1(room, data, SmallFit());
+  V1Data relabelled = data;
+  const V1RelabelRound round = RelabelV1Greedy(room, options, model.network, 1, &relabelled);
+  ASSERT_EQ(relabelled.points.cols(), data.points.cols());  // no trajectory patterns asked for
+  EXPECT_EQ(relabelled.points, data.points);
+  int better = 0;
+  int worse = 0;
+  double old_sum = 0.0;
+  double new_sum = 0.0;
+  std::vector<bool> is_start(static_cast<size_t>(data.points.cols()), false);
+  for (size_t s = 0; s < data.start_columns.size(); ++s) {
+    const int column = data.start_columns[s];
+    is_start[static_cast<size_t>(column)] = true;
+    is_start[static_cast<size_t>(data.mirror_columns[s])] = true;
+    const double before = data.labels(column);
+    const double after = relabelled.labels(column);
+    EXPECT_EQ(relabelled.labels(data.mirror_columns[s]), after);
+    if (after > 0.0) {
+      EXPECT_TRUE(IsDiscountPower(after, options.gamma, options.horizon)) << after;
+      EXPECT_EQ(after, std::pow(options.gamma, relabelled.best_steps[s]));
+    }
+    better += after > before;
+    worse += after < before;
+    old_sum += before;
+    new_sum += after;
+  }
+  for (Eigen::Index i = 0; i < data.points.cols(); ++i) {
+    if (!is_start[static_cast<size_t>(i)]) {
+      EXPECT_EQ(relabelled.labels(i), data.labels(i));
+    }
+  }
+  const double n = static_cast<double>(data.start_columns.size());
+  std::printf("greedy relabelling: %d better, %d worse of %d; mean start label %.3f -> %.3f\n",
+              better, worse, static_cast<int>(n), old_sum / n, new_sum / n);
+  // Measured (Release, these seeds): 214 better, 0 worse of 600, mean 0.792 -> 0.861.
+  EXPECT_GT(better, 0.2 * n);
+  EXPECT_LT(worse, 0.02 * n);
+  EXPECT_GT(new_sum / n, old_sum / n + 0.05);
+  EXPECT_NEAR(round.label_mean, new_sum / n, 1e-12);
+  EXPECT_EQ(round.improved, better);
+
+  V1Data again = data;
+  RelabelV1Greedy(room, options, model.network, 1, &again);
+  EXPECT_EQ(again.labels, relabelled.labels);
+  V1Data other_round = data;
+  RelabelV1Greedy(room, options, model.network, 2, &other_round);
+  EXPECT_EQ(other_round.points, data.points);
+
+  // Trajectory patterns: appended (and mirrored) after the fixed ones, labels gamma^k.
+  options.greedy_trajectory_patterns = true;
+  V1Data with_paths = data;
+  const V1RelabelRound paths = RelabelV1Greedy(room, options, model.network, 1, &with_paths);
+  EXPECT_GT(with_paths.points.cols(), data.points.cols());
+  EXPECT_EQ(paths.patterns, with_paths.points.cols());
+  EXPECT_EQ((with_paths.points.cols() - data.fixed_patterns) % 2, 0);
+  for (Eigen::Index i = data.fixed_patterns; i < with_paths.points.cols(); ++i) {
+    // A state after cycle j of a rollout that reached the target on cycle K gets gamma^(K - j).
+    EXPECT_TRUE(IsDiscountPower(with_paths.labels(i), options.gamma, options.horizon))
+        << with_paths.labels(i);
+  }
+
+  V1Data trajectory = MakeV1Data(room, SmallData("trajectory"));
+  EXPECT_THROW(RelabelV1Greedy(room, options, model.network, 1, &trajectory),
+               std::invalid_argument);
+  EXPECT_THROW(RelabelV1Greedy(room, options, model.network, 1, nullptr), std::invalid_argument);
+  options.greedy_epsilon = 1.5;
+  EXPECT_THROW(RelabelV1Greedy(room, options, model.network, 1, &relabelled),
+               std::invalid_argument);
+}
+
+// The paper's one-step rule (depth 1) on static trials of the tuning seed (not the evaluation
+// seed 1): V1 with greedy labels against V1 with best-of labels, same data and fit settings.
+TEST(V1GreedyLabelsTest, OneStepPlannerDoesBetterWithGreedyLabels) {
+  const Room::Options room;
+  const auto best_of = std::make_shared<const RbfNetwork>(
+      TrainV1(room, SmallData("best-of"), SmallFit(), nullptr, nullptr).network);
+  std::vector<V1RelabelRound> rounds;
+  const auto greedy = std::make_shared<const RbfNetwork>(
+      TrainV1(room, SmallData("greedy"), SmallFit(), nullptr, &rounds).network);
+  ASSERT_EQ(rounds.size(), 1u);
+  // The check holds for the greedy V1 too.
+  EXPECT_LT(EvaluateV1(*greedy, 1.5, 0.0) + 0.05, EvaluateV1(*greedy, 1.5, kPi));
+  EXPECT_LT(EvaluateV1(*greedy, -0.5, 0.0), 0.15);
+  PlannerOptions planner;
+  planner.depth = 1;
+  PathplanRunOptions options;
+  options.run.trials = 200;
+  options.run.seed = 1000;
+  options.run.num_threads = 2;
+  options.run.room.moving_obstacles = false;
+  const PathplanSummary old_labels = RunPathplanTrials(options, ValueFunctionPolicy(best_of, planner));
+  const PathplanSummary new_labels = RunPathplanTrials(options, ValueFunctionPolicy(greedy, planner));
+  std::printf("depth 1, best-of: %s\ndepth 1, greedy: %s\n", old_labels.BriefReport().c_str(),
+              new_labels.BriefReport().c_str());
+  // Measured (Release, this seed): 89/200 = 0.445 against 72/200 = 0.36 (and 8 against 31 trials
+  // that left the room); asserted with half the measured difference as the margin.
+  EXPECT_GE(new_labels.success_rate, old_labels.success_rate + 0.04)
+      << new_labels.BriefReport() << " vs " << old_labels.BriefReport();
+}
+
+}  // namespace
+}  // namespace vfa::experiments::pathplan
