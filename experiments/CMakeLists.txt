@@ -36,6 +36,7 @@ add_library(vfa_experiments STATIC
   pathplan/pathplan_trials.cc
   pathplan/planner_policy.cc
   pathplan/raster_image.cc
+  pathplan/v1_room_labels.cc
   pathplan/v1_training.cc
   projections/learn_projections.cc
   simulate/simulate_config.cc)

@@ -119,13 +119,17 @@ void RunPathplan(const PathplanConfig& config, const std::string& out_dir,
     for (size_t r = 0; r < rounds.size(); ++r) {
       const V1RelabelRound& g = rounds[r];
       std::fprintf(stderr,
-                   "pathplan: greedy round %zu: %d start states improved, %d reached, label mean "
-                   "%.3f, RMSE %.4f, %d neurons, %.1f s\n",
-                   r + 1, g.improved, g.reached, g.label_mean, g.rmse, g.neurons, g.seconds);
+                   "pathplan: round %zu: %d start states improved, %d reached, label mean %.3f; "
+                   "%d room patterns (room episodes reaching the goal %.1f%%); RMSE %.4f, %d "
+                   "neurons, %.1f s\n",
+                   r + 1, g.improved, g.reached, g.label_mean, g.room_patterns,
+                   100.0 * g.room_success, g.rmse, g.neurons, g.seconds);
       round_json.push_back({{"improved", g.improved},
                             {"reached", g.reached},
                             {"start_label_mean", g.label_mean},
                             {"patterns", g.patterns},
+                            {"room_patterns", g.room_patterns},
+                            {"room_success_rate", g.room_success},
                             {"rmse", g.rmse},
                             {"neurons", g.neurons},
                             {"seconds", g.seconds}});

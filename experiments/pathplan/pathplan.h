@@ -48,7 +48,8 @@ struct PathplanConfig {
              "turns tried to call a collision unavoidable");
     a->Visit("gif_frames", &gif_frames, "cycles at most in pathplan_dynamic.gif");
     a->Visit("v1.labels", &data.labels,
-             "best-of, trajectory or greedy (best-of, then greedy relabelling: eq. 2 labels)");
+             "best-of, mean-of, trajectory or greedy (best-of, then greedy relabelling): eq. 2 "
+             "labels");
     a->Visit("v1.start_states", &data.start_states, "single-obstacle start states");
     a->Visit("v1.rollouts", &data.rollouts, "exploration rollouts per start state");
     a->Visit("v1.horizon", &data.horizon, "cycles before a rollout fails");
@@ -74,6 +75,11 @@ struct PathplanConfig {
     a->Visit("v1.epochs", &fit.epochs, "trainer iterations per round");
     a->Visit("v1.rounds", &fit.rounds, "structure adaptation rounds");
     a->Visit("v1.max_neurons", &fit.max_neurons, "neuron cap for insertion");
+    a->Visit("v1.room_episodes", &data.room_episodes,
+             "per round, planner episodes in the static room whose per-obstacle patterns V1 also "
+             "fits (0: none)");
+    a->Visit("v1.room_depth", &data.room_depth, "room patterns: planner depth in those episodes");
+    a->Visit("v1.room_patterns", &data.room_patterns, "room patterns: at most this many per round");
     a->Visit("v1.refit", &fit.refit, "greedy: refit warm (from the current V1) or fresh");
     a->Visit("v1.refit_epochs", &fit.refit_epochs, "greedy: trainer iterations per refit round");
     a->Visit("v1.refit_rounds", &fit.refit_rounds, "greedy: structure adaptation rounds per refit");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pathplan/planner_policy.h"
+#include "pathplan/v1_room_labels.h"
 #include "vfa/assert.h"
 #include "vfa/solvers/make_trainer.h"
 #include "vfa/structure_adaptation.h"
@@ -89,8 +90,9 @@ class SingleObstacleWorld {
 
 bool V1DataOptions::IsValid(std::string* error) const {
   std::ostringstream out;
-  if (labels != "best-of" && labels != "trajectory" && labels != "greedy") {
-    out << "labels is '" << labels << "', expected best-of, trajectory or greedy";
+  if (labels != "best-of" && labels != "trajectory" && labels != "greedy" &&
+      labels != "mean-of") {
+    out << "labels is '" << labels << "', expected best-of, mean-of, trajectory or greedy";
   } else if (start_states < 1 || rollouts < 1 || horizon < 1) {
     out << "start_states, rollouts and horizon must be >= 1";
   } else if (!(gamma > 0.0 && gamma < 1.0)) {
@@ -99,6 +101,8 @@ bool V1DataOptions::IsValid(std::string* error) const {
     out << "min_start_gap must be finite";
   } else if (!(clearance >= 0.0 && clearance < 2.0)) {
     out << "clearance is " << clearance << ", expected in [0, 2) m";
+  } else if (room_episodes < 0 || room_depth < 1 || room_depth > 4 || room_patterns < 1) {
+    out << "room_episodes must be >= 0, room_depth in [1, 4] and room_patterns >= 1";
   } else if (iterations < 0 || greedy_candidates < 2) {
     out << "iterations must be >= 0 and greedy_candidates >= 2";
   } else if (!(greedy_epsilon >= 0.0 && greedy_epsilon <= 1.0)) {
@@ -135,6 +139,7 @@ V1Data MakeV1Data(const dynamics::Room::Options& room, const V1DataOptions& opti
       angle = angle_dist(rng);
     } while (!Perceived(room, gap, angle));
     int best_k = -1;
+    double discounted_sum = 0.0;  // sum over rollouts of gamma^k (mean-of)
     bool collision_recorded = false;
     bool target_recorded = false;
     for (int r = 0; r < options.rollouts; ++r) {
@@ -172,6 +177,7 @@ V1Data MakeV1Data(const dynamics::Room::Options& room, const V1DataOptions& opti
       if (reached_at > 0) {
         ++data.rollouts_reaching_target;
         if (best_k < 0 || reached_at < best_k) best_k = reached_at;
+        discounted_sum += std::pow(options.gamma, reached_at);
       }
       if (!best_of) {
         for (size_t i = 0; i < visited.size(); ++i) {
@@ -186,7 +192,9 @@ V1Data MakeV1Data(const dynamics::Room::Options& room, const V1DataOptions& opti
       data.best_steps.push_back(best_k > 0 ? best_k : -1);
       starts.emplace_back(gap, angle);
       points.emplace_back(gap, angle);
-      labels.push_back(best_k > 0 ? std::pow(options.gamma, best_k) : 0.0);
+      labels.push_back(options.labels == "mean-of" ? discounted_sum / options.rollouts
+                       : best_k > 0                ? std::pow(options.gamma, best_k)
+                                                   : 0.0);
     }
   }
   const size_t base = points.size();
@@ -382,9 +390,22 @@ V1Model TrainV1(const dynamics::Room::Options& room, const V1DataOptions& data_o
   V1Data data = MakeV1Data(room, data_options);
   V1Model model = FitV1(room, data, fit_options);
   if (rounds != nullptr) rounds->clear();
-  const int iterations = data_options.labels == "greedy" ? data_options.iterations : 0;
+  const bool greedy = data_options.labels == "greedy";
+  const int iterations = greedy || data_options.room_episodes > 0 ? data_options.iterations : 0;
   for (int round = 1; round <= iterations; ++round) {
-    V1RelabelRound record = RelabelV1Greedy(room, data_options, model.network, round, &data);
+    V1RelabelRound record;
+    if (greedy) record = RelabelV1Greedy(room, data_options, model.network, round, &data);
+    if (data_options.room_episodes > 0) {
+      if (!greedy) {
+        data.points.conservativeResize(2, data.fixed_patterns);
+        data.labels.conservativeResize(data.fixed_patterns);
+      }
+      const V1RoomPatterns added = AddV1RoomPatterns(room, data_options, model.network, round, &data);
+      record.room_patterns = added.patterns;
+      record.room_success = added.success_rate;
+      record.seconds += added.seconds;
+      record.patterns = data.points.cols();
+    }
     const auto fit_start = std::chrono::steady_clock::now();
     if (fit_options.refit == "fresh") {
       model = FitV1(room, data, fit_options);

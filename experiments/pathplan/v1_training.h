@@ -25,6 +25,9 @@ struct V1DataOptions {
   /// "best-of" (default): each start state gets max over `rollouts` exploration rollouts of
   /// gamma^k (k = cycles to the target; 0 if none reached it): an estimate of the value under
   /// the best explored continuation, eq. 2 with the best known successor.
+  /// "mean-of": each start state gets the mean over `rollouts` exploration rollouts of gamma^k
+  /// (0 for a rollout that did not reach the target): a Monte Carlo estimate of the value of the
+  /// exploration policy, more pessimistic than best-of.
   /// "trajectory": every perceived state of every rollout gets gamma^(cycles left to the target)
   /// of its own rollout (0 after a collision): the value of the exploration policy itself.
   /// "greedy": best-of, then `iterations` rounds of fitted value iteration (TrainV1): the start
@@ -65,6 +68,13 @@ struct V1DataOptions {
   /// Also add every perceived state of every greedy rollout that reached the target as a
   /// pattern (gamma^(cycles left)): more patterns along good trajectories, slower fits.
   bool greedy_trajectory_patterns = false;
+  // Room patterns (v1_room_labels.h): > 0 adds, in every round of `iterations`, per-obstacle
+  // patterns from this many episodes of the planner (depth room_depth, epsilon-greedy) under the
+  // current V1 in the static paper's room, so V1 learns what an obstacle at <d, alpha> is worth
+  // among the others. 0 (default): single-obstacle patterns only.
+  int room_episodes = 0;
+  int room_depth = 1;            ///< Planner lookahead in those episodes (1: the paper's rule).
+  int room_patterns = 15000;     ///< At most this many room patterns per round (before mirroring).
   bool IsValid(std::string* error) const;
 };
 
@@ -121,6 +131,8 @@ V1Model FitV1(const dynamics::Room::Options& room, const V1Data& data, const V1F
 /// One greedy relabelling round (labels = greedy).
 struct V1RelabelRound {
   int improved = 0;          ///< Start states whose label rose.
+  int room_patterns = 0;     ///< Room patterns added (before mirroring).
+  double room_success = -1;  ///< Share of the room episodes that reached the goal (-1: none).
   int reached = 0;           ///< Start states where some greedy rollout reached the target.
   double label_mean = 0.0;   ///< Mean label of the start states after the round.
   Eigen::Index patterns = 0; ///< Patterns fitted after the round.
@@ -135,8 +147,9 @@ struct V1RelabelRound {
 V1RelabelRound RelabelV1Greedy(const dynamics::Room::Options& room, const V1DataOptions& options,
                                const RbfNetwork& v1, int round, V1Data* data);
 
-/// The whole training: MakeV1Data, FitV1 and, for labels = greedy, `iterations` rounds of
-/// RelabelV1Greedy + a refit that starts from the current network. @param[out] data (may be null)
+/// The whole training: MakeV1Data, FitV1 and, for labels = greedy or room_episodes > 0,
+/// `iterations` rounds of RelabelV1Greedy (labels = greedy) and AddV1RoomPatterns
+/// (room_episodes > 0), each followed by a refit (fit_options.refit). @param[out] data (may be null)
 /// gets the final patterns, @param[out] rounds (may be null) one record per round.
 V1Model TrainV1(const dynamics::Room::Options& room, const V1DataOptions& data_options,
                 const V1FitOptions& fit_options, V1Data* data,

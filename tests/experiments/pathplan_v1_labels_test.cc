@@ -12,6 +12,7 @@
 
 #include "pathplan/pathplan_trials.h"
 #include "pathplan/planner_policy.h"
+#include "pathplan/v1_room_labels.h"
 #include "pathplan/v1_training.h"
 
 namespace vfa::experiments::pathplan {
@@ -121,6 +122,86 @@ TEST(V1GreedyLabelsTest, GreedyRolloutsBeatRandomExploration) {
   options.greedy_epsilon = 1.5;
   EXPECT_THROW(RelabelV1Greedy(room, options, model.network, 1, &relabelled),
                std::invalid_argument);
+}
+
+// mean-of: the same rollouts as best-of (same generator use), labelled by their mean gamma^k,
+// so never above the best-of label, and equal to it with a single rollout.
+TEST(V1MeanOfLabelsTest, MeanNeverExceedsBestAndEqualsItForOneRollout) {
+  const Room::Options room;
+  for (int rollouts : {1, 4}) {
+    V1DataOptions options = SmallData("best-of");
+    options.rollouts = rollouts;
+    const V1Data best = MakeV1Data(room, options);
+    options.labels = "mean-of";
+    const V1Data mean = MakeV1Data(room, options);
+    ASSERT_EQ(mean.points, best.points);
+    int lower = 0;
+    for (size_t s = 0; s < best.start_columns.size(); ++s) {
+      const double b = best.labels(best.start_columns[s]);
+      const double m = mean.labels(mean.start_columns[s]);
+      EXPECT_LE(m, b + 1e-15);
+      if (rollouts == 1) {
+        EXPECT_DOUBLE_EQ(m, b);
+      }
+      lower += m < b;
+    }
+    if (rollouts > 1) {
+      EXPECT_GT(lower, 100) << "random rollouts differ";
+    }
+  }
+}
+
+// Room patterns: per-obstacle labels from planner episodes in the static room. Labels are 0 or
+// gamma^k, mirrored, deterministic; among 250 obstacles, one close ahead is worth less than one
+// behind (measured, Release: 2452 patterns, mean label 0.615 close ahead (29) against 0.880
+// behind (118); asserted with a margin of 0.1).
+TEST(V1RoomPatternsTest, LabelsFromEpisodesInTheRoom) {
+  const Room::Options room;
+  V1DataOptions options = SmallData("greedy");
+  options.room_episodes = 20;
+  options.room_patterns = 3000;
+  const V1Data data = MakeV1Data(room, options);
+  const V1Model model = FitV1(room, data, SmallFit());
+  V1Data a = data;
+  const V1RoomPatterns summary = AddV1RoomPatterns(room, options, model.network, 1, &a);
+  V1Data b = data;
+  AddV1RoomPatterns(room, options, model.network, 1, &b);
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.labels, b.labels);
+  EXPECT_GT(summary.patterns, 0);
+  EXPECT_LE(summary.patterns, options.room_patterns);
+  EXPECT_EQ(a.points.cols(), data.points.cols() + 2 * summary.patterns);
+  EXPECT_GE(summary.success_rate, 0.0);
+  EXPECT_LE(summary.success_rate, 1.0);
+  double ahead_sum = 0.0;
+  double behind_sum = 0.0;
+  int ahead = 0;
+  int behind = 0;
+  const Eigen::Index first = data.points.cols();
+  for (Eigen::Index i = first; i < first + summary.patterns; ++i) {
+    const double label = a.labels(i);
+    EXPECT_TRUE(label == 0.0 || IsDiscountPower(label, options.gamma, room.max_steps)) << label;
+    EXPECT_EQ(a.labels(i + summary.patterns), label);  // the mirror
+    EXPECT_EQ(a.points(0, i + summary.patterns), a.points(0, i));
+    const double d = a.points(0, i);
+    const double alpha = std::abs(a.points(1, i));
+    if (d < 1.5 && alpha < 0.5) {
+      ahead_sum += label;
+      ++ahead;
+    } else if (alpha > 2.0) {
+      behind_sum += label;
+      ++behind;
+    }
+  }
+  ASSERT_GT(ahead, 10);
+  ASSERT_GT(behind, 10);
+  std::printf("room patterns: %d (episodes reaching the goal %.2f); mean label close ahead %.3f "
+              "(%d), behind %.3f (%d)\n",
+              summary.patterns, summary.success_rate, ahead_sum / ahead, ahead, behind_sum / behind,
+              behind);
+  EXPECT_LT(ahead_sum / ahead + 0.1, behind_sum / behind);
+  options.room_depth = 0;
+  EXPECT_THROW(AddV1RoomPatterns(room, options, model.network, 1, &a), std::invalid_argument);
 }
 
 // The paper's one-step rule (depth 1) on static trials of the tuning seed (not the evaluation
