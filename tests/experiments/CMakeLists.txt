@@ -111,6 +111,18 @@ add_test(NAME cli_pathplan_load_smoke
                  --load ${CMAKE_CURRENT_BINARY_DIR}/pathplan --out ${CMAKE_CURRENT_BINARY_DIR}/pathplan_load)
 set_tests_properties(cli_pathplan_load_smoke PROPERTIES LABELS smoke DEPENDS cli_pathplan_smoke
                      PASS_REGULAR_EXPRESSION "static obstacles .*value-function")
+add_test(NAME cli_pathplan_greedy_smoke
+         COMMAND vfa_cli pathplan --trials 4 --obstacles static --set baselines=none --set traces=0
+                 --set v1.labels=greedy --set v1.iterations=1 --set v1.start_states=300
+                 --set v1.rollouts=2 --set v1.epochs=40 --set v1.rounds=1 --set v1.refit_epochs=40
+                 --set v1.refit_rounds=1 --set v1.room_episodes=5 --set planner.depth=1
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/pathplan_greedy)
+set_tests_properties(cli_pathplan_greedy_smoke PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "static obstacles .*value-function")
+add_test(NAME cli_pathplan_rejects_bad_motion
+         COMMAND vfa_cli pathplan --set room.obstacle_motion=wander --out ${CMAKE_CURRENT_BINARY_DIR}/pathplan_bad)
+set_tests_properties(cli_pathplan_rejects_bad_motion PROPERTIES LABELS smoke
+                     PASS_REGULAR_EXPRESSION "obstacle_motion is 'wander'")
 add_test(NAME cli_pathplan_rejects_bad_mode
          COMMAND vfa_cli pathplan --obstacles some --out ${CMAKE_CURRENT_BINARY_DIR}/pathplan_bad)
 set_tests_properties(cli_pathplan_rejects_bad_mode PROPERTIES LABELS smoke
