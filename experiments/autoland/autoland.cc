@@ -268,7 +268,9 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
   // A seeded random subset of max_patterns patterns (partial Fisher-Yates).
   std::vector<int> index(all.size());
   for (int j = 0; j < all.size(); ++j) index[j] = j;
-  const int count = std::min(all.size(), config.max_patterns);
+  // Untrained (epochs=0), every neuron sits on a pattern of the subset, so it has `neurons`.
+  const int count = std::min({all.size(), config.max_patterns,
+                              config.epochs == 0 ? config.neurons : all.size()});
   Rng rng(config.seed ^ 0xf17ULL);
   for (int j = 0; j < count; ++j) {
     const int pick = j + static_cast<int>(Uniform01(&rng) * (all.size() - j));
@@ -320,6 +322,8 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
                       {"rewarded_successors", s.rewarded_successors},
                       {"mean_neighbours", s.mean_neighbours}};
     targets = values;  // the RMSE below is against the backed-up values
+  } else if (config.value_iteration > 0) {
+    iteration_info = {{"report", "not applied: epochs > 0 (a trained network)"}};
   } else if (config.epochs == 0 && config.value_weights == "density") {
     // With w_i = y_i / D_i a crowd of patterns with equal labels sums to about that label
     // instead of growing with their number.
@@ -367,6 +371,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
            {"rounds", s.rounds},         {"epochs", s.epochs},
            {"merged", s.merged},         {"pruned", s.pruned},
            {"inserted", s.inserted},     {"report", s.BriefReport()}};
+  if (!iteration_info.is_null()) (*info)["value_iteration"] = iteration_info;
   return network;
 }
 
@@ -472,8 +477,7 @@ bool AutolandConfig::IsValid(std::string* error) const {
   } else if (value_iteration < 0 || value_iteration_actions < 1 || !(value_iteration_cutoff > 0)) {
     out << "value_iteration must be >= 0, value_iteration_actions >= 1 and "
            "value_iteration_cutoff > 0";
-  } else if (value_iteration > 0 && (epochs != 0 || neurons < max_patterns)) {
-    out << "value_iteration needs epochs=0 and neurons >= max_patterns (one neuron per pattern)";
+
   } else if (shape != "isotropic" && shape != "diagonal") {
     out << "shape is '" << shape << "', expected isotropic or diagonal";
   } else if (!(sigma > 0) || !(insert_sigma > 0)) {

@@ -35,9 +35,9 @@ struct AutolandConfig {
   LearnProjectionsConfig projections = DefaultProjections();
 
   // Stage 2: exploration (docs/autoland.md).
-  /// backward (the paper) | forward | combined (default: backward, then greedy episodes on P+
-  /// labelled and refitted, the paper's future work) | bidirectional.
-  std::string exploration = "combined";
+  /// backward (the paper, default; with value_iteration below) | forward | combined (backward,
+  /// then greedy episodes on P+ labelled and refitted, the paper's future work) | bidirectional.
+  std::string exploration = "backward";
   int forward_episodes = 2000;    ///< exploration=forward: random-policy episodes on P+.
   int forward_trajectories = 2000;  ///< exploration=bidirectional: forward trajectories on P+.
   double join_radius = 0.02;      ///< exploration=bidirectional: join distance (box widths).
@@ -74,7 +74,7 @@ struct AutolandConfig {
   bool prune = true;              ///< Structure adaptation: prune ineffective neurons.
   bool insert = true;             ///< Structure adaptation: insert neurons where errors stay high.
   int neurons = 100000;           ///< Initial neurons, placed on patterns (one per pattern by default).
-  double sigma = 0.01;            ///< Initial width, feature space (the pattern box scaled to [0, 1]^5).
+  double sigma = 0.03;            ///< Initial width, feature space (the pattern box scaled to [0, 1]^5).
   /// Trainer iterations per round; 0 (default) = no training: one neuron per pattern with
   /// w = its label is V, a sum of narrow Gaussian attractors (docs/autoland.md: the fitted
   /// 300-neuron network, epochs=100 neurons=300 sigma=0.08 max_patterns=5000, lands none).
@@ -83,11 +83,12 @@ struct AutolandConfig {
   /// (w_i = label / D_i, D_i = the sum of all unit neurons at pattern i, so V at a pattern is
   /// about its label however many patterns crowd around it; docs/autoland.md).
   std::string value_weights = "label";
-  /// With epochs=0: Gauss-Seidel sweeps of value iteration over the patterns with P+ and the
-  /// task's endings (vfa::PatternValueIteration; 0 = none, the paper's labels as they are).
-  int value_iteration = 0;
+  /// With epochs=0 (not applied to a trained network): Gauss-Seidel sweeps of value iteration
+  /// over the patterns with P+ and the task's endings (vfa::PatternValueIteration; 0 = none,
+  /// the paper's labels as they are). 6 was chosen on the validation seed (docs/autoland.md).
+  int value_iteration = 6;
   int value_iteration_actions = 40;  ///< Grid candidates of the backups (the greedy's grid-40).
-  double value_iteration_cutoff = 5.0;  ///< Neighbours within this many widths enter a backup.
+  double value_iteration_cutoff = 3.0;  ///< Neighbours within this many widths enter a backup.
   /// How V is read off the neurons: `sum` (V = sum_i w_i g_i, the paper's network) or
   /// `normalized` (V = sum_i w_i g_i / max(value_floor, sum_i g_i), an average of the pattern
   /// values where they crowd, the plain sum where they are sparse; vfa::PatternValueIteration).

@@ -286,17 +286,15 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
 }
 
 TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
-  // The defaults (combined exploration, one neuron per pattern, no training) with the true
-  // projections and smaller budgets: 600 backward trajectories, 2 rounds of 80 greedy episodes,
-  // 30 evaluation runs from eval seed 5. Measured: 2 and 5 of 80 model episodes landed in the
-  // rounds, 5 of 30 evaluation runs landed (random and constant policies: 0 of 500,
-  // docs/autoland.md). A regression in any stage (exploration, labels, the value function, the
-  // greedy policy) shows as fewer than 2.
+  // The defaults (backward exploration, one neuron per pattern, value iteration over the
+  // patterns) with the true projections and smaller budgets: 600 backward trajectories, 30
+  // evaluation runs from eval seed 5. Measured: 11 of 30 landed, and 0 of 30 with the
+  // same patterns and no value iteration (random and constant policies: 0 of 500,
+  // docs/autoland.md). A regression in any stage (exploration, labels, the backups, the greedy
+  // policy) shows as fewer landings than the bound below.
   AutolandConfig c;
   c.projection = "true";
   c.trajectories = 600;
-  c.combined_rounds = 2;
-  c.combined_episodes = 80;
   c.runs = 30;
   c.eval_seed = 5;
   c.threads = 2;
@@ -304,11 +302,16 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   c.traces = 0;
   const std::string dir = TempDir("default_pipeline");
   const nlohmann::json r = RunAutoland(c, dir, "");
-  EXPECT_GE(r["successes"].get<int>(), 2) << r["outcomes"].dump();
-  const nlohmann::json& rounds = r["combined_exploration"]["rounds"];
-  ASSERT_EQ(rounds.size(), 2u);
-  EXPECT_GT(rounds[1]["landed"].get<int>(), 0);
-  EXPECT_EQ(r["value_function"]["neurons"].get<int>(), r["combined_exploration"]["patterns"].get<int>());
+  std::fprintf(stderr, "default pipeline: %d of 30 landed\n", r["successes"].get<int>());
+  EXPECT_GE(r["successes"].get<int>(), 6) << r["outcomes"].dump();
+  const nlohmann::json& vi = r["value_function"]["value_iteration"];
+  EXPECT_EQ(vi["sweeps"].get<int>(), 6) << vi.dump();
+  EXPECT_GT(vi["rewarded_successors"].get<int>(), 0) << vi.dump();
+  EXPECT_EQ(r["value_function"]["neurons"].get<int>(), r["value_function"]["patterns"].get<int>());
+  c.value_iteration = 0;
+  const nlohmann::json plain = RunAutoland(c, dir, "");
+  std::fprintf(stderr, "without value iteration: %d of 30 landed\n", plain["successes"].get<int>());
+  EXPECT_GT(r["successes"].get<int>(), plain["successes"].get<int>());
   std::filesystem::remove_all(dir);
 }
 
