@@ -20,8 +20,9 @@ vfa=build/bin/vfa
 if [ $quick = 1 ]; then
   out=runs/results-quick; report=$out/RESULTS.md
   runs=40; trials=200; seeds=1; sweep_runs=20; ref_runs=200
-  # The default pipeline with smaller combined-exploration budgets.
-  budget=(--set combined_rounds=2 --set combined_episodes=100)
+  # The default pipeline with a smaller backward-exploration budget (and smaller combined
+  # rounds where the exploration sweep turns them on).
+  budget=(--set trajectories=600 --set combined_rounds=2 --set combined_episodes=100)
   fitters=(--set rprop_epochs=100 --set ceres_iterations=5 --set max_seconds=5
            --set fitters=rprop+,irprop+,rprop-lm,ceres-lm:cgnr)
   argmax_budget=(--set pattern_states=20 --set episode_states=10 --set start_states=10 --set repeats=1)
@@ -65,6 +66,7 @@ sweep projection --grid projection=learned,true "${budget[@]}"
 sweep exploration --grid exploration=backward,forward,combined,bidirectional "${budget[@]}"
 sweep argmax --grid 'argmax=grid-40,grid+previous-40,random-40,nlopt:LN_BOBYQA' "${budget[@]}"
 sweep gamma --grid gamma=0.98,0.985,0.99 "${budget[@]}"
+sweep value-iteration --grid value_iteration=0,3,6,12 "${budget[@]}"
 sweep value-function --grid epochs=0,100 --set neurons=300 --set sigma=0.08 --set max_patterns=5000 "${budget[@]}"
 # The fitted network of the paper.
 sweep shape --grid shape=isotropic,diagonal "${fitted[@]}"

@@ -148,6 +148,7 @@ def main():
         ("exploration", "backward vs forward vs combined vs bidirectional exploration"),
         ("argmax", "the argmax inside the method"),
         ("gamma", "the discount gamma"),
+        ("value-iteration", "sweeps of value iteration over the patterns (0 = the labels as found)"),
         ("value-function", "300 neurons placed on patterns: untrained (epochs=0) vs trained (epochs=100)"),
         ("fitter", "the value-function trainer (the paper's fitted network)"),
         ("qlearning", "the discretised Q-learning baseline of eq. 13 (`docs/q_learning.md`)"),
