@@ -145,6 +145,12 @@ Projections MakeProjections(const AutolandConfig& config, const std::string& out
   return p;
 }
 
+// The greedy policy's candidate grid over `bounds` (grid-count).
+Eigen::MatrixXd GridActions(const Box& bounds, int count) {
+  return solvers::CandidateSetMaximizer({solvers::CandidateSetMaximizer::Generator::kGrid, count})
+      .Candidates(bounds, nullptr);
+}
+
 // The box backward (and bidirectional forward) exploration must stay in (key backward_box).
 Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task, const Projections& p) {
   Box box = task.options().state_box;
@@ -164,6 +170,9 @@ Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task
 LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::AutolandTask& task,
                                   const Projections& p, nlohmann::json* info) {
   BackwardExploration::Options o = SearchOptions(config);
+  if (config.backward_actions == "grid") {
+    o.action_set = GridActions(p.backward->action_bounds(), config.value_iteration_actions);
+  }
   o.record_every = config.record_every;
   o.restart_probability = config.restart_probability;
   o.restart_tournament = config.restart_tournament;
@@ -299,9 +308,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     vi.normalized = config.value_average == "normalized";
     vi.density_floor = config.value_floor;
     const Eigen::MatrixXd actions =
-        solvers::CandidateSetMaximizer({solvers::CandidateSetMaximizer::Generator::kGrid,
-                                        config.value_iteration_actions})
-            .Candidates(forward->action_bounds(), nullptr);
+        GridActions(forward->action_bounds(), config.value_iteration_actions);
     std::vector<int> levels(count);
     for (int j = 0; j < count; ++j) levels[j] = all.steps(index[j]);
     auto terminal = [&task](CRef z, double* reward) {
@@ -440,6 +447,10 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "max_steps_back is " << max_steps_back << ", expected >= 1";
   } else if (!(gamma > 0 && gamma <= 1)) {
     out << "gamma is " << gamma << ", expected in (0, 1]";
+  } else if (!one_of(backward_actions, {"continuous", "grid"})) {
+    out << "backward_actions is '" << backward_actions << "', expected continuous or grid";
+  } else if (backward_actions == "grid" && action_policy == "ou") {
+    out << "backward_actions=grid does not go with action_policy=ou";
   } else if (!one_of(action_policy, {"random", "persistent", "ou"})) {
     out << "action_policy is '" << action_policy << "', expected random, persistent or ou";
   } else if (!(ou_theta >= 0 && ou_theta <= 1) || !(ou_sigma >= 0)) {

@@ -48,6 +48,9 @@ struct AutolandConfig {
   int max_steps_back = 400;       ///< K.
   double gamma = 0.985;           ///< Discount of eq. 2 (0.985^300 = 0.011).
   std::string action_policy = "persistent";  ///< random | persistent | ou.
+  /// continuous (uniform in the bounds) | grid (the greedy's grid of value_iteration_actions
+  /// candidates, so backward steps are steps the greedy policy can take).
+  std::string backward_actions = "continuous";
   double persistence = 0.95;      ///< Probability of keeping the previous backward action.
   double ou_theta = 0.15;         ///< action_policy=ou: mean reversion per step.
   double ou_sigma = 0.2;          ///< action_policy=ou: noise per step (half-widths of the bounds).
@@ -159,6 +162,9 @@ struct AutolandConfig {
     a->Visit("action_policy", &action_policy, "backward exploration actions: random, persistent or ou (Ornstein-Uhlenbeck)");
     a->Visit("persistence", &persistence, "probability of keeping the previous backward action");
     a->Visit("ou_theta", &ou_theta, "action_policy=ou: mean reversion towards the bounds' centre per step");
+    a->Visit("backward_actions", &backward_actions,
+             "backward exploration's actions: continuous (uniform) or grid (the greedy's "
+             "candidates, value_iteration_actions of them)");
     a->Visit("ou_sigma", &ou_sigma, "action_policy=ou: noise per step, in half-widths of the action bounds");
     a->Visit("backward_box", &backward_box,
              "predecessors must stay in: task (state box, airborne), hull (also the start/target "

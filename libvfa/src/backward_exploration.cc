@@ -13,7 +13,14 @@
 namespace vfa {
 namespace {
 
-void DrawUniformAction(const Box& bounds, Rng* rng, Eigen::VectorXd* action) {
+void DrawUniformAction(const Box& bounds, const Eigen::MatrixXd& set, Rng* rng,
+                       Eigen::VectorXd* action) {
+  if (set.cols() > 0) {
+    const Eigen::Index k = std::min<Eigen::Index>(
+        static_cast<Eigen::Index>(Uniform01(rng) * static_cast<double>(set.cols())), set.cols() - 1);
+    *action = set.col(k);
+    return;
+  }
   for (int i = 0; i < bounds.dim(); ++i) {
     (*action)(i) = Uniform(bounds.lower(i), bounds.upper(i), rng);
   }
@@ -45,6 +52,10 @@ bool BackwardExploration::Options::IsValid(std::string* error) const {
     out << "gamma is " << gamma << ", expected in (0, 1]";
   } else if (!(persistence >= 0.0 && persistence <= 1.0)) {
     out << "persistence is " << persistence << ", expected in [0, 1]";
+  } else if (action_set.cols() > 0 && action_policy == ActionPolicy::kOrnsteinUhlenbeck) {
+    out << "action_set is not used with the Ornstein-Uhlenbeck action policy";
+  } else if (!action_set.allFinite()) {
+    out << "action_set is not finite";
   } else if (!(ou_theta >= 0.0 && ou_theta <= 1.0) || !(ou_sigma >= 0.0 && std::isfinite(ou_sigma))) {
     out << "ou_theta is " << ou_theta << " and ou_sigma " << ou_sigma
         << ", expected ou_theta in [0, 1] and ou_sigma >= 0";
@@ -104,6 +115,14 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
   VFA_THROW_UNLESS(o.bias_region.dim() == 0 || o.bias_region.dim() == n,
                    "BackwardExploration::Run(): bias_region has " << o.bias_region.dim()
                        << " dimensions, the dynamics' state has " << n);
+  VFA_THROW_UNLESS(o.action_set.cols() == 0 || o.action_set.rows() == dynamics.action_size(),
+                   "BackwardExploration::Run(): action_set has " << o.action_set.rows()
+                       << " rows, the dynamics take " << dynamics.action_size() << " actions");
+  for (Eigen::Index c = 0; c < o.action_set.cols(); ++c) {
+    VFA_THROW_UNLESS(dynamics.action_bounds().Contains(o.action_set.col(c)),
+                     "BackwardExploration::Run(): action_set column " << c
+                         << " lies outside the action bounds");
+  }
   const bool use_reach = o.reach_region.dim() > 0;
   const bool use_bias = o.bias_region.dim() > 0 && o.bias_probability > 0.0;
   auto admissible = [&](const StepBackResult& result, const Eigen::VectorXd& z, bool* left_box) {
@@ -166,7 +185,7 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
     ++summary.trajectories;
     path.assign(1, state);
     bool reached = use_reach && o.reach_region.Contains(state);
-    DrawUniformAction(bounds, &rng, &action);
+    DrawUniformAction(bounds, o.action_set, &rng, &action);
     int backtracks = 0;
     while (k0 + static_cast<int>(path.size()) - 1 < o.max_steps) {
       if (reached && o.stop_at_reach_region) break;
@@ -182,7 +201,7 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
         }
       } else if (path.size() > 1 &&
                  (o.action_policy == ActionPolicy::kRandom || Uniform01(&rng) >= o.persistence)) {
-        DrawUniformAction(bounds, &rng, &action);
+        DrawUniformAction(bounds, o.action_set, &rng, &action);
       }
       bool stepped = false, left_box = false;
       if (use_bias && Uniform01(&rng) < o.bias_probability) {
@@ -190,7 +209,7 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
         // to bias_region (the action is then kept as a persistent one would be).
         double best = std::numeric_limits<double>::infinity();
         for (int c = 0; c < o.bias_candidates; ++c) {
-          DrawUniformAction(bounds, &rng, &candidate_action);
+          DrawUniformAction(bounds, o.action_set, &rng, &candidate_action);
           bool unused = false;
           const StepBackResult result = dynamics.StepBack(state, candidate_action, &candidate);
           if (!admissible(result, candidate, &unused)) continue;
@@ -215,7 +234,7 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
       // inadmissible.
       for (int attempt = 0; attempt <= o.retries && !stepped; ++attempt) {
         if (attempt > 0) {
-          DrawUniformAction(bounds, &rng, &action);
+          DrawUniformAction(bounds, o.action_set, &rng, &action);
           ++summary.retries;
         }
         const StepBackResult result = dynamics.StepBack(state, action, &previous);
@@ -233,7 +252,7 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
           state = path.back();
           reached = false;
           for (const Eigen::VectorXd& z : path) reached = reached || (use_reach && o.reach_region.Contains(z));
-          DrawUniformAction(bounds, &rng, &action);
+          DrawUniformAction(bounds, o.action_set, &rng, &action);
           continue;
         }
         ++(left_box ? summary.ended_left_box : summary.ended_no_predecessor);

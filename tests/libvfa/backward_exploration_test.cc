@@ -134,6 +134,42 @@ TEST(BackwardExplorationTest, EachPatternIsOneStepBeforeTheNextAndActionsPersist
   }
 }
 
+TEST(BackwardExplorationTest, AnActionSetLimitsEveryStepToItsColumns) {
+  // x+ = x + a: every backward step is minus one of the set's actions, and all of them occur.
+  ShiftDynamics dynamics(2, -1.0, 1.0);
+  BackwardExploration::Options options;
+  options.num_trajectories = 20;
+  options.max_steps = 20;
+  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
+  options.action_set.resize(2, 3);
+  options.action_set << 1.0, -0.5, 0.25,
+                        0.0, 1.0, -1.0;
+  LabelledPatterns p;
+  BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &p);
+  std::vector<int> used(3, 0);
+  for (int j = 1; j < p.size(); ++j) {
+    if (p.trajectory(j) != p.trajectory(j - 1)) continue;
+    const Eigen::Vector2d action = p.states.col(j - 1) - p.states.col(j);
+    int match = -1;
+    for (int c = 0; c < 3; ++c) {
+      if ((action - options.action_set.col(c)).norm() < 1e-12) match = c;
+    }
+    ASSERT_GE(match, 0) << "step " << action.transpose() << " is not in the set";
+    ++used[match];
+  }
+  for (int c = 0; c < 3; ++c) EXPECT_GT(used[c], 50) << "column " << c;
+  // Columns outside the bounds, the wrong size, or OU actions are refused.
+  options.action_set(0, 0) = 2.0;
+  EXPECT_THROW(BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &p),
+               std::invalid_argument);
+  options.action_set = Eigen::MatrixXd::Zero(3, 2);
+  EXPECT_THROW(BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &p),
+               std::invalid_argument);
+  options.action_set = Eigen::MatrixXd::Zero(2, 2);
+  options.action_policy = BackwardExploration::ActionPolicy::kOrnsteinUhlenbeck;
+  EXPECT_THROW(BackwardExploration{options}, std::invalid_argument);
+}
+
 TEST(BackwardExplorationTest, ReachRegionKeepsOnlyTrajectoriesThatEnterIt) {
   // 1-D, a in [-1, 1]: x = -sum a. Keep trajectories that reach x >= 3 within 6 steps; with
   // stop_at_reach_region they end at the first such state.

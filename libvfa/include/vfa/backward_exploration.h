@@ -60,6 +60,11 @@ class BackwardExploration {
     double persistence = 0.9;    ///< kPersistent: probability of keeping the previous action.
     double ou_theta = 0.15;      ///< kOrnsteinUhlenbeck: mean reversion per step, in [0, 1].
     double ou_sigma = 0.2;       ///< kOrnsteinUhlenbeck: noise per step in half-widths, >= 0.
+    /// If non-empty (action dim x m, inside the model's bounds), every action, retry and bias
+    /// candidate is drawn uniformly from these columns instead of the bounds, e.g. the greedy
+    /// policy's candidate grid, so that a trajectory's steps are steps the greedy policy can
+    /// take. Not with kOrnsteinUhlenbeck.
+    Eigen::MatrixXd action_set;
     /// Predecessors must lie in this box (empty box = no limit).
     Box state_box;
     /// If non-empty, a trajectory is kept only if one of its states lies in it.
