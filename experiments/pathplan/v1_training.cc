@@ -86,6 +86,18 @@ class SingleObstacleWorld {
   double radii_ = 1.0;
 };
 
+// RbfFitter with the named trainer, `epochs` per round, on the labels of `data`.
+RbfFitter::Summary RunV1Fitter(const V1FitOptions& options, int epochs, int rounds,
+                               const V1Data& data, RbfNetwork* network) {
+  solvers::TrainerSettings settings;
+  settings.max_iterations = epochs;
+  const std::unique_ptr<Trainer> trainer = solvers::MakeTrainer(options.trainer, settings);
+  RbfFitter::Options fit;
+  fit.max_rounds = rounds;
+  fit.max_neurons = options.max_neurons;
+  return RbfFitter(fit).Fit(*trainer, data.points, data.labels, network);
+}
+
 }  // namespace
 
 bool V1DataOptions::IsValid(std::string* error) const {
@@ -257,13 +269,7 @@ V1Model FitV1(const dynamics::Room::Options& room, const V1Data& data,
   placement.count = std::min<int>(options.neurons, static_cast<int>(data.points.cols()));
   placement.sigma = options.sigma;
   PlaceNeuronsOnPatterns(placement, data.points, data.labels, &model.network);
-  solvers::TrainerSettings settings;
-  settings.max_iterations = options.epochs;
-  const std::unique_ptr<Trainer> trainer = solvers::MakeTrainer(options.trainer, settings);
-  RbfFitter::Options fit;
-  fit.max_rounds = options.rounds;
-  fit.max_neurons = options.max_neurons;
-  model.fit = RbfFitter(fit).Fit(*trainer, data.points, data.labels, &model.network);
+  model.fit = RunV1Fitter(options, options.epochs, options.rounds, data, &model.network);
   model.label_mean = data.labels.mean();
   return model;
 }
@@ -411,13 +417,8 @@ V1Model TrainV1(const dynamics::Room::Options& room, const V1DataOptions& data_o
       model = FitV1(room, data, fit_options);
     } else {
       // Warm: the current centres, widths and weights are the start; the labels moved a little.
-      solvers::TrainerSettings settings;
-      settings.max_iterations = fit_options.refit_epochs;
-      const std::unique_ptr<Trainer> trainer = solvers::MakeTrainer(fit_options.trainer, settings);
-      RbfFitter::Options fit;
-      fit.max_rounds = fit_options.refit_rounds;
-      fit.max_neurons = fit_options.max_neurons;
-      model.fit = RbfFitter(fit).Fit(*trainer, data.points, data.labels, &model.network);
+      model.fit = RunV1Fitter(fit_options, fit_options.refit_epochs, fit_options.refit_rounds,
+                              data, &model.network);
     }
     record.rmse = model.fit.final_rmse;
     record.neurons = model.network.num_neurons();

@@ -15,6 +15,7 @@
 #include "pathplan/pathplan_trials.h"
 #include "pathplan/planner_policy.h"
 #include "pathplan/v1_training.h"
+#include "pathplan_small_config.h"
 #include "vfa/dynamics/room_episodes.h"
 #include "vfa/dynamics/room_policies.h"
 
@@ -26,28 +27,12 @@ using dynamics::kPi;
 using dynamics::Room;
 using dynamics::RoomOutcome;
 
-// The reduced training configuration of these tests (about a second in Release).
-V1DataOptions SmallData() {
-  V1DataOptions data;
-  data.start_states = 600;
-  data.rollouts = 4;
-  return data;
-}
-V1FitOptions SmallFit() {
-  V1FitOptions fit;
-  fit.neurons = 40;
-  fit.epochs = 150;
-  fit.rounds = 2;
-  fit.refit_epochs = 150;
-  return fit;
-}
-
 // A small V1, trained once for all tests.
 std::shared_ptr<const RbfNetwork> SmallV1() {
   static const std::shared_ptr<const RbfNetwork> v1 = [] {
     const Room::Options room;
     return std::make_shared<const RbfNetwork>(
-        FitV1(room, MakeV1Data(room, SmallData()), SmallFit()).network);
+        FitV1(room, MakeV1Data(room, SmallV1Data()), SmallV1Fit()).network);
   }();
   return v1;
 }

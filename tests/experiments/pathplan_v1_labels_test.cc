@@ -14,30 +14,13 @@
 #include "pathplan/planner_policy.h"
 #include "pathplan/v1_room_labels.h"
 #include "pathplan/v1_training.h"
+#include "pathplan_small_config.h"
 
 namespace vfa::experiments::pathplan {
 namespace {
 
 using dynamics::kPi;
 using dynamics::Room;
-
-V1DataOptions SmallData(const std::string& labels) {
-  V1DataOptions data;
-  data.labels = labels;
-  data.start_states = 600;
-  data.rollouts = 4;
-  data.iterations = 1;
-  return data;
-}
-
-V1FitOptions SmallFit() {
-  V1FitOptions fit;
-  fit.neurons = 40;
-  fit.epochs = 150;
-  fit.rounds = 2;
-  fit.refit_epochs = 150;
-  return fit;
-}
 
 bool IsDiscountPower(double label, double gamma, int horizon) {
   const double k = std::log(label) / std::log(gamma);
@@ -50,11 +33,11 @@ bool IsDiscountPower(double label, double gamma, int horizon) {
 // round is deterministic.
 TEST(V1GreedyLabelsTest, GreedyRolloutsBeatRandomExploration) {
   const Room::Options room;
-  V1DataOptions options = SmallData("greedy");
+  V1DataOptions options = SmallV1Data("greedy");
   options.keep_best = false;
   const V1Data data = MakeV1Data(room, options);
   ASSERT_EQ(data.start_points.cols(), options.start_states);
-  const V1Model model = FitV1(room, data, SmallFit());
+  const V1Model model = FitV1(room, data, SmallV1Fit());
   V1Data relabelled = data;
   const V1RelabelRound round = RelabelV1Greedy(room, options, model.network, 1, &relabelled);
   ASSERT_EQ(relabelled.points.cols(), data.points.cols());  // no trajectory patterns asked for
@@ -115,7 +98,7 @@ TEST(V1GreedyLabelsTest, GreedyRolloutsBeatRandomExploration) {
         << with_paths.labels(i);
   }
 
-  V1Data trajectory = MakeV1Data(room, SmallData("trajectory"));
+  V1Data trajectory = MakeV1Data(room, SmallV1Data("trajectory"));
   EXPECT_THROW(RelabelV1Greedy(room, options, model.network, 1, &trajectory),
                std::invalid_argument);
   EXPECT_THROW(RelabelV1Greedy(room, options, model.network, 1, nullptr), std::invalid_argument);
@@ -129,7 +112,7 @@ TEST(V1GreedyLabelsTest, GreedyRolloutsBeatRandomExploration) {
 TEST(V1MeanOfLabelsTest, MeanNeverExceedsBestAndEqualsItForOneRollout) {
   const Room::Options room;
   for (int rollouts : {1, 4}) {
-    V1DataOptions options = SmallData("best-of");
+    V1DataOptions options = SmallV1Data("best-of");
     options.rollouts = rollouts;
     const V1Data best = MakeV1Data(room, options);
     options.labels = "mean-of";
@@ -157,11 +140,11 @@ TEST(V1MeanOfLabelsTest, MeanNeverExceedsBestAndEqualsItForOneRollout) {
 // behind (118); asserted with a margin of 0.1).
 TEST(V1RoomPatternsTest, LabelsFromEpisodesInTheRoom) {
   const Room::Options room;
-  V1DataOptions options = SmallData("greedy");
+  V1DataOptions options = SmallV1Data("greedy");
   options.room_episodes = 20;
   options.room_patterns = 3000;
   const V1Data data = MakeV1Data(room, options);
-  const V1Model model = FitV1(room, data, SmallFit());
+  const V1Model model = FitV1(room, data, SmallV1Fit());
   V1Data a = data;
   const V1RoomPatterns summary = AddV1RoomPatterns(room, options, model.network, 1, &a);
   V1Data b = data;
@@ -209,10 +192,10 @@ TEST(V1RoomPatternsTest, LabelsFromEpisodesInTheRoom) {
 TEST(V1GreedyLabelsTest, OneStepPlannerDoesBetterWithGreedyLabels) {
   const Room::Options room;
   const auto best_of = std::make_shared<const RbfNetwork>(
-      TrainV1(room, SmallData("best-of"), SmallFit(), nullptr, nullptr).network);
+      TrainV1(room, SmallV1Data("best-of"), SmallV1Fit(), nullptr, nullptr).network);
   std::vector<V1RelabelRound> rounds;
   const auto greedy = std::make_shared<const RbfNetwork>(
-      TrainV1(room, SmallData("greedy"), SmallFit(), nullptr, &rounds).network);
+      TrainV1(room, SmallV1Data("greedy"), SmallV1Fit(), nullptr, &rounds).network);
   ASSERT_EQ(rounds.size(), 1u);
   // The check holds for the greedy V1 too.
   EXPECT_LT(EvaluateV1(*greedy, 1.5, 0.0) + 0.05, EvaluateV1(*greedy, 1.5, kPi));
