@@ -4,8 +4,10 @@
 # docs/RESULTS.md from their results (scripts/results_report.py). The report states the command,
 # the machine and how long it took.
 #   scripts/results.sh           # the full report: 500 autoland runs, 2 x 3000 path-planning
-#                                # trials, 3 seeds per sweep row (about an hour on 2 cores)
-#   scripts/results.sh --quick   # the same tables, small budgets (a few minutes), written to
+#                                # trials, 3 seeds per sweep row (estimated two hours on 2 cores;
+#                                # not yet run end to end)
+#   scripts/results.sh --quick   # the same tables, small budgets (measured: about 30 minutes
+#                                # on 2 cores, docs/RESULTS.md), written to
 #                                # runs/results-quick/RESULTS.md instead of docs/RESULTS.md
 set -euo pipefail
 cd "$(dirname "$0")/.."
