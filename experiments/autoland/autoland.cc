@@ -305,6 +305,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     vi.max_sweeps = config.value_iteration;
     vi.threads = config.threads;
     vi.cutoff_sigmas = config.value_iteration_cutoff;
+    vi.clip_sigmas = config.value_iteration_clip;
     vi.normalized = config.value_average == "normalized";
     vi.density_floor = config.value_floor;
     const Eigen::MatrixXd actions =
@@ -485,6 +486,9 @@ bool AutolandConfig::IsValid(std::string* error) const {
         << "value_floor must be > 0";
   } else if (value_average == "normalized" && (epochs != 0 || value_weights != "label")) {
     out << "value_average=normalized needs epochs=0 and value_weights=label";
+  } else if (!(value_iteration_clip >= 0) || value_iteration_clip > value_iteration_cutoff) {
+    out << "value_iteration_clip is " << value_iteration_clip << ", expected in [0, "
+        << "value_iteration_cutoff]";
   } else if (value_iteration < 0 || value_iteration_actions < 1 || !(value_iteration_cutoff > 0)) {
     out << "value_iteration must be >= 0, value_iteration_actions >= 1 and "
            "value_iteration_cutoff > 0";

@@ -88,10 +88,14 @@ struct AutolandConfig {
   std::string value_weights = "label";
   /// With epochs=0 (not applied to a trained network): Gauss-Seidel sweeps of value iteration
   /// over the patterns with P+ and the task's endings (vfa::PatternValueIteration; 0 = none,
-  /// the paper's labels as they are). 6 was chosen on the validation seed (docs/autoland.md).
-  int value_iteration = 6;
+  /// the paper's labels as they are). 12 (with value_iteration_clip=2) was chosen on the
+  /// validation seed; more sweeps landed fewer there (docs/autoland.md).
+  int value_iteration = 12;
   int value_iteration_actions = 40;  ///< Grid candidates of the backups (the greedy's grid-40).
   double value_iteration_cutoff = 3.0;  ///< Neighbours within this many widths enter a backup.
+  /// value_average=sum: a backup is worth at most the best value within this many widths
+  /// (PatternValueIteration::Options::clip_sigmas; 0 = no clip).
+  double value_iteration_clip = 2.0;
   /// How V is read off the neurons: `sum` (V = sum_i w_i g_i, the paper's network) or
   /// `normalized` (V = sum_i w_i g_i / max(value_floor, sum_i g_i), an average of the pattern
   /// values where they crowd, the plain sum where they are sparse; vfa::PatternValueIteration).
@@ -207,6 +211,9 @@ struct AutolandConfig {
              "epochs=0: sweeps of value iteration over the patterns with P+ (0 = none)");
     a->Visit("value_iteration_actions", &value_iteration_actions,
              "value_iteration: grid candidates per backup");
+    a->Visit("value_iteration_clip", &value_iteration_clip,
+             "value_iteration with value_average=sum: backups clipped to the best value within "
+             "this many widths (0 = no clip)");
     a->Visit("value_iteration_cutoff", &value_iteration_cutoff,
              "value_iteration: neurons within this many widths of the successors enter a backup");
     a->Visit("value_average", &value_average,

@@ -57,6 +57,8 @@ bool PatternValueIteration::Options::IsValid(std::string* error) const {
     out << "cutoff_sigmas is " << cutoff_sigmas << ", expected > 0";
   } else if (threads < 0) {
     out << "threads is " << threads << ", expected >= 0";
+  } else if (!(clip_sigmas >= 0.0 && std::isfinite(clip_sigmas))) {
+    out << "clip_sigmas is " << clip_sigmas << ", expected >= 0";
   } else if (!(density_floor > 0.0 && std::isfinite(density_floor))) {
     out << "density_floor is " << density_floor << ", expected > 0";
   }
@@ -218,6 +220,8 @@ PatternValueIteration::Summary PatternValueIteration::Run(
   };
   const bool normalized = options_.normalized;
   const double floor = options_.density_floor;
+  const bool clip = !normalized && options_.clip_sigmas > 0.0;
+  const double clip_gaussian = std::exp(-0.5 * options_.clip_sigmas * options_.clip_sigmas);
   std::vector<Workspace> workspaces(threads);
   auto BackedUpValues = [&](int j, Workspace* ws) {
     const std::vector<int>& list = neighbours[j];
@@ -241,17 +245,27 @@ PatternValueIteration::Summary PatternValueIteration::Run(
       ws->e = (-(ws->e.array().max(0.0).colwise() * ws->inv2s2.array())).exp().matrix();
       ws->q.noalias() = ws->w.transpose() * ws->e;
       if (normalized) ws->mass += ws->e.colwise().sum();
+      if (clip) {
+        for (int a = 0; a < m; ++a) {
+          double top = 0.0;
+          for (int l = 0; l < count; ++l) {
+            if (ws->e(l, a) >= clip_gaussian) top = std::max(top, v(list[l]));
+          }
+          ws->q(a) = std::min(ws->q(a), top);
+        }
+      }
       return;
     }
     for (int a = 0; a < m; ++a) {
-      double sum = 0.0;
+      double sum = 0.0, top = 0.0;
       for (int i : list) {
         const double e = ((s.col(a) - centers.col(i)).array() / widths.col(i).array()).square().sum();
         const double g = std::exp(-0.5 * e);
         sum += (normalized ? v(i) : weight(i)) * g;
         if (normalized) ws->mass(a) += g;
+        if (g >= clip_gaussian) top = std::max(top, v(i));
       }
-      ws->q(a) = sum;
+      ws->q(a) = clip ? std::min(sum, top) : sum;
     }
   };
   std::vector<double> backed(n);

@@ -286,15 +286,16 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
 }
 
 TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
-  // The defaults (backward exploration, one neuron per pattern, value iteration over the
-  // patterns) with the true projections and smaller budgets: 600 backward trajectories, 30
-  // evaluation runs from eval seed 5. Measured: 11 of 30 landed, and 0 of 30 with the
-  // same patterns and no value iteration (random and constant policies: 0 of 500,
+  // The defaults (backward exploration, one neuron per pattern, 12 clipped sweeps of value
+  // iteration over the patterns) with the true projections and smaller budgets: 1200 backward
+  // trajectories, 30 evaluation runs from eval seed 5. Measured: 12 of 30 landed, and 0 of 30
+  // with the same patterns and no value iteration (with 600 trajectories: 3 of 30, too few
+  // patterns for the clipped backups; random and constant policies: 0 of 500,
   // docs/autoland.md). A regression in any stage (exploration, labels, the backups, the greedy
   // policy) shows as fewer landings than the bound below.
   AutolandConfig c;
   c.projection = "true";
-  c.trajectories = 600;
+  c.trajectories = 1200;
   c.runs = 30;
   c.eval_seed = 5;
   c.threads = 2;
@@ -305,7 +306,7 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   std::fprintf(stderr, "default pipeline: %d of 30 landed\n", r["successes"].get<int>());
   EXPECT_GE(r["successes"].get<int>(), 6) << r["outcomes"].dump();
   const nlohmann::json& vi = r["value_function"]["value_iteration"];
-  EXPECT_EQ(vi["sweeps"].get<int>(), 6) << vi.dump();
+  EXPECT_EQ(vi["sweeps"].get<int>(), 12) << vi.dump();
   EXPECT_GT(vi["rewarded_successors"].get<int>(), 0) << vi.dump();
   EXPECT_EQ(r["value_function"]["neurons"].get<int>(), r["value_function"]["patterns"].get<int>());
   c.value_iteration = 0;

@@ -142,6 +142,27 @@ TEST(PatternValueIterationTest, OverlappingNeuronsDiagonalEqualsIsotropicAndThre
   EXPECT_EQ(one_thread, two_threads);
 }
 
+TEST(PatternValueIterationTest, ClippingStopsTheDensityWeightedSumFromInflating) {
+  // Overlapping neurons: the density-weighted sum's gain exceeds 1 and its values climb past
+  // what any successor can deliver (gamma times the goal's reward); clipped to the best value
+  // within 2 widths, no non-ending pattern exceeds gamma.
+  PatternValueIteration::Options options;
+  options.normalized = false;
+  options.gamma = 0.95;
+  options.max_sweeps = 60;
+  Problem plain = MakeLine(0.15), clipped = MakeLine(0.15);
+  Eigen::VectorXd plain_values = Eigen::VectorXd::Zero(10), clipped_values = plain_values;
+  PatternValueIteration(options).Run(Line(), plain.actions, LineEnding, plain.states,
+                                     plain.levels, &plain_values, &plain.network);
+  options.clip_sigmas = 2.0;
+  PatternValueIteration(options).Run(Line(), clipped.actions, LineEnding, clipped.states,
+                                     clipped.levels, &clipped_values, &clipped.network);
+  EXPECT_GT(plain_values.tail(9).maxCoeff(), 0.95 + 1e-3) << plain_values.transpose();
+  EXPECT_LE(clipped_values.tail(9).maxCoeff(), 0.95 + 1e-12) << clipped_values.transpose();
+  EXPECT_NEAR(clipped_values(0), 1.0, 1e-12);  // x = 1 steps onto the goal
+  EXPECT_GT(clipped_values.minCoeff(), 0.0);
+}
+
 TEST(PatternValueIterationTest, EndingPatternsKeepTheirReward) {
   Problem p = MakeLine(0.01);
   p.states(0, 0) = 0.25;  // the first pattern is a goal state itself

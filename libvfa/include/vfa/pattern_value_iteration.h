@@ -66,6 +66,10 @@ class PatternValueIteration {
     /// tube of patterns (a factor D / (D + c) per step would compound over 200 steps).
     bool normalized = true;
     double density_floor = 1.0;  ///< Where the average starts (1: a lone neuron's centre).
+    /// Density-weighted sum only: a successor is worth at most the largest value of the
+    /// patterns within clip_sigmas widths of it (0 = no clip). Stops the sum's inflation where
+    /// neurons overlap unevenly: no backup exceeds gamma times a value that exists nearby.
+    double clip_sigmas = 0.0;
     /// False (with the reason in *error, if non-null) unless gamma in (0, 1], max_sweeps >= 1,
     /// tolerance >= 0, cutoff_sigmas > 0, threads >= 0 and density_floor > 0.
     bool IsValid(std::string* error) const;
