@@ -28,6 +28,7 @@ add_library(vfa_experiments STATIC
   autoland/autoland_evaluation.cc
   autoland/autoland_qlearning.cc
   autoland/autoland_report.cc
+  autoland/autoland_value_function.cc
   compare_argmax/compare_argmax.cc
   compare_fitters/compare_fitters.cc
   demo/demo.cc

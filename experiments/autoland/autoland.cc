@@ -13,6 +13,7 @@
 #include "autoland/autoland_exploration.h"
 #include "autoland/autoland_qlearning.h"
 #include "autoland/autoland_report.h"
+#include "autoland/autoland_value_function.h"
 #include "common/config_archive.h"
 #include "common/output.h"
 #include "common/patterns_csv.h"
@@ -23,12 +24,8 @@
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/forward_exploration.h"
 #include "vfa/learned_projection.h"
-#include "vfa/pattern_value_iteration.h"
-#include "vfa/rbf_fitter.h"
-#include "vfa/solvers/candidate_set_maximizer.h"
 #include "vfa/solvers/make_action_maximizer.h"
 #include "vfa/solvers/make_trainer.h"
-#include "vfa/structure_adaptation.h"
 #include "vfa/version.h"
 
 namespace vfa::experiments {
@@ -145,12 +142,6 @@ Projections MakeProjections(const AutolandConfig& config, const std::string& out
   return p;
 }
 
-// The greedy policy's candidate grid over `bounds` (grid-count).
-Eigen::MatrixXd GridActions(const Box& bounds, int count) {
-  return solvers::CandidateSetMaximizer({solvers::CandidateSetMaximizer::Generator::kGrid, count})
-      .Candidates(bounds, nullptr);
-}
-
 // The box backward (and bidirectional forward) exploration must stay in (key backward_box).
 Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task, const Projections& p) {
   Box box = task.options().state_box;
@@ -230,157 +221,6 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
            {"median_v_x_kmh_at_start_distance", median(far_vx)},
            {"median_d_h_km_at_start_distance", median(far_dh)}};
   return patterns;
-}
-
-// Terminal failures labelled V = 0 (option failure_patterns): touchdowns (d_h in [-100 m, 0])
-// outside table 1's target region, with the other components uniform in the backward patterns'
-// bounding box (d_x from 0). By the task's definition such a state ends the episode without
-// reaching the target, so its value is 0; without them the fit only ever sees positive values
-// and extrapolates "low is good" to fast, steep touchdowns (docs/autoland.md).
-void AddFailurePatterns(const AutolandConfig& config, const dynamics::AutolandTask& task,
-                        LabelledPatterns* p, nlohmann::json* info) {
-  if (config.failure_patterns == 0 || p->size() == 0) return;
-  const Eigen::VectorXd low = p->states.rowwise().minCoeff(), high = p->states.rowwise().maxCoeff();
-  Rng rng(config.seed ^ 0xfa11ULL);
-  const int old = p->size(), added = config.failure_patterns;
-  p->states.conservativeResize(5, old + added);
-  p->values.conservativeResize(old + added);
-  p->steps.conservativeResize(old + added);
-  p->trajectory.conservativeResize(old + added);
-  for (int j = old; j < old + added;) {
-    Eigen::VectorXd z(5);
-    for (int i = 0; i < 5; ++i) z(i) = Uniform(low(i), high(i), &rng);
-    z(dynamics::kDx) = Uniform(0.0, high(dynamics::kDx), &rng);
-    z(dynamics::kDh) = Uniform(-100.0, 0.0, &rng);
-    if (task.IsSuccessfulTouchdown(z)) continue;
-    p->states.col(j) = z;
-    p->values(j) = 0.0;
-    p->steps(j) = -1;
-    p->trajectory(j) = -1;
-    ++j;
-  }
-  (*info)["failure_patterns"] = added;
-}
-
-// Stage 3: neurons on patterns, RbfFitter (merge/prune/insert) with the named trainer.
-RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::AutolandTask& task,
-                            const Dynamics* forward, const LabelledPatterns& all,
-                            nlohmann::json* info) {
-  if (all.size() == 0) {
-    // Nothing to fit (e.g. forward exploration that never landed): V = 0 everywhere, so the
-    // greedy policy has no preference. Reported, not an error, so that ablations get a row.
-    std::fprintf(stderr, "[3/5] value function: no patterns, V = 0 everywhere\n");
-    *info = {{"patterns", 0}, {"fitter", config.fitter}, {"neurons", 0},
-             {"report", "no patterns: V = 0"}};
-    return RbfNetwork(5);
-  }
-  // A seeded random subset of max_patterns patterns (partial Fisher-Yates).
-  std::vector<int> index(all.size());
-  for (int j = 0; j < all.size(); ++j) index[j] = j;
-  // Untrained (epochs=0), every neuron sits on a pattern of the subset, so it has `neurons`.
-  const int count = std::min({all.size(), config.max_patterns,
-                              config.epochs == 0 ? config.neurons : all.size()});
-  Rng rng(config.seed ^ 0xf17ULL);
-  for (int j = 0; j < count; ++j) {
-    const int pick = j + static_cast<int>(Uniform01(&rng) * (all.size() - j));
-    std::swap(index[j], index[std::min(pick, all.size() - 1)]);
-  }
-  std::sort(index.begin(), index.begin() + count);
-  Eigen::MatrixXd points(5, count);
-  Eigen::VectorXd targets(count);
-  for (int j = 0; j < count; ++j) {
-    points.col(j) = all.states.col(index[j]);
-    targets(j) = all.values(index[j]);
-  }
-  RbfNetwork network(5, RbfShapeFromString(config.shape));
-  network.set_input_scaling(PatternScalingBox(points));
-  NeuronPlacement placement;
-  placement.count = std::min(config.neurons, count);
-  placement.sigma = config.sigma;
-  PlaceNeuronsOnPatterns(placement, points, targets, &network);
-  nlohmann::json iteration_info;
-  if (config.epochs == 0 && config.value_iteration > 0) {
-    PatternValueIteration::Options vi;
-    vi.gamma = config.gamma;
-    vi.max_sweeps = config.value_iteration;
-    vi.threads = config.threads;
-    vi.cutoff_sigmas = config.value_iteration_cutoff;
-    vi.clip_sigmas = config.value_iteration_clip;
-    vi.normalized = config.value_average == "normalized";
-    vi.density_floor = config.value_floor;
-    const Eigen::MatrixXd actions =
-        GridActions(forward->action_bounds(), config.value_iteration_actions);
-    std::vector<int> levels(count);
-    for (int j = 0; j < count; ++j) levels[j] = all.steps(index[j]);
-    auto terminal = [&task](CRef z, double* reward) {
-      const dynamics::AutolandOutcome outcome = task.Classify(z, 1);
-      *reward = outcome == dynamics::AutolandOutcome::kLanded ? 1.0 : 0.0;
-      return outcome != dynamics::AutolandOutcome::kInFlight;
-    };
-    Eigen::VectorXd values = targets;
-    const PatternValueIteration::Summary s =
-        PatternValueIteration(vi).Run(*forward, actions, terminal, points, levels, &values,
-                                      &network);
-    std::fprintf(stderr, "[3/5] value iteration: %s\n", s.BriefReport().c_str());
-    iteration_info = {{"report", s.BriefReport()}, {"sweeps", s.sweeps},
-                      {"max_change", s.max_change}, {"converged", s.converged},
-                      {"mean_value_before", s.mean_value_before},
-                      {"mean_value_after", s.mean_value_after},
-                      {"terminal_successors", s.terminal_successors},
-                      {"rewarded_successors", s.rewarded_successors},
-                      {"mean_neighbours", s.mean_neighbours}};
-    targets = values;  // the RMSE below is against the backed-up values
-  } else if (config.value_iteration > 0) {
-    iteration_info = {{"report", "not applied: epochs > 0 (a trained network)"}};
-  } else if (config.epochs == 0 && config.value_weights == "density") {
-    // With w_i = y_i / D_i a crowd of patterns with equal labels sums to about that label
-    // instead of growing with their number.
-    const Eigen::VectorXd density = NeuronDensity(network, points);
-    network = RbfNetwork(5, RbfShapeFromString(config.shape));
-    network.set_input_scaling(PatternScalingBox(points));
-    PlaceNeuronsOnPatterns(placement, points, targets.cwiseQuotient(density), &network);
-  }
-  if (config.epochs == 0) {
-    // No training: the neurons on the patterns are the value function (theta_i = 0, w_i = the
-    // label or the density-weighted label), a sum of Gaussian attractors.
-    Eigen::VectorXd values;
-    network.EvaluateBatch(points, &values);
-    if (config.greedy_density_floor() > 0.0) {
-      values = values.cwiseQuotient(
-          NeuronDensity(network, points).cwiseMax(config.greedy_density_floor()));
-    }
-    const double rmse = std::sqrt((values - targets).squaredNorm() / std::max(1, count));
-    std::fprintf(stderr, "[3/5] value function: %d neurons on %d patterns, no training, RMSE %g\n",
-                 network.num_neurons(), count, rmse);
-    *info = {{"patterns", count}, {"fitter", "none (epochs=0)"},
-             {"initial_neurons", network.num_neurons()}, {"neurons", network.num_neurons()},
-             {"initial_rmse", rmse}, {"final_rmse", rmse}, {"epochs", 0},
-             {"value_weights", config.value_weights},
-             {"report", "neurons on patterns, no training"}};
-    if (!iteration_info.is_null()) (*info)["value_iteration"] = iteration_info;
-    return network;
-  }
-  solvers::TrainerSettings settings;
-  settings.max_iterations = config.epochs;
-  const auto trainer = solvers::MakeTrainer(config.fitter, settings);
-  RbfFitter::Options fit;
-  fit.max_rounds = config.rounds;
-  fit.merge = config.merge;
-  fit.prune = config.prune;
-  fit.insert = config.insert;
-  fit.insert_sigma = config.insert_sigma;
-  fit.max_neurons = config.max_neurons;
-  const RbfFitter::Summary s = RbfFitter(fit).Fit(*trainer, points, targets, &network);
-  std::fprintf(stderr, "[3/5] value function (%s, %d patterns): %s\n", config.fitter.c_str(),
-               count, s.BriefReport().c_str());
-  *info = {{"patterns", count},          {"fitter", config.fitter},
-           {"initial_neurons", s.initial_neurons}, {"neurons", s.final_neurons},
-           {"initial_rmse", s.initial_rmse}, {"final_rmse", s.final_rmse},
-           {"rounds", s.rounds},         {"epochs", s.epochs},
-           {"merged", s.merged},         {"pruned", s.pruned},
-           {"inserted", s.inserted},     {"report", s.BriefReport()}};
-  if (!iteration_info.is_null()) (*info)["value_iteration"] = iteration_info;
-  return network;
 }
 
 // Medians of (alpha, V_x, V_h) in paper units over the patterns with steps in [lo, hi).

@@ -1,0 +1,32 @@
+#pragma once
+
+// Stage 3 of the autoland pipeline: the value function over the explored patterns (one neuron
+// per pattern with value iteration, or the paper's fitted network), docs/autoland.md.
+
+#include <nlohmann/json.hpp>
+
+#include "autoland/autoland_config.h"
+#include "vfa/backward_exploration.h"
+#include "vfa/dynamics.h"
+#include "vfa/dynamics/autoland.h"
+#include "vfa/rbf_network.h"
+#include "vfa/types.h"
+
+namespace vfa::experiments {
+
+/// The greedy policy's candidate grid over `bounds` (the `grid-count` maximiser's candidates).
+Eigen::MatrixXd GridActions(const Box& bounds, int count);
+
+/// Option failure_patterns: adds that many touchdown states outside table 1's target region
+/// with V = 0 to `patterns`, and their count to (*info)["failure_patterns"].
+void AddFailurePatterns(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                        LabelledPatterns* patterns, nlohmann::json* info);
+
+/// The value function of the keys epochs, neurons, sigma, value_iteration*, value_average ...:
+/// neurons on a seeded subset of `all`, backed up with `forward` (P+) and the task's endings, or
+/// fitted by RbfFitter with the named trainer. *info gets the stage's results.json block.
+RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                            const Dynamics* forward, const LabelledPatterns& all,
+                            nlohmann::json* info);
+
+}  // namespace vfa::experiments
