@@ -131,6 +131,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
                                                      std::numeric_limits<double>::quiet_NaN());
   std::vector<std::vector<int>> neighbours(n);
   std::vector<double> fixed(n, std::numeric_limits<double>::quiet_NaN());
+  std::vector<char> failed(static_cast<std::size_t>(n) * m, 0);  // P+ gave no successor
   // Neurons sorted by their first feature coordinate, so a pattern's neighbours come from a
   // window of that order instead of a pass over all n.
   std::vector<int> by_first(n);
@@ -157,7 +158,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
       for (int a = 0; a < m; ++a) {
         const Eigen::Index c = static_cast<Eigen::Index>(j) * m + a;
         if (!next.col(a).allFinite()) {
-          reward(c) = -1.0;  // failed step: worth 0, marked for the summary
+          failed[c] = 1;  // worth 0
           successors.col(c).setZero();
           continue;
         }
@@ -190,7 +191,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
   summary.actions = m;
   summary.mean_value_before = values->mean();
   for (Eigen::Index c = 0; c < reward.size(); ++c) {
-    if (reward(c) == -1.0) {
+    if (failed[c]) {
       ++summary.failed_successors;
     } else if (!std::isnan(reward(c))) {
       ++summary.terminal_successors;
@@ -288,7 +289,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
           double best = 0.0;
           for (int a = 0; a < m; ++a) {
             const Eigen::Index c = static_cast<Eigen::Index>(j) * m + a;
-            const double q = reward(c) == -1.0         ? 0.0
+            const double q = failed[c]                 ? 0.0
                              : !std::isnan(reward(c)) ? reward(c)
                                                       : options_.gamma * w.q(a) /
                                                             (normalized ? std::max(floor, w.mass(a)) : 1.0);

@@ -163,6 +163,34 @@ TEST(PatternValueIterationTest, ClippingStopsTheDensityWeightedSumFromInflating)
   EXPECT_GT(clipped_values.minCoeff(), 0.0);
 }
 
+// The line with a model that cannot step past x = 10.2 (NaN successor).
+class LineWithAWall final : public Dynamics {
+ public:
+  LineWithAWall()
+      : Dynamics(1, 1, 1.0, Box(Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Ones(1))) {}
+  std::unique_ptr<Dynamics> Clone() const override { return std::make_unique<LineWithAWall>(); }
+
+ private:
+  void DoStep(CRef state, CRef action, Eigen::VectorXd* next) const override {
+    *next = state + action;
+    if ((*next)(0) > 10.2) (*next)(0) = std::nan("");
+  }
+};
+
+TEST(PatternValueIterationTest, FailedStepsAreWorthNothingAndCounted) {
+  Problem p = MakeLine(0.01);
+  PatternValueIteration::Options options;
+  options.normalized = false;
+  options.gamma = 0.9;
+  options.max_sweeps = 20;
+  Eigen::VectorXd values = Eigen::VectorXd::Zero(10);
+  const auto summary = PatternValueIteration(options).Run(LineWithAWall(), p.actions, LineEnding,
+                                                          p.states, p.levels, &values, &p.network);
+  EXPECT_EQ(summary.failed_successors, 1);    // x = 10 with a = +1
+  EXPECT_EQ(summary.terminal_successors, 1);  // x = 1 with a = -1 reaches the goal
+  for (int j = 0; j < 10; ++j) EXPECT_NEAR(values(j), std::pow(0.9, j), 1e-12);
+}
+
 TEST(PatternValueIterationTest, EndingPatternsKeepTheirReward) {
   Problem p = MakeLine(0.01);
   p.states(0, 0) = 0.25;  // the first pattern is a goal state itself
