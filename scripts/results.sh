@@ -27,12 +27,14 @@ if [ $quick = 1 ]; then
   budget=(--set trajectories=600 --set combined_rounds=2 --set combined_episodes=100)
   fitters=(--set rprop_epochs=100 --set ceres_iterations=5 --set max_seconds=5
            --set fitters=rprop+,irprop+,rprop-lm,ceres-lm:cgnr)
+  # The smaller backward exploration gives about 9700 patterns, fewer than the default 10000.
+  pattern_points=(--set train_points=4000 --set test_points=2000)
   argmax_budget=(--set pattern_states=20 --set episode_states=10 --set start_states=10 --set repeats=1)
   qbins=4,6; qepisodes=(--set qlearning.episodes=20000)
 else
   out=runs/results; report=docs/RESULTS.md
   runs=500; trials=3000; seeds=3; sweep_runs=200; ref_runs=1000
-  budget=(); fitters=(); argmax_budget=(); qbins=6,10; qepisodes=()
+  budget=(); fitters=(); pattern_points=(); argmax_budget=(); qbins=6,10; qepisodes=()
 fi
 # The paper's fitted network (backward exploration, 300 trained neurons), for the ablations
 # that concern the fit itself (shape, structure adaptation, trainer, neuron count).
@@ -50,7 +52,7 @@ step "path planning (section 4.1)"
 "$vfa" pathplan --trials "$trials" --out "$out/pathplan"
 step "fitter comparison: the issue's smooth 5-D target, and autoland value-function patterns"
 "$vfa" compare-fitters "${fitters[@]}" --out "$out/compare-fitters"
-"$vfa" compare-fitters "${fitters[@]}" --set problem=patterns \
+"$vfa" compare-fitters "${fitters[@]}" "${pattern_points[@]}" --set problem=patterns \
   --set "patterns_file=$out/autoland/patterns.csv" --out "$out/compare-fitters-autoland"
 step "argmax comparison on the aircraft with the trained value function"
 "$vfa" compare-argmax --load "$out/autoland" "${argmax_budget[@]}" --out "$out/compare-argmax"
