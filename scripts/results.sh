@@ -24,7 +24,8 @@ if [ $quick = 1 ]; then
   runs=40; trials=200; seeds=1; sweep_runs=20; ref_runs=200
   # The default pipeline with a smaller backward-exploration budget (and smaller combined
   # rounds where the exploration sweep turns them on).
-  budget=(--set trajectories=600 --set combined_rounds=2 --set combined_episodes=100)
+  # 1200, not fewer: at 600 trajectories the clipped backups land none (docs/autoland.md, Tests).
+  budget=(--set trajectories=1200 --set combined_rounds=2 --set combined_episodes=100)
   fitters=(--set rprop_epochs=100 --set ceres_iterations=5 --set max_seconds=5
            --set fitters=rprop+,irprop+,rprop-lm,ceres-lm:cgnr)
   # The smaller backward exploration gives about 9700 patterns, fewer than the default 10000.
