@@ -6,8 +6,8 @@
 #   scripts/results.sh           # the full report: 500 autoland runs, 2 x 3000 path-planning
 #                                # trials, 3 seeds per sweep row (estimated two hours on 2 cores;
 #                                # not yet run end to end)
-#   scripts/results.sh --quick   # the same tables, small budgets (measured: about 30 minutes
-#                                # on 2 cores, docs/RESULTS.md), written to
+#   scripts/results.sh --quick   # the same tables, small budgets (measured: 10-30 minutes on
+#                                # 2 cores), written to
 #                                # runs/results-quick/RESULTS.md instead of docs/RESULTS.md
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,7 +24,9 @@ if [ $quick = 1 ]; then
   runs=40; trials=200; seeds=1; sweep_runs=20; ref_runs=200
   # The default pipeline with a smaller backward-exploration budget (and smaller combined
   # rounds where the exploration sweep turns them on).
-  # 1200, not fewer: at 600 trajectories the clipped backups land none (docs/autoland.md, Tests).
+  # The quick budgets check that every step runs; they do not reproduce the figures: with
+  # 1200 (or 600) trajectories and the learned P+ the default pipeline lands 0 of 40 (session 4),
+  # it needs the full 2000 (docs/autoland.md).
   budget=(--set trajectories=1200 --set combined_rounds=2 --set combined_episodes=100)
   fitters=(--set rprop_epochs=100 --set ceres_iterations=5 --set max_seconds=5
            --set fitters=rprop+,irprop+,rprop-lm,ceres-lm:cgnr)
