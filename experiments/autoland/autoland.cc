@@ -332,7 +332,6 @@ bool AutolandConfig::IsValid(std::string* error) const {
   } else if (value_iteration < 0 || value_iteration_actions < 1 || !(value_iteration_cutoff > 0)) {
     out << "value_iteration must be >= 0, value_iteration_actions >= 1 and "
            "value_iteration_cutoff > 0";
-
   } else if (shape != "isotropic" && shape != "diagonal") {
     out << "shape is '" << shape << "', expected isotropic or diagonal";
   } else if (!(sigma > 0) || !(insert_sigma > 0)) {

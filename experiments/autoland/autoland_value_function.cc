@@ -123,10 +123,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
   } else if (config.epochs == 0 && config.value_weights == "density") {
     // With w_i = y_i / D_i a crowd of patterns with equal labels sums to about that label
     // instead of growing with their number.
-    const Eigen::VectorXd density = NeuronDensity(network, points);
-    network = RbfNetwork(5, RbfShapeFromString(config.shape));
-    network.set_input_scaling(PatternScalingBox(points));
-    PlaceNeuronsOnPatterns(placement, points, targets.cwiseQuotient(density), &network);
+    network.set_weights(targets.cwiseQuotient(NeuronDensity(network, points)));
   }
   if (config.epochs == 0) {
     // No training: the neurons on the patterns are the value function (theta_i = 0, w_i = the

@@ -203,7 +203,10 @@ PatternValueIteration::Summary PatternValueIteration::Run(
   for (const auto& list : neighbours) total_neighbours += list.size();
   summary.mean_neighbours = static_cast<double>(total_neighbours) / n;
 
-  const Eigen::VectorXd density = NeuronDensity(*network, states);
+  const bool normalized = options_.normalized;
+  // Only the density-weighted sum needs D at the patterns (one O(n^2) pass).
+  const Eigen::VectorXd density =
+      normalized ? Eigen::VectorXd::Ones(n) : NeuronDensity(*network, states);
   Eigen::VectorXd& v = *values;
   v = v.cwiseMax(0.0).cwiseMin(1.0);
   Eigen::VectorXd weight = v.cwiseQuotient(density);
@@ -219,7 +222,6 @@ PatternValueIteration::Summary PatternValueIteration::Run(
     Eigen::VectorXd w, inv2s2;
     Eigen::RowVectorXd q, mass;
   };
-  const bool normalized = options_.normalized;
   const double floor = options_.density_floor;
   const bool clip = !normalized && options_.clip_sigmas > 0.0;
   const double clip_gaussian = std::exp(-0.5 * options_.clip_sigmas * options_.clip_sigmas);
@@ -315,10 +317,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
     }
   }
   summary.mean_value_after = v.mean();
-  Eigen::VectorXd params = network->parameters();
-  const int block = network->parameters_per_neuron();
-  for (int i = 0; i < n; ++i) params(i * block + d + s_size) = normalized ? v(i) : weight(i);
-  network->set_parameters(params);
+  network->set_weights(normalized ? v : weight);
   return summary;
 }
 

@@ -154,6 +154,14 @@ double RbfNetwork::weight(int index) const {
   CheckIndex(index, "weight");
   return weights_(index);
 }
+void RbfNetwork::set_weights(const Eigen::VectorXd& weights) {
+  VFA_THROW_UNLESS(weights.size() == num_neurons_, "RbfNetwork::set_weights(): size "
+                                                       << weights.size() << ", expected "
+                                                       << num_neurons_);
+  VFA_THROW_UNLESS(weights.allFinite(), "RbfNetwork::set_weights(): weights are not finite");
+  weights_.head(num_neurons_) = weights;
+}
+
 double RbfNetwork::threshold(int index) const {
   CheckIndex(index, "threshold");
   return thresholds_(index);

@@ -38,6 +38,22 @@ TEST(RbfNetworkTest, DiagonalNeuronMatchesFormula) {
   EXPECT_NEAR(network.Evaluate(z), expected, 1e-15);
 }
 
+TEST(RbfNetworkTest, SetWeightsReplacesOnlyTheWeights) {
+  RbfNetwork net(2);
+  net.AddNeuron(Eigen::Vector2d(0.0, 0.0), Eigen::VectorXd::Constant(1, 0.5), 1.0, 0.25);
+  net.AddNeuron(Eigen::Vector2d(1.0, 0.5), Eigen::VectorXd::Constant(1, 0.3), -2.0, 0.0);
+  const Eigen::Vector2d z(0.4, 0.2);
+  const Eigen::VectorXd g = net.GaussianFactors(z);
+  net.set_weights(Eigen::Vector2d(3.0, 0.5));
+  EXPECT_NEAR(net.Evaluate(z), 3.0 * g(0) + 0.5 * g(1) - 0.25, 1e-14);
+  EXPECT_EQ(net.weight(0), 3.0);
+  EXPECT_EQ(net.threshold(0), 0.25);
+  EXPECT_EQ(net.center(1), Eigen::Vector2d(1.0, 0.5));
+  EXPECT_THROW(net.set_weights(Eigen::Vector3d::Ones()), std::invalid_argument);
+  EXPECT_THROW(net.set_weights(Eigen::Vector2d(1.0, std::nan(""))), std::invalid_argument);
+  EXPECT_EQ(net.weight(1), 0.5);  // a refused call changes nothing
+}
+
 TEST(RbfNetworkTest, CountsParameters) {
   RbfNetwork iso(5), diag(5, Shape::kDiagonal);
   for (int i = 0; i < 3; ++i) {

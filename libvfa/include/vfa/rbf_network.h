@@ -69,6 +69,9 @@ class RbfNetwork {
   Eigen::VectorXd center(int index) const;  ///< mu_i, feature space.
   Eigen::VectorXd sigma(int index) const;   ///< sigma_i, size sigma_size().
   double weight(int index) const;           ///< w_i.
+  /// Replaces every w_i (size num_neurons()); centres, widths and thresholds stay.
+  /// @throws std::invalid_argument on a wrong size or a non-finite entry; unchanged then.
+  void set_weights(const Eigen::VectorXd& weights);
   double threshold(int index) const;        ///< theta_i.
   /// Sum of all theta_i: the constant the thresholds subtract from V.
   double threshold_sum() const { return threshold_sum_; }
