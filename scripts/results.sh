@@ -4,8 +4,9 @@
 # docs/RESULTS.md from their results (scripts/results_report.py). The report states the command,
 # the machine and how long it took.
 #   scripts/results.sh           # the full report: 500 autoland runs, 2 x 3000 path-planning
-#                                # trials, 3 seeds per sweep row (estimated two hours on 2 cores;
-#                                # not yet run end to end)
+#                                # trials, 200 runs per sweep row; 3 seeds per row of the sweeps
+#                                # over the paper's fitted network and Q-learning, 1 seed per row
+#                                # of the sweeps that train the default pipeline (see below)
 #   scripts/results.sh --quick   # the same tables, small budgets (measured: 10-30 minutes on
 #                                # 2 cores), written to
 #                                # runs/results-quick/RESULTS.md instead of docs/RESULTS.md
@@ -16,12 +17,12 @@ if [ "${1:-}" = "--quick" ]; then quick=1; shift; fi
 if [ $# -gt 0 ]; then echo "usage: scripts/results.sh [--quick]" >&2; exit 2; fi
 scripts/install_deps.sh
 jobs=$(nproc)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build build -j"$jobs" --target vfa_cli
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DVFA_BUILD_TESTS=ON -DVFA_BUILD_BENCHMARKS=ON > /dev/null
+cmake --build build -j"$jobs" --target vfa_cli dynamics_benchmark euler_vs_cvode_test
 vfa=build/bin/vfa
 if [ $quick = 1 ]; then
   out=runs/results-quick; report=$out/RESULTS.md
-  runs=40; trials=200; seeds=1; sweep_runs=20; ref_runs=200
+  runs=40; trials=200; seeds=1; method_seeds=1; sweep_runs=20; ref_runs=200
   # The default pipeline with a smaller backward-exploration budget (and smaller combined
   # rounds where the exploration sweep turns them on).
   # The quick budgets check that every step runs; they do not reproduce the figures: with
@@ -36,7 +37,11 @@ if [ $quick = 1 ]; then
   qbins=4,6; qepisodes=(--set qlearning.episodes=20000)
 else
   out=runs/results; report=docs/RESULTS.md
-  runs=500; trials=3000; seeds=3; sweep_runs=200; ref_runs=1000
+  # A row of a sweep over the default pipeline trains it anew (about 4 CPU minutes: backward
+  # exploration and 12 sweeps of value iteration over about 38000 patterns), so those sweeps run
+  # one training seed per row; three would take the script from about 1.5 to about 4 hours on
+  # 2 cores. The sweeps over the paper's fitted network train in seconds and run three.
+  runs=500; trials=3000; seeds=3; method_seeds=1; sweep_runs=200; ref_runs=1000
   budget=(); fitters=(); pattern_points=(); argmax_budget=(); qbins=6,10; qepisodes=()
 fi
 # The paper's fitted network (backward exploration, 300 trained neurons), for the ablations
@@ -62,25 +67,30 @@ step "argmax comparison on the aircraft with the trained value function"
 step "Euler vs CVODE: the reference controller on both, and the method's evaluation on both"
 "$vfa" simulate aircraft --integrator euler --runs "$ref_runs" --out "$out/reference-euler"
 "$vfa" simulate aircraft --integrator cvode --runs "$ref_runs" --out "$out/reference-cvode"
-sweep() {  # name, then the grid (and any fixed --set) arguments
-  local name=$1; shift
+# The per-step cost ratio (Google Benchmark, both integrators side by side in one run) and the
+# one-step and open-loop trajectory differences (the test's "[ finding ]" lines).
+build/bin/dynamics_benchmark --benchmark_filter='BM_AircraftDynamics_' \
+  --benchmark_out="$out/dynamics_benchmark.json" --benchmark_out_format=json > /dev/null
+build/bin/euler_vs_cvode_test > "$out/euler_vs_cvode.txt"
+sweep() {  # name, seeds, then the grid (and any fixed --set) arguments
+  local name=$1 n=$2; shift 2
   step "sweep $name"
-  "$vfa" ablate autoland "$@" "${P[@]}" --seeds "$seeds" --runs "$sweep_runs" --out "$out/abl-$name"
+  "$vfa" ablate autoland "$@" "${P[@]}" --seeds "$n" --runs "$sweep_runs" --out "$out/abl-$name"
 }
 # The method as it runs by default.
-sweep integrator --grid integrator=euler,cvode "${budget[@]}"
-sweep projection --grid projection=learned,true "${budget[@]}"
-sweep exploration --grid exploration=backward,forward,combined,bidirectional "${budget[@]}"
-sweep argmax --grid 'argmax=grid-40,grid+previous-40,random-40,nlopt:LN_BOBYQA' "${budget[@]}"
-sweep gamma --grid gamma=0.98,0.985,0.99 "${budget[@]}"
-sweep value-iteration --grid value_iteration=0,3,6,12 "${budget[@]}"
-sweep value-function --grid epochs=0,100 --set neurons=300 --set sigma=0.08 --set max_patterns=5000 "${budget[@]}"
+sweep integrator "$method_seeds" --grid integrator=euler,cvode "${budget[@]}"
+sweep projection "$method_seeds" --grid projection=learned,true "${budget[@]}"
+sweep exploration "$method_seeds" --grid exploration=backward,forward,combined,bidirectional "${budget[@]}"
+sweep argmax "$method_seeds" --grid 'argmax=grid-40,grid+previous-40,random-40,nlopt:LN_BOBYQA' "${budget[@]}"
+sweep gamma "$method_seeds" --grid gamma=0.98,0.985,0.99 "${budget[@]}"
+sweep value-iteration "$method_seeds" --grid value_iteration=0,3,6,12 "${budget[@]}"
+sweep value-function "$method_seeds" --grid epochs=0,100 --set neurons=300 --set sigma=0.08 --set max_patterns=5000 "${budget[@]}"
 # The fitted network of the paper.
-sweep shape --grid shape=isotropic,diagonal "${fitted[@]}"
-sweep structure --grid merge=true,false --grid prune=true,false --grid insert=true,false "${fitted[@]}"
-sweep neurons --grid neurons=100,300,600 "${fitted[@]}"
-sweep fitter --grid fitter=irprop+,rprop+,lm "${fitted[@]}"
-sweep qlearning --grid method=q-learning --grid "qlearning.bins=$qbins" "${qepisodes[@]}"
+sweep shape "$seeds" --grid shape=isotropic,diagonal "${fitted[@]}"
+sweep structure "$seeds" --grid merge=true,false --grid prune=true,false --grid insert=true,false "${fitted[@]}"
+sweep neurons "$seeds" --grid neurons=100,300,600 "${fitted[@]}"
+sweep fitter "$seeds" --grid fitter=irprop+,rprop+,lm "${fitted[@]}"
+sweep qlearning "$seeds" --grid method=q-learning --grid "qlearning.bins=$qbins" "${qepisodes[@]}"
 elapsed=$(( $(date +%s) - begin ))
 step "writing $report"
 command="scripts/results.sh$([ $quick = 1 ] && echo ' --quick')"

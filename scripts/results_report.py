@@ -136,8 +136,31 @@ def main():
             r = load(path)
             w(f"- reference controller, `vfa simulate aircraft --integrator {integ}`: "
               f"{r.get('successes', '-')} / {r.get('runs', '-')} landed")
-    w("- the per-step cost ratio (cvode / euler, about 1600x) and the one-step trajectory "
-      "difference are Google Benchmark and test figures in `docs/dynamics.md`.\n")
+    bench = p("dynamics_benchmark.json")
+    if os.path.exists(bench):
+        times = {b["name"]: b["cpu_time"] for b in load(bench)["benchmarks"]
+                 if b.get("run_type", "iteration") == "iteration"}
+        for what, euler, cvode in (("step", "BM_AircraftDynamics_EulerStep",
+                                    "BM_AircraftDynamics_CvodeStep"),
+                                   ("inverse step", "BM_AircraftDynamics_EulerStepBack",
+                                    "BM_AircraftDynamics_CvodeStepBack")):
+            if euler in times and cvode in times:
+                w(f"- cost of one {what} (`build/bin/dynamics_benchmark`, CPU time, one run): "
+                  f"euler {times[euler]:.3g} ns, cvode {times[cvode]:.3g} ns, "
+                  f"**cvode / euler = {times[cvode] / times[euler]:.0f}x**")
+    findings = p("euler_vs_cvode.txt")
+    if os.path.exists(findings):
+        w("- trajectory differences (`build/bin/euler_vs_cvode_test`):")
+        items = []
+        with open(findings) as f:
+            for line in f:
+                if line.startswith("[ finding  ]"):
+                    items.append(line[len("[ finding  ]"):].strip())
+                elif items and line.strip() and not line.startswith("["):
+                    items[-1] += " " + line.strip()  # a finding printed over several lines
+        for item in items:
+            w("  - " + item)
+    w("")
 
     sweeps = [
         ("integrator", "Euler vs CVODE in the method's evaluation"),
