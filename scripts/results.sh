@@ -7,8 +7,7 @@
 #                                # trials, 200 runs per sweep row; 3 seeds per row of the sweeps
 #                                # over the paper's fitted network and Q-learning, 1 seed per row
 #                                # of the sweeps that train the default pipeline (see below)
-#   scripts/results.sh --quick   # the same tables, small budgets (measured: 10-30 minutes on
-#                                # 2 cores), written to
+#   scripts/results.sh --quick   # the same tables, small budgets (a few minutes), written to
 #                                # runs/results-quick/RESULTS.md instead of docs/RESULTS.md
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,16 +22,18 @@ vfa=build/bin/vfa
 if [ $quick = 1 ]; then
   out=runs/results-quick; report=$out/RESULTS.md
   runs=40; trials=200; seeds=1; method_seeds=1; sweep_runs=20; ref_runs=200
-  # The default pipeline with a smaller backward-exploration budget (and smaller combined
-  # rounds where the exploration sweep turns them on).
+  # The default pipeline with small budgets: P+ / P- trained for 100 epochs instead of 800,
+  # 300 backward trajectories instead of 2000 (about 5500 patterns; the value iteration's cost
+  # grows with their square), smaller combined rounds where the exploration sweep turns them on.
   # The quick budgets check that every step runs; they do not reproduce the figures: with
-  # 1200 (or 600) trajectories and the learned P+ the default pipeline lands 0 of 40 (session 4),
-  # it needs the full 2000 (docs/autoland.md).
-  budget=(--set trajectories=1200 --set combined_rounds=2 --set combined_episodes=100)
+  # 1200 (or 600) trajectories and the learned P+ the default pipeline already lands 0 of 40
+  # (session 4), it needs the full 2000 (docs/autoland.md).
+  budget=(--set trajectories=300 --set projections.epochs=100 --set combined_rounds=1
+          --set combined_episodes=50)
   fitters=(--set rprop_epochs=100 --set ceres_iterations=5 --set max_seconds=5
            --set fitters=rprop+,irprop+,rprop-lm,ceres-lm:cgnr)
-  # The smaller backward exploration gives about 9700 patterns, fewer than the default 10000.
-  pattern_points=(--set train_points=4000 --set test_points=2000)
+  # The small backward exploration gives fewer patterns than the default 10000.
+  pattern_points=(--set train_points=2000 --set test_points=1000)
   argmax_budget=(--set pattern_states=20 --set episode_states=10 --set start_states=10 --set repeats=1)
   qbins=4,6; qepisodes=(--set qlearning.episodes=20000)
 else

@@ -326,6 +326,12 @@ bool AutolandConfig::IsValid(std::string* error) const {
         << "value_floor must be > 0";
   } else if (value_average == "normalized" && (epochs != 0 || value_weights != "label")) {
     out << "value_average=normalized needs epochs=0 and value_weights=label";
+  } else if (greedy_hold < 1) {
+    out << "greedy_hold is " << greedy_hold << ", expected >= 1";
+  } else if (!one_of(greedy_backup, {"value", "bellman"})) {
+    out << "greedy_backup is '" << greedy_backup << "', expected value or bellman";
+  } else if (greedy_backup == "bellman" && value_average != "sum") {
+    out << "greedy_backup=bellman needs value_average=sum";
   } else if (!(value_iteration_clip >= 0) || value_iteration_clip > value_iteration_cutoff) {
     out << "value_iteration_clip is " << value_iteration_clip << ", expected in [0, "
         << "value_iteration_cutoff]";
@@ -430,10 +436,10 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   const std::unique_ptr<dynamics::AircraftDynamics> truth =
       dynamics::MakeAircraftDynamics(config.integrator);
   const std::vector<Eigen::VectorXd> starts = EvaluationStarts(task, config.runs, config.eval_seed);
-  const GreedyController greedy(projections.forward, value_function, config.argmax,
-                                config.local_neurons, config.greedy_density_floor());
+  const std::unique_ptr<GreedyController> greedy =
+      MakeGreedy(config, task, projections.forward, value_function);
   const std::vector<dynamics::AutolandEpisode> episodes =
-      FlyEpisodes(*truth, task, greedy, starts, config.eval_seed, config.threads, config.traces,
+      FlyEpisodes(*truth, task, *greedy, starts, config.eval_seed, config.threads, config.traces,
                   "greedy");
   seconds["evaluation"] = Seconds(t0);
 

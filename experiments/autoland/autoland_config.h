@@ -109,6 +109,14 @@ struct AutolandConfig {
 
   // Stage 4: the greedy policy.
   std::string argmax = "grid-40"; ///< MakeActionMaximizer name.
+  /// What a candidate action is worth: `value` (eq. 3, V(P+(z, a))) or `bellman` (the value
+  /// iteration's own backup: the reward if P+(z, a) is an ending of the task, else
+  /// gamma V(P+(z, a)); docs/autoland.md). Needs value_average=sum.
+  std::string greedy_backup = "value";
+  /// Each candidate action is projected this many steps ahead, held constant
+  /// (vfa::HeldActionDynamics over P+), before V is read; 1 = eq. 3's one step. The decision is
+  /// still made every step.
+  int greedy_hold = 1;
   int local_neurons = 2000;       ///< Decisions use a local truncated V from this many neurons on.
 
   std::uint64_t seed = 1;         ///< Seeds projections, backward exploration and the fit.
@@ -225,6 +233,12 @@ struct AutolandConfig {
     a->Visit("insert_sigma", &insert_sigma, "width of inserted neurons");
     a->Visit("max_neurons", &max_neurons, "never insert beyond this many neurons");
     a->Visit("argmax", &argmax, "action maximiser: grid-N, grid+previous-N, random-N, nlopt:ALG");
+    a->Visit("greedy_backup", &greedy_backup,
+             "the greedy's q(a): value (V(P+(z, a)), eq. 3) or bellman (the reward at an "
+             "ending, else gamma V(P+(z, a)))");
+    a->Visit("greedy_hold", &greedy_hold,
+             "the greedy reads V this many steps ahead along each candidate action held "
+             "constant (1 = eq. 3)");
     a->Visit("local_neurons", &local_neurons,
              "value functions with at least this many neurons are evaluated per decision through "
              "LocalRbfNetwork around the successors (same values to ~1e-14; 0 = never)");

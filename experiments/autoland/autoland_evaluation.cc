@@ -14,6 +14,7 @@
 #include "common/progress.h"
 #include "vfa/assert.h"
 #include "vfa/dynamics/aircraft_model.h"
+#include "vfa/held_action_dynamics.h"
 #include "vfa/local_rbf_network.h"
 #include "vfa/pattern_value_iteration.h"
 #include "vfa/projected_value.h"
@@ -82,6 +83,16 @@ GreedyController::GreedyController(std::shared_ptr<const Dynamics> projection,
   argmax_ = solvers::MakeActionMaximizer(argmax_name_);
 }
 
+void GreedyController::set_terminal(TerminalTest terminal, double gamma) {
+  VFA_THROW_UNLESS(!terminal || density_floor_ == 0.0,
+                   "GreedyController::set_terminal(): not available with a density floor "
+                   "(value_average=normalized)");
+  VFA_THROW_UNLESS(gamma > 0.0 && gamma <= 1.0,
+                   "GreedyController::set_terminal(): gamma is " << gamma << ", expected in (0, 1]");
+  terminal_ = std::move(terminal);
+  gamma_ = gamma;
+}
+
 void GreedyController::Reset() {
   has_previous_ = false;
   failed_decisions_ = 0;
@@ -92,6 +103,8 @@ std::unique_ptr<dynamics::AircraftController> GreedyController::Clone() const {
                                                  value_function_, argmax_name_, local_neurons_);
   copy->density_ = density_;  // shared, not rebuilt per clone
   copy->density_floor_ = density_floor_;
+  copy->terminal_ = terminal_;
+  copy->gamma_ = gamma_;
   return copy;
 }
 
@@ -99,6 +112,7 @@ void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::Vector
   const Box& bounds = action_bounds();
   if (!has_previous_) previous_ = 0.5 * (bounds.lower + bounds.upper);
   ProjectedValue q(*projection_, *value_function_, state);
+  if (terminal_) q.set_terminal(terminal_, gamma_);
   RbfNetwork local(value_function_->dim()), local_density(value_function_->dim());
   std::unique_ptr<ProjectedValue> mass;
   if (density_ != nullptr) mass = std::make_unique<ProjectedValue>(*projection_, *density_, state);
@@ -125,6 +139,31 @@ void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::Vector
   }
   previous_ = *action;
   has_previous_ = true;
+}
+
+TerminalTest TaskEndings(const dynamics::AutolandTask& task) {
+  return [task](CRef z, double* reward) {
+    const dynamics::AutolandOutcome outcome = task.Classify(z, 1);
+    *reward = outcome == dynamics::AutolandOutcome::kLanded ? 1.0 : 0.0;
+    return outcome != dynamics::AutolandOutcome::kInFlight;
+  };
+}
+
+std::unique_ptr<GreedyController> MakeGreedy(const AutolandConfig& config,
+                                             const dynamics::AutolandTask& task,
+                                             std::shared_ptr<const Dynamics> forward,
+                                             std::shared_ptr<const RbfNetwork> value_function) {
+  VFA_THROW_UNLESS(forward != nullptr, "MakeGreedy(): null forward model");
+  if (config.greedy_hold > 1) {
+    forward = std::make_shared<HeldActionDynamics>(*forward, config.greedy_hold);
+  }
+  auto greedy = std::make_unique<GreedyController>(std::move(forward), std::move(value_function),
+                                                   config.argmax, config.local_neurons,
+                                                   config.greedy_density_floor());
+  if (config.greedy_backup == "bellman") {
+    greedy->set_terminal(TaskEndings(task), std::pow(config.gamma, config.greedy_hold));
+  }
+  return greedy;
 }
 
 std::vector<Eigen::VectorXd> EvaluationStarts(const dynamics::AutolandTask& task, int runs,

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "autoland/autoland_config.h"
 #include "vfa/action_maximizer.h"
 #include "vfa/dynamics.h"
 #include "vfa/dynamics/aircraft_controllers.h"
@@ -38,6 +39,11 @@ class GreedyController final : public dynamics::AircraftController {
                    std::shared_ptr<const RbfNetwork> value_function, std::string argmax,
                    int local_neurons = 0, double density_floor = 0.0);
   std::string name() const override { return "greedy"; }
+  /// Decides by the one-step Bellman backup (ProjectedValue::set_terminal: reward at an ending,
+  /// else gamma V) instead of V(P+(z, a)); an empty `terminal` restores eq. 3.
+  /// @throws std::invalid_argument with a density floor (the floored average is not backed up
+  /// this way) or unless 0 < gamma <= 1.
+  void set_terminal(TerminalTest terminal, double gamma);
   void Reset() override;
   std::unique_ptr<dynamics::AircraftController> Clone() const override;
   int failed_decisions() const { return failed_decisions_; }
@@ -51,11 +57,26 @@ class GreedyController final : public dynamics::AircraftController {
   double density_floor_ = 0.0;
   std::string argmax_name_;
   int local_neurons_ = 0;
+  TerminalTest terminal_;
+  double gamma_ = 1.0;
   std::unique_ptr<ActionMaximizer> argmax_;
   Eigen::VectorXd previous_;
   bool has_previous_ = false;
   int failed_decisions_ = 0;
 };
+
+/// The task's endings for a backup: reward 1 for a landing (table 1's target region), 0 for
+/// every other ending (crash, overshoot, leaving the state box); false while in flight. Used by
+/// the value iteration and by the greedy policy with greedy_backup=bellman. Copies the task.
+TerminalTest TaskEndings(const dynamics::AutolandTask& task);
+
+/// The greedy policy of the configuration: P+ `forward`, V `value_function`, keys argmax,
+/// local_neurons, value_average (the density floor) and greedy_backup (with TaskEndings(task)
+/// and gamma). @throws std::invalid_argument as GreedyController.
+std::unique_ptr<GreedyController> MakeGreedy(const AutolandConfig& config,
+                                             const dynamics::AutolandTask& task,
+                                             std::shared_ptr<const Dynamics> forward,
+                                             std::shared_ptr<const RbfNetwork> value_function);
 
 /// Start states of the evaluation: start k is task.SampleStart(Rng(seed_seq{seed, 0x5eed, k})),
 /// so they depend on nothing but the evaluation seed.

@@ -158,8 +158,7 @@ nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::
   for (int r = 0; r < config.combined_rounds; ++r) {
     const std::vector<Eigen::VectorXd> starts(all_starts.begin() + r * n, all_starts.begin() + (r + 1) * n);
     const EpsilonController policy(
-        std::make_unique<GreedyController>(forward, *value_function, config.argmax,
-                                           config.local_neurons, config.greedy_density_floor()),
+        MakeGreedy(config, task, forward, *value_function),
         config.combined_epsilon);
     const std::vector<dynamics::AutolandEpisode> episodes =
         FlyEpisodes(*forward, task, policy, starts, config.seed + 1 + r, config.threads, n,

@@ -1,5 +1,7 @@
 #include "autoland/autoland_value_function.h"
 
+#include "autoland/autoland_evaluation.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -100,11 +102,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
         GridActions(forward->action_bounds(), config.value_iteration_actions);
     std::vector<int> levels(count);
     for (int j = 0; j < count; ++j) levels[j] = all.steps(index[j]);
-    auto terminal = [&task](CRef z, double* reward) {
-      const dynamics::AutolandOutcome outcome = task.Classify(z, 1);
-      *reward = outcome == dynamics::AutolandOutcome::kLanded ? 1.0 : 0.0;
-      return outcome != dynamics::AutolandOutcome::kInFlight;
-    };
+    const TerminalTest terminal = TaskEndings(task);
     Eigen::VectorXd values = targets;
     const PatternValueIteration::Summary s =
         PatternValueIteration(vi).Run(*forward, actions, terminal, points, levels, &values,

@@ -1,5 +1,7 @@
 #include "vfa/projected_value.h"
 
+#include <cmath>
+#include <utility>
 #include <vector>
 
 #include "vfa/assert.h"
@@ -32,13 +34,35 @@ void ProjectedValue::set_local(const RbfNetwork* local, const Box& region) {
   local_region_ = local != nullptr ? region : Box();
 }
 
+void ProjectedValue::set_terminal(TerminalTest terminal, double gamma) {
+  VFA_THROW_UNLESS(gamma > 0.0 && gamma <= 1.0,
+                   "ProjectedValue::set_terminal(): gamma is " << gamma << ", expected in (0, 1]");
+  terminal_ = std::move(terminal);
+  gamma_ = gamma;
+}
+
+void ProjectedValue::BackUp(const Eigen::MatrixXd& successors, Eigen::VectorXd* values) const {
+  if (!terminal_) return;
+  for (Eigen::Index j = 0; j < successors.cols(); ++j) {
+    if (!successors.col(j).allFinite()) continue;  // failed steps stay kUndefined
+    double reward = 0.0;
+    (*values)(j) = terminal_(successors.col(j), &reward) ? reward : gamma_ * (*values)(j);
+  }
+}
+
 void ProjectedValue::DoValues(const Eigen::MatrixXd& actions, Eigen::VectorXd* values) const {
   Eigen::MatrixXd successors;
   dynamics_.StepMany(state_, actions, &successors);
+  ComputeValues(successors, values);
+  BackUp(successors, values);
+}
+
+void ProjectedValue::ComputeValues(const Eigen::MatrixXd& successors,
+                                   Eigen::VectorXd* values) const {
   // RbfNetwork::EvaluateBatch rejects non-finite points, so failed steps are left out of the
   // batch (the common case is that none failed, and the batch is evaluated in place).
   std::vector<Eigen::Index> computed;
-  computed.reserve(actions.cols());
+  computed.reserve(successors.cols());
   for (Eigen::Index j = 0; j < successors.cols(); ++j) {
     if (successors.col(j).allFinite()) computed.push_back(j);
   }
@@ -79,10 +103,16 @@ bool ProjectedValue::DoValueAndGradient(CRef action, double* value,
   const StepStatus status =
       dynamics_.StepWithActionJacobian(state_, action, &successor, &jacobian);
   if (!status.ok || !successor.allFinite() || !jacobian.allFinite()) return false;
+  double reward = 0.0;
+  if (terminal_ && terminal_(successor, &reward)) {
+    *value = reward;
+    gradient->setZero(jacobian.cols());
+    return true;
+  }
   const RbfNetwork& v =
       local_ != nullptr && local_region_.Contains(successor) ? *local_ : value_function_;
-  *value = v.Evaluate(successor);
-  gradient->noalias() = jacobian.transpose() * v.Gradient(successor);
+  *value = gamma_ * v.Evaluate(successor);
+  gradient->noalias() = gamma_ * (jacobian.transpose() * v.Gradient(successor));
   return true;
 }
 

@@ -109,6 +109,16 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   c.gamma = 1.5;
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("gamma"), std::string::npos) << error;
+  c = SmallConfig();
+  c.greedy_backup = "q";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("greedy_backup is 'q'"), std::string::npos) << error;
+  c = SmallConfig();
+  c.greedy_backup = "bellman";
+  c.value_average = "normalized";
+  c.epochs = 0;  // else the normalized average is refused first
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("greedy_backup=bellman needs value_average=sum"), std::string::npos) << error;
   EXPECT_THROW(RunAutoland(c, TempDir("bad"), ""), std::invalid_argument);
 }
 

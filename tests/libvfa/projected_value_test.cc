@@ -163,6 +163,55 @@ TEST(ProjectedValueTest, AFailedStepIsUndefinedNotAnException) {
   EXPECT_FALSE(q.ValueAndGradient(Eigen::Vector2d(-5, 1.0), &value, &gradient));
 }
 
+// The successor's first coordinate decides: above 0.2 the episode ends with reward 0.75, below
+// -0.2 with reward 0, in between it goes on and q is gamma V.
+TEST(ProjectedValueTest, TerminalTestGivesTheBellmanBackup) {
+  const AnalyticLinearDynamics model(/*fail_above=*/0.95);
+  const RbfNetwork v = MakeNetwork();
+  ProjectedValue q(model, v, kState);
+  int calls = 0;
+  q.set_terminal(
+      [&calls](CRef z, double* reward) {
+        ++calls;
+        if (z(0) > 0.2) *reward = 0.75;
+        if (z(0) < -0.2) *reward = 0.0;
+        return std::abs(z(0)) > 0.2;
+      },
+      0.9);
+  // u_0 = -1, 0, 0.6 and 1: successor x_0 = 0.08 + 0.5 u_0 - 0.1 u_1 (u_1 = 0.5) is -0.47
+  // (ends, 0), 0.03 (goes on), 0.33 (ends, 0.75); u_0 = 1 fails.
+  Eigen::MatrixXd actions(2, 4);
+  actions << -1, 0, 0.6, 1,  //
+      0.5, 0.5, 0.5, 0.5;
+  Eigen::VectorXd values;
+  q.Values(actions, &values);
+  const Eigen::VectorXd going_on = model.a() * kState + model.b() * actions.col(1) + model.c();
+  ASSERT_NEAR(going_on(0), 0.03, 1e-12);
+  EXPECT_EQ(values(0), 0.0);
+  EXPECT_DOUBLE_EQ(values(1), 0.9 * v.Evaluate(going_on));
+  EXPECT_EQ(values(2), 0.75);
+  EXPECT_EQ(values(3), ActionValue::kUndefined);
+  EXPECT_EQ(calls, 3);  // never on a failed step
+  // The gradient: zero at an ending, gamma (dP+/da)^T dV/dz otherwise.
+  double value = 0;
+  Eigen::VectorXd gradient;
+  ASSERT_TRUE(q.ValueAndGradient(actions.col(2), &value, &gradient));
+  EXPECT_EQ(value, 0.75);
+  EXPECT_EQ(gradient, Eigen::Vector2d::Zero());
+  ASSERT_TRUE(q.ValueAndGradient(actions.col(1), &value, &gradient));
+  EXPECT_DOUBLE_EQ(value, values(1));
+  const Eigen::VectorXd expected = 0.9 * (model.b().transpose() * v.Gradient(going_on));
+  EXPECT_LT((gradient - expected).norm(), 1e-12 * (1 + expected.norm()));
+  // An empty test restores V(P+(z, a)); gamma outside (0, 1] is a caller mistake.
+  q.set_terminal(nullptr, 1.0);
+  q.Values(actions, &values);
+  EXPECT_DOUBLE_EQ(values(1), v.Evaluate(going_on));
+  EXPECT_THAT([&] { q.set_terminal(nullptr, 0.0); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("ProjectedValue::set_terminal()")));
+  EXPECT_THAT([&] { q.set_terminal(nullptr, 1.5); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("ProjectedValue::set_terminal()")));
+}
+
 TEST(ProjectedValueTest, CallerMistakesThrowNamingTheMethod) {
   const AnalyticLinearDynamics model;
   const RbfNetwork v = MakeNetwork();

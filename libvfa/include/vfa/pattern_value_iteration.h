@@ -92,7 +92,7 @@ class PatternValueIteration {
   };
 
   /// Ends the episode at `successor` with reward *reward (return true), or not (false).
-  using Terminal = std::function<bool(CRef successor, double* reward)>;
+  using Terminal = TerminalTest;
 
   PatternValueIteration();  ///< Default options.
   /// @throws std::invalid_argument if the options are invalid.

@@ -40,6 +40,13 @@ class ProjectedValue final : public ActionValue {
   /// every successor after set_local(nullptr, {}), with the value function. `local` is
   /// referenced and must outlive its use. @throws std::invalid_argument on sizes.
   void set_local(const RbfNetwork* local, const Box& region);
+  /// Makes q the one-step Bellman backup q(a) = reward if terminal(P+(z, a)) ends the episode,
+  /// else gamma V(P+(z, a)): the backup PatternValueIteration uses, so the policy sees what a
+  /// step into an ending is worth instead of V's value there (eq. 3 reads V at every successor,
+  /// and V need not be low just past the end of the strip). The gradient at a terminal successor
+  /// is zero. An empty `terminal` restores plain V(P+(z, a)). `terminal` is called from the
+  /// thread that evaluates q. @throws std::invalid_argument unless 0 < gamma <= 1.
+  void set_terminal(TerminalTest terminal, double gamma);
 
  private:
   void DoValues(const Eigen::MatrixXd& actions, Eigen::VectorXd* values) const override;
@@ -49,8 +56,15 @@ class ProjectedValue final : public ActionValue {
   const Dynamics& dynamics_;
   const RbfNetwork& value_function_;
   Eigen::VectorXd state_;
+  // V at the successors (kUndefined where a step failed).
+  void ComputeValues(const Eigen::MatrixXd& successors, Eigen::VectorXd* values) const;
+  // Applies the terminal test to the computed successors (no-op without one).
+  void BackUp(const Eigen::MatrixXd& successors, Eigen::VectorXd* values) const;
+
   const RbfNetwork* local_ = nullptr;
   Box local_region_;
+  TerminalTest terminal_;
+  double gamma_ = 1.0;
 };
 
 }  // namespace vfa

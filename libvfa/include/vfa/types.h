@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include <Eigen/Core>
@@ -26,6 +27,11 @@ struct Box {
   /// The componentwise clamp of x into the box. @throws std::invalid_argument on a size mismatch.
   Eigen::VectorXd Clamp(CRef x) const;
 };
+
+/// The task's endings as seen by a backup: returns true if the episode ends at `successor`, with
+/// reward *reward (e.g. 1 landed, 0 crashed), false if it goes on. Used by
+/// PatternValueIteration and ProjectedValue::set_terminal.
+using TerminalTest = std::function<bool(CRef successor, double* reward)>;
 
 /// True if every entry of x is finite (neither NaN nor infinite).
 inline bool AllFinite(const Eigen::Ref<const Eigen::MatrixXd>& x) {
