@@ -172,6 +172,8 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   o.bias_horizon = config.bias_horizon;
   // The guide of restarts and biased steps: table 1's start region (the task's definition).
   o.bias_region = task.options().start_region;
+  o.bias_aim = config.bias_aim == "point" ? BackwardExploration::BiasAim::kSampledPoint
+                                          : BackwardExploration::BiasAim::kRegion;
   o.seed = config.seed;
   o.state_box = BackwardBox(config, task, p);
   if (config.keep == "start-region") {
@@ -309,6 +311,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "restart_probability and bias_probability must lie in [0, 1]";
   } else if (local_neurons < 0) {
     out << "local_neurons is " << local_neurons << ", expected >= 0";
+  } else if (!one_of(bias_aim, {"region", "point"})) {
+    out << "bias_aim is '" << bias_aim << "', expected region or point";
   } else if (bias_horizon < 0) {
     out << "bias_horizon is " << bias_horizon << ", expected >= 0";
   } else if (restart_tournament < 1 || bias_candidates < 1) {

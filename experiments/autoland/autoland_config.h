@@ -66,6 +66,9 @@ struct AutolandConfig {
   double bias_probability = 0.4;  ///< Steps that take the predecessor closest to the start region.
   int bias_candidates = 10;
   int bias_horizon = 30;          ///< Biased steps look this many held-action steps further back.
+  /// What biased steps and restarts head for: `region` (table 1's start region as a whole) or
+  /// `point` (a point drawn uniformly in it per trajectory, BackwardExploration::BiasAim).
+  std::string bias_aim = "region";
   int record_every = 2;           ///< Keep every k-th backward state as a pattern.
 
   // Stage 3: the value function.
@@ -197,6 +200,9 @@ struct AutolandConfig {
     a->Visit("bias_horizon", &bias_horizon,
              "biased steps compare candidates by the closest approach to the start region over "
              "this many further steps back holding the action (0 = the predecessor only)");
+    a->Visit("bias_aim", &bias_aim,
+             "biased steps and restarts head for the start region (region) or a point drawn in "
+             "it per trajectory (point)");
     a->Visit("record_every", &record_every, "keep every k-th backward state as a pattern");
     a->Visit("failure_patterns", &failure_patterns,
              "touchdown states outside the target region added with V = 0 (0 = none, the paper)");

@@ -29,6 +29,16 @@ void DrawUniformAction(const Box& bounds, const Eigen::MatrixXd& set, Rng* rng,
 }
 
 // Squared distance of z to the box, each dimension in units of the box's width there.
+// Squared distance from z to `aim`, per dimension in units of the box's width.
+double ScaledDistanceSquared(const Box& box, CRef aim, CRef z) {
+  double sum = 0.0;
+  for (int i = 0; i < box.dim(); ++i) {
+    const double d = (z(i) - aim(i)) / std::max(box.upper(i) - box.lower(i), 1e-12);
+    sum += d * d;
+  }
+  return sum;
+}
+
 double ScaledDistanceSquared(const Box& box, CRef z) {
   double sum = 0.0;
   for (int i = 0; i < box.dim(); ++i) {
@@ -152,6 +162,22 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
     std::seed_seq seeds{static_cast<std::uint32_t>(o.seed), static_cast<std::uint32_t>(o.seed >> 32),
                         static_cast<std::uint32_t>(t)};
     Rng rng(seeds);
+    Eigen::VectorXd aim;
+    if (o.bias_aim == BiasAim::kSampledPoint && o.bias_region.dim() > 0) {
+      std::seed_seq aim_seeds{static_cast<std::uint32_t>(o.seed),
+                              static_cast<std::uint32_t>(o.seed >> 32),
+                              static_cast<std::uint32_t>(t), 0xa1au};
+      Rng aim_rng(aim_seeds);
+      aim.resize(n);
+      for (int i = 0; i < n; ++i) {
+        aim(i) = o.bias_region.lower(i) +
+                 Uniform01(&aim_rng) * (o.bias_region.upper(i) - o.bias_region.lower(i));
+      }
+    }
+    auto guide_distance = [&](const Eigen::VectorXd& z) {
+      return aim.size() > 0 ? ScaledDistanceSquared(o.bias_region, aim, z)
+                            : ScaledDistanceSquared(o.bias_region, z);
+    };
     // Eq. 2's "states from which the value is already known": with restart_probability, start
     // from a labelled state of an earlier trajectory instead of a target (the closest to
     // bias_region among restart_tournament random ones, if a bias region is given).
@@ -164,7 +190,7 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
         const std::size_t i =
             std::min(pool_states.size() - 1,
                      static_cast<std::size_t>(Uniform01(&rng) * static_cast<double>(pool_states.size())));
-        const double d = o.bias_region.dim() > 0 ? ScaledDistanceSquared(o.bias_region, pool_states[i]) : 0.0;
+        const double d = o.bias_region.dim() > 0 ? guide_distance(pool_states[i]) : 0.0;
         if (d < best) {
           best = d;
           pick = i;
@@ -213,13 +239,13 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
           bool unused = false;
           const StepBackResult result = dynamics.StepBack(state, candidate_action, &candidate);
           if (!admissible(result, candidate, &unused)) continue;
-          double d = ScaledDistanceSquared(o.bias_region, candidate);
+          double d = guide_distance(candidate);
           rollout = candidate;
           for (int h = 0; h < o.bias_horizon; ++h) {
             const StepBackResult further = dynamics.StepBack(rollout, candidate_action, &rollout_next);
             if (!admissible(further, rollout_next, &unused)) break;
             rollout = rollout_next;
-            d = std::min(d, ScaledDistanceSquared(o.bias_region, rollout));
+            d = std::min(d, guide_distance(rollout));
           }
           if (d < best) {
             best = d;

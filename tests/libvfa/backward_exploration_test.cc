@@ -1,5 +1,6 @@
 #include "vfa/backward_exploration.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -284,6 +285,43 @@ TEST(BackwardExplorationTest, BiasSteersTrajectoriesToTheBiasRegion) {
       EXPECT_GE(p.states(0, j), 10.0);
     }
   }
+}
+
+TEST(BackwardExplorationTest, SampledPointAimsSpreadTrajectoriesOverTheBiasRegion) {
+  // 1-D, a in [-1, 1], x = -sum a, bias towards [10, 20] at every step for 25 steps. Aiming at
+  // the region, a trajectory enters at 10 (after ~11 steps) and then walks freely, pushed back
+  // at 10: after 25 steps it is rarely above 15 (a walk of ~14 steps has sd ~2.2). Aiming at a
+  // point drawn uniformly in [10, 20] (reachable at ~0.9 per step), it ends near its point:
+  // about half above 15.
+  ShiftDynamics dynamics(1, -1.0, 1.0);
+  BackwardExploration::Options options;
+  options.num_trajectories = 200;
+  options.max_steps = 25;
+  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
+  options.bias_region = Box(Eigen::VectorXd::Constant(1, 10.0), Eigen::VectorXd::Constant(1, 20.0));
+  options.bias_probability = 1.0;
+  auto share_above_15 = [&](BackwardExploration::BiasAim aim, double* lowest) {
+    options.bias_aim = aim;
+    LabelledPatterns p;
+    BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
+    int ends = 0, above = 0;
+    *lowest = 1e300;
+    for (int j = 0; j < p.size(); ++j) {
+      if (p.steps(j) != 25) continue;
+      ++ends;
+      above += p.states(0, j) > 15.0;
+      *lowest = std::min(*lowest, p.states(0, j));
+    }
+    EXPECT_EQ(ends, 200);
+    return static_cast<double>(above) / std::max(ends, 1);
+  };
+  double lowest = 0.0;
+  EXPECT_LT(share_above_15(BackwardExploration::BiasAim::kRegion, &lowest), 0.1);
+  EXPECT_GT(lowest, 8.5);
+  const double share = share_above_15(BackwardExploration::BiasAim::kSampledPoint, &lowest);
+  EXPECT_GT(share, 0.35);
+  EXPECT_LT(share, 0.65);
+  EXPECT_GT(lowest, 8.5);
 }
 
 TEST(BackwardExplorationTest, RestartsFromLabelledStatesReachFartherWithConsistentLabels) {

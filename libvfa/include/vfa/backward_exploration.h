@@ -49,6 +49,10 @@ class BackwardExploration {
   /// ou_sigma h N(0, 1)) per dimension with h the bound's half-width (DDPG's exploration noise),
   /// so actions drift slowly and rarely sit at the bounds for long.
   enum class ActionPolicy { kRandom, kPersistent, kOrnsteinUhlenbeck };
+  /// What the bias and the restarts measure the distance to: the whole bias_region (a state
+  /// anywhere inside it is at distance 0), or a point drawn uniformly in it for each trajectory,
+  /// so the trajectories spread over the region instead of entering it where it is nearest.
+  enum class BiasAim { kRegion, kSampledPoint };
 
   struct Options {
     int num_trajectories = 200;  ///< Restarts: trajectories started from target states.
@@ -94,6 +98,9 @@ class BackwardExploration {
     /// early at an inadmissible state; 0 = the predecessor itself). Lets the bias see effects that
     /// take several steps (a vertical speed changes the height only a step later).
     int bias_horizon = 0;
+    /// kRegion (default) or kSampledPoint (distances per dimension in units of the region's
+    /// width, to trajectory t's point, drawn from its own random stream).
+    BiasAim bias_aim = BiasAim::kRegion;
     /// Restarts from labelled states (eq. 2: "or to states from which the value is already
     /// known"; off by default): with this probability a trajectory starts from a state z of an
     /// earlier kept trajectory, labelled gamma^k, instead of a target, and continues with
