@@ -72,7 +72,8 @@ step "Euler vs CVODE: the reference controller on both, and the method's evaluat
 # one-step and open-loop trajectory differences (the test's "[ finding ]" lines).
 build/bin/dynamics_benchmark --benchmark_filter='BM_AircraftDynamics_' \
   --benchmark_out="$out/dynamics_benchmark.json" --benchmark_out_format=json > /dev/null
-build/bin/euler_vs_cvode_test > "$out/euler_vs_cvode.txt"
+build/bin/euler_vs_cvode_test > "$out/euler_vs_cvode.txt" ||
+  echo "euler_vs_cvode_test failed (its findings are still in $out/euler_vs_cvode.txt)" >&2
 sweep() {  # name, seeds, then the grid (and any fixed --set) arguments
   local name=$1 n=$2; shift 2
   step "sweep $name"

@@ -138,16 +138,18 @@ def main():
               f"{r.get('successes', '-')} / {r.get('runs', '-')} landed")
     bench = p("dynamics_benchmark.json")
     if os.path.exists(bench):
-        times = {b["name"]: b["cpu_time"] for b in load(bench)["benchmarks"]
-                 if b.get("run_type", "iteration") == "iteration"}
+        times = {b["name"]: (b["cpu_time"], b.get("time_unit", "ns"))
+                 for b in load(bench)["benchmarks"]
+                 if b.get("run_type", "iteration") == "iteration" and b.get("cpu_time", 0) > 0}
         for what, euler, cvode in (("step", "BM_AircraftDynamics_EulerStep",
                                     "BM_AircraftDynamics_CvodeStep"),
                                    ("inverse step", "BM_AircraftDynamics_EulerStepBack",
                                     "BM_AircraftDynamics_CvodeStepBack")):
-            if euler in times and cvode in times:
+            if euler in times and cvode in times and times[euler][1] == times[cvode][1]:
+                (te, unit), (tc, _) = times[euler], times[cvode]
                 w(f"- cost of one {what} (`build/bin/dynamics_benchmark`, CPU time, one run): "
-                  f"euler {times[euler]:.3g} ns, cvode {times[cvode]:.3g} ns, "
-                  f"**cvode / euler = {times[cvode] / times[euler]:.0f}x**")
+                  f"euler {te:.3g} {unit}, cvode {tc:.3g} {unit}, "
+                  f"**cvode / euler = {tc / te:.0f}x**")
     findings = p("euler_vs_cvode.txt")
     if os.path.exists(findings):
         w("- trajectory differences (`build/bin/euler_vs_cvode_test`):")

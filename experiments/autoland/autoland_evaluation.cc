@@ -153,6 +153,8 @@ std::unique_ptr<GreedyController> MakeGreedy(const AutolandConfig& config,
                                              const dynamics::AutolandTask& task,
                                              std::shared_ptr<const Dynamics> forward,
                                              std::shared_ptr<const RbfNetwork> value_function) {
+  std::string error;
+  VFA_THROW_UNLESS(config.IsValid(&error), "MakeGreedy(): " << error);
   VFA_THROW_UNLESS(forward != nullptr, "MakeGreedy(): null forward model");
   if (config.greedy_hold > 1) {
     forward = std::make_shared<HeldActionDynamics>(*forward, config.greedy_hold);

@@ -70,9 +70,10 @@ class GreedyController final : public dynamics::AircraftController {
 /// the value iteration and by the greedy policy with greedy_backup=bellman. Copies the task.
 TerminalTest TaskEndings(const dynamics::AutolandTask& task);
 
-/// The greedy policy of the configuration: P+ `forward`, V `value_function`, keys argmax,
-/// local_neurons, value_average (the density floor) and greedy_backup (with TaskEndings(task)
-/// and gamma). @throws std::invalid_argument as GreedyController.
+/// The greedy policy of the configuration: P+ `forward` (HeldActionDynamics over it if
+/// greedy_hold > 1), V `value_function`, keys argmax, local_neurons, value_average (the density
+/// floor) and greedy_backup (with TaskEndings(task) and gamma^greedy_hold).
+/// @throws std::invalid_argument if the configuration is invalid, and as GreedyController.
 std::unique_ptr<GreedyController> MakeGreedy(const AutolandConfig& config,
                                              const dynamics::AutolandTask& task,
                                              std::shared_ptr<const Dynamics> forward,

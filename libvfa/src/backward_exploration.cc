@@ -28,7 +28,6 @@ void DrawUniformAction(const Box& bounds, const Eigen::MatrixXd& set, Rng* rng,
   *action = bounds.Clamp(*action);
 }
 
-// Squared distance of z to the box, each dimension in units of the box's width there.
 // Squared distance from z to `aim`, per dimension in units of the box's width.
 double ScaledDistanceSquared(const Box& box, CRef aim, CRef z) {
   double sum = 0.0;
@@ -39,6 +38,7 @@ double ScaledDistanceSquared(const Box& box, CRef aim, CRef z) {
   return sum;
 }
 
+// Squared distance of z to the box, each dimension in units of the box's width there.
 double ScaledDistanceSquared(const Box& box, CRef z) {
   double sum = 0.0;
   for (int i = 0; i < box.dim(); ++i) {

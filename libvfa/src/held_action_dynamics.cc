@@ -1,5 +1,6 @@
 #include "vfa/held_action_dynamics.h"
 
+#include <memory>
 
 #include "vfa/assert.h"
 

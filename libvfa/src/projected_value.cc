@@ -38,7 +38,7 @@ void ProjectedValue::set_terminal(TerminalTest terminal, double gamma) {
   VFA_THROW_UNLESS(gamma > 0.0 && gamma <= 1.0,
                    "ProjectedValue::set_terminal(): gamma is " << gamma << ", expected in (0, 1]");
   terminal_ = std::move(terminal);
-  gamma_ = gamma;
+  gamma_ = terminal_ ? gamma : 1.0;  // without a test, q is plain V on both paths
 }
 
 void ProjectedValue::BackUp(const Eigen::MatrixXd& successors, Eigen::VectorXd* values) const {

@@ -289,9 +289,10 @@ TEST(BackwardExplorationTest, BiasSteersTrajectoriesToTheBiasRegion) {
 
 TEST(BackwardExplorationTest, SampledPointAimsSpreadTrajectoriesOverTheBiasRegion) {
   // 1-D, a in [-1, 1], x = -sum a, bias towards [10, 20] at every step for 25 steps. Aiming at
-  // the region, a trajectory enters at 10 (after ~11 steps) and then walks freely, pushed back
+  // the region, a trajectory enters at 10 (after ~12 steps: the best of 10 uniform candidates
+  // moves ~0.82 per step) and then walks freely, pushed back
   // at 10: after 25 steps it is rarely above 15 (a walk of ~14 steps has sd ~2.2). Aiming at a
-  // point drawn uniformly in [10, 20] (reachable at ~0.9 per step), it ends near its point:
+  // point drawn uniformly in [10, 20] (reachable in 25 steps), it ends near its point:
   // about half above 15.
   ShiftDynamics dynamics(1, -1.0, 1.0);
   BackwardExploration::Options options;

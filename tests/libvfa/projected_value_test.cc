@@ -202,10 +202,13 @@ TEST(ProjectedValueTest, TerminalTestGivesTheBellmanBackup) {
   EXPECT_DOUBLE_EQ(value, values(1));
   const Eigen::VectorXd expected = 0.9 * (model.b().transpose() * v.Gradient(going_on));
   EXPECT_LT((gradient - expected).norm(), 1e-12 * (1 + expected.norm()));
-  // An empty test restores V(P+(z, a)); gamma outside (0, 1] is a caller mistake.
-  q.set_terminal(nullptr, 1.0);
+  // An empty test restores V(P+(z, a)) on both paths, whatever gamma is passed with it; gamma
+  // outside (0, 1] is a caller mistake.
+  q.set_terminal(nullptr, 0.9);
   q.Values(actions, &values);
   EXPECT_DOUBLE_EQ(values(1), v.Evaluate(going_on));
+  ASSERT_TRUE(q.ValueAndGradient(actions.col(1), &value, &gradient));
+  EXPECT_DOUBLE_EQ(value, v.Evaluate(going_on));
   EXPECT_THAT([&] { q.set_terminal(nullptr, 0.0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("ProjectedValue::set_terminal()")));
   EXPECT_THAT([&] { q.set_terminal(nullptr, 1.5); },

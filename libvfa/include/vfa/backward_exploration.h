@@ -99,7 +99,8 @@ class BackwardExploration {
     /// take several steps (a vertical speed changes the height only a step later).
     int bias_horizon = 0;
     /// kRegion (default) or kSampledPoint (distances per dimension in units of the region's
-    /// width, to trajectory t's point, drawn from its own random stream).
+    /// width, to trajectory t's point, drawn from its own random stream). Without a bias_region
+    /// there is nothing to aim at and the option has no effect.
     BiasAim bias_aim = BiasAim::kRegion;
     /// Restarts from labelled states (eq. 2: "or to states from which the value is already
     /// known"; off by default): with this probability a trajectory starts from a state z of an

@@ -44,7 +44,7 @@ class ProjectedValue final : public ActionValue {
   /// else gamma V(P+(z, a)): the backup PatternValueIteration uses, so the policy sees what a
   /// step into an ending is worth instead of V's value there (eq. 3 reads V at every successor,
   /// and V need not be low just past the end of the strip). The gradient at a terminal successor
-  /// is zero. An empty `terminal` restores plain V(P+(z, a)). `terminal` is called from the
+  /// is zero. An empty `terminal` restores plain V(P+(z, a)) (gamma is then ignored). `terminal` is called from the
   /// thread that evaluates q. @throws std::invalid_argument unless 0 < gamma <= 1.
   void set_terminal(TerminalTest terminal, double gamma);
 

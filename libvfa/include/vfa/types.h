@@ -30,7 +30,8 @@ struct Box {
 
 /// The task's endings as seen by a backup: returns true if the episode ends at `successor`, with
 /// reward *reward (e.g. 1 landed, 0 crashed), false if it goes on. Used by
-/// PatternValueIteration and ProjectedValue::set_terminal.
+/// PatternValueIteration (which calls it from several threads at once, so it must be safe to
+/// call concurrently) and ProjectedValue::set_terminal.
 using TerminalTest = std::function<bool(CRef successor, double* reward)>;
 
 /// True if every entry of x is finite (neither NaN nor infinite).
