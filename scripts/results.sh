@@ -6,7 +6,8 @@
 #   scripts/results.sh           # the full report: 500 autoland runs, 2 x 3000 path-planning
 #                                # trials, 200 runs per sweep row; 3 seeds per row of the sweeps
 #                                # over the paper's fitted network and Q-learning, 1 seed per row
-#                                # of the sweeps that train the default pipeline (see below)
+#                                # of the sweeps that train the default pipeline (see below);
+#                                # measured: 88 min 30 s after the build on 2 shared cores
 #   scripts/results.sh --quick   # the same tables, small budgets (a few minutes), written to
 #                                # runs/results-quick/RESULTS.md instead of docs/RESULTS.md
 set -euo pipefail
