@@ -8,7 +8,8 @@
 #                                # over the paper's fitted network and Q-learning, 1 seed per row
 #                                # of the sweeps that train the default pipeline (see below);
 #                                # measured: 88 min 30 s after the build on 2 shared cores
-#   scripts/results.sh --quick   # the same tables, small budgets (a few minutes), written to
+#   scripts/results.sh --quick   # the same tables, small budgets (measured: 8 min 15 s after
+#                                # the build, with the CI beside it), written to
 #                                # runs/results-quick/RESULTS.md instead of docs/RESULTS.md
 set -euo pipefail
 cd "$(dirname "$0")/.."
