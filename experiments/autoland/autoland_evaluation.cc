@@ -142,8 +142,10 @@ void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::Vector
 }
 
 TerminalTest TaskEndings(const dynamics::AutolandTask& task) {
-  return [task](CRef z, double* reward) {
-    const dynamics::AutolandOutcome outcome = task.Classify(z, 1);
+  // Shared, so that copying the test (once per greedy decision) does not copy the task's boxes.
+  auto shared = std::make_shared<const dynamics::AutolandTask>(task);
+  return [shared](CRef z, double* reward) {
+    const dynamics::AutolandOutcome outcome = shared->Classify(z, 1);
     *reward = outcome == dynamics::AutolandOutcome::kLanded ? 1.0 : 0.0;
     return outcome != dynamics::AutolandOutcome::kInFlight;
   };

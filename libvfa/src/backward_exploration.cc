@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vfa/assert.h"
+#include "vfa/random.h"
 
 namespace vfa {
 namespace {
@@ -164,15 +165,8 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
     Rng rng(seeds);
     Eigen::VectorXd aim;
     if (o.bias_aim == BiasAim::kSampledPoint && o.bias_region.dim() > 0) {
-      std::seed_seq aim_seeds{static_cast<std::uint32_t>(o.seed),
-                              static_cast<std::uint32_t>(o.seed >> 32),
-                              static_cast<std::uint32_t>(t), 0xa1au};
-      Rng aim_rng(aim_seeds);
-      aim.resize(n);
-      for (int i = 0; i < n; ++i) {
-        aim(i) = o.bias_region.lower(i) +
-                 Uniform01(&aim_rng) * (o.bias_region.upper(i) - o.bias_region.lower(i));
-      }
+      Rng aim_rng = TrialRng(o.seed, static_cast<std::uint64_t>(t), 0xa1au);
+      aim = UniformPoints(o.bias_region, 1, &aim_rng).col(0);
     }
     auto guide_distance = [&](const Eigen::VectorXd& z) {
       return aim.size() > 0 ? ScaledDistanceSquared(o.bias_region, aim, z)
