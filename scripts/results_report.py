@@ -68,7 +68,9 @@ def machine():
 
 
 def main():
+    # An optional fifth argument says which steps were rerun after the full run, and why.
     out, report, command, elapsed = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+    rerun_note = sys.argv[5] if len(sys.argv) > 5 else ""
     p = lambda *parts: os.path.join(out, *parts)
     lines = []
     w = lines.append
@@ -80,6 +82,8 @@ def main():
       "in `scripts/results.sh`. Details, diagnoses and the settings tried are in the linked "
       "documents. Evaluation seeds are the defaults (autoland `eval_seed=1`, pathplan `--seed 1`), "
       "never used for tuning.\n")
+    if rerun_note:
+        w(f"**Rerun after the full run:** {rerun_note}\n")
 
     a = load(p("autoland", "results.json"))
     w("## Aircraft autoland (paper section 4.2, `docs/autoland.md`)\n")

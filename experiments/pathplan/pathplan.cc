@@ -44,14 +44,16 @@ nlohmann::json SummaryJson(const PathplanSummary& s) {
           {"collisions", s.collisions},
           {"unavoidable_collisions", s.unavoidable_collisions},
           {"unavoidable_share", s.unavoidable_share()},
+          {"doomed_starts", s.doomed_starts},
           {"mean_steps", s.mean_steps}};
 }
 
 void PrintRow(const PathplanSummary& s) {
-  std::printf("  %-16s %6.2f%% [%6.2f, %6.2f]  %5d %5d %5d %5d   %4d/%-4d\n", s.policy.c_str(),
-              100.0 * s.success_rate, 100.0 * s.ci95_low, 100.0 * s.ci95_high,
+  std::printf("  %-16s %6.2f%% [%6.2f, %6.2f]  %5d %5d %5d %5d   %4d/%-4d    %5d\n",
+              s.policy.c_str(), 100.0 * s.success_rate, 100.0 * s.ci95_low, 100.0 * s.ci95_high,
               s.outcomes.at("reached-goal"), s.outcomes.at("collision"), s.outcomes.at("left-room"),
-              s.outcomes.at("step-limit"), s.unavoidable_collisions, s.collisions);
+              s.outcomes.at("step-limit"), s.unavoidable_collisions, s.collisions,
+              s.doomed_starts);
 }
 
 }  // namespace
@@ -197,8 +199,9 @@ void RunPathplan(const PathplanConfig& config, const std::string& out_dir,
     const double paper = dynamic ? kPaperDynamic : kPaperStatic;
     std::printf("%s obstacles (%d trials, seed %llu): paper %.1f%%\n", mode.c_str(), config.trials,
                 static_cast<unsigned long long>(config.seed), 100.0 * paper);
-    std::printf("  %-16s %7s %18s  %5s %5s %5s %5s   %s\n", "policy", "success", "95% Wilson",
-                "goal", "coll", "left", "limit", "unavoidable/collisions");
+    std::printf("  %-16s %7s %18s  %5s %5s %5s %5s   %s  %s\n", "policy", "success",
+                "95% Wilson", "goal", "coll", "left", "limit", "unavoidable/collisions",
+                "doomed starts");
     for (const PathplanSummary& s : summaries) PrintRow(s);
     nlohmann::json mode_json = SummaryJson(main);
     mode_json["paper_success_rate"] = paper;
@@ -214,7 +217,8 @@ void RunPathplan(const PathplanConfig& config, const std::string& out_dir,
         rows.push_back({dynamic ? 1.0 : 0.0, static_cast<double>(p), static_cast<double>(k),
                         static_cast<double>(s.trial_outcomes[static_cast<size_t>(k)]),
                         static_cast<double>(s.trial_steps[static_cast<size_t>(k)]),
-                        static_cast<double>(s.trial_unavoidable[static_cast<size_t>(k)])});
+                        static_cast<double>(s.trial_unavoidable[static_cast<size_t>(k)]),
+                        static_cast<double>(s.trial_doomed_start[static_cast<size_t>(k)])});
       }
     }
     // Pictures: the first traced trial's path, and the dynamic animation.
@@ -285,9 +289,10 @@ void RunPathplan(const PathplanConfig& config, const std::string& out_dir,
                                        180.0, "d [m] (gap)", "alpha [deg]"));
   }
   // trials.csv: mode 0 static / 1 dynamic; policy = index into results.json policy_codes;
-  // outcome 1 reached-goal, 2 collision, 3 left-room, 4 step-limit; unavoidable 0/1.
-  WriteCsv(out_dir + "/trials.csv", {"dynamic", "policy", "trial", "outcome", "steps", "unavoidable"},
-           rows);
+  // outcome 1 reached-goal, 2 collision, 3 left-room, 4 step-limit; unavoidable 0/1;
+  // doomed_start 0/1.
+  WriteCsv(out_dir + "/trials.csv",
+           {"dynamic", "policy", "trial", "outcome", "steps", "unavoidable", "doomed_start"}, rows);
   WriteJson(out_dir + "/results.json", results);
   WriteJson(out_dir + "/config.json",
             {{"config", ConfigToJson(config)}, {"load", load_dir}, {"build", BuildInfo()}});

@@ -100,6 +100,12 @@ struct PathplanConfig {
     a->Visit("planner.depth", &planner.depth, "lookahead cycles (1: the paper's one step)");
     a->Visit("planner.lookahead_candidates", &planner.lookahead_candidates,
              "turns tried at each further lookahead cycle");
+    a->Visit("planner.survival_depth", &planner.survival_depth,
+             "doomed unless a collision-free continuation lasts this many further cycles (0: off)");
+    a->Visit("planner.survival_budget", &planner.survival_budget,
+             "survival check: nodes per check (out of budget counts as surviving)");
+    a->Visit("planner.memory", &planner.memory,
+             "obstacles seen in the last N cycles stay known (0: perception only)");
     a->Visit("planner.walls_as_obstacles", &planner.walls_as_obstacles,
              "wall points enter the min like obstacles");
     a->Visit("planner.v1_table", &planner.v1_table, "evaluate V1 from a bilinear table");

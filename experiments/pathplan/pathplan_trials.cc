@@ -26,6 +26,8 @@ bool PathplanRunOptions::IsValid(std::string* error) const {
     out << "avoidance_candidates is " << avoidance_candidates << ", expected >= 1";
   } else if (first_trial < 0) {
     out << "first_trial is " << first_trial << ", expected >= 0";
+  } else if (start_check_cycles < 0 || start_check_candidates < 1) {
+    out << "start_check_cycles must be >= 0 and start_check_candidates >= 1";
   } else if (frame_traces < 0) {
     out << "frame_traces is " << frame_traces << ", expected >= 0";
   } else {
@@ -50,12 +52,29 @@ bool CollisionUnavoidable(const Room& before, const std::mt19937_64& world_rng, 
   return true;
 }
 
+bool StartDoomed(const Room& start, const std::mt19937_64& world_rng, int count, int cycles) {
+  if (cycles <= 0) return false;
+  const double max_turn = start.options().max_turn;
+  for (int i = 0; i < count; ++i) {
+    const double turn = count == 1 ? 0.0 : -max_turn + 2.0 * max_turn * i / (count - 1);
+    Room room = start;
+    std::mt19937_64 rng = world_rng;
+    const RoomOutcome outcome = room.Step(turn, &rng);
+    if (outcome == RoomOutcome::kReachedGoal || outcome == RoomOutcome::kStepLimit) return false;
+    if (outcome == RoomOutcome::kRunning && !StartDoomed(room, rng, count, cycles - 1)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 namespace {
 
 struct TrialResult {
   RoomOutcome outcome = RoomOutcome::kRunning;
   int steps = 0;
   bool unavoidable = false;
+  bool doomed_start = false;
   TrialTrace trace;
 };
 
@@ -73,6 +92,8 @@ TrialResult RunTrial(const PathplanRunOptions& options, int index, Room* room,
   result.trace.goal = room->goal();
   if (traced) result.trace.robot.push_back(room->robot_position());
   if (framed) result.trace.obstacles.push_back(room->obstacles());
+  const Room start = *room;
+  const std::mt19937_64 start_rng = world_rng;
   while (room->outcome() == RoomOutcome::kRunning) {
     const double turn = policy->Act(*room, &policy_rng);
     const Room before = *room;
@@ -88,6 +109,10 @@ TrialResult RunTrial(const PathplanRunOptions& options, int index, Room* room,
   result.outcome = room->outcome();
   result.steps = room->steps();
   result.trace.outcome = result.outcome;
+  if (result.outcome != RoomOutcome::kReachedGoal) {
+    result.doomed_start = StartDoomed(start, start_rng, options.start_check_candidates,
+                                      options.start_check_cycles);
+  }
   return result;
 }
 
@@ -138,6 +163,8 @@ PathplanSummary RunPathplanTrials(const PathplanRunOptions& options,
     summary.trial_outcomes.push_back(r.outcome);
     summary.trial_steps.push_back(r.steps);
     summary.trial_unavoidable.push_back(r.unavoidable ? 1 : 0);
+    summary.trial_doomed_start.push_back(r.doomed_start ? 1 : 0);
+    if (r.doomed_start) ++summary.doomed_starts;
     total_steps += r.steps;
     if (r.outcome == RoomOutcome::kReachedGoal) ++summary.successes;
     if (r.outcome == RoomOutcome::kCollision) {
@@ -163,6 +190,7 @@ std::string PathplanSummary::BriefReport() const {
       << "), 95% Wilson [" << ci95_low << ", " << ci95_high << "]; outcomes:";
   for (const auto& [name, count] : outcomes) out << " " << name << "=" << count;
   out << "; unavoidable collisions " << unavoidable_collisions << "/" << collisions;
+  out << "; doomed starts " << doomed_starts;
   out << "; mean steps " << mean_steps;
   return out.str();
 }

@@ -32,6 +32,12 @@ struct PathplanRunOptions {
   /// in a collision: if none of them, stepped from the state before the colliding cycle with the
   /// obstacles' true next move, avoids a collision, the collision counts as unavoidable.
   int avoidance_candidates = 40;
+  /// A failed trial's start counts as doomed when no sequence of `start_check_candidates` turns
+  /// per cycle (the grid above) survives `start_check_cycles` cycles from the start state with
+  /// the obstacles' true motion: lost before the first decision, whatever the policy (e.g. a
+  /// start facing a wall 0.5 m away; the start keeps clearance from obstacles only). 0 = off.
+  int start_check_cycles = 4;
+  int start_check_candidates = 9;
   int frame_traces = 0;  ///< Of the traced trials, the first this many also keep the obstacles.
   /// Runs trials first_trial .. first_trial + run.trials - 1 (same generators as in a full run:
   /// replaying one trial, e.g. for the animation). Traces count from first_trial.
@@ -49,10 +55,12 @@ struct PathplanSummary {
   std::map<std::string, int> outcomes;  ///< reached-goal, collision, left-room, step-limit.
   int collisions = 0;
   int unavoidable_collisions = 0;       ///< Collisions no tried turn could have avoided.
+  int doomed_starts = 0;                ///< Failed trials whose start was doomed (StartDoomed).
   double mean_steps = -1.0;
   std::vector<dynamics::RoomOutcome> trial_outcomes;
   std::vector<int> trial_steps;
   std::vector<char> trial_unavoidable;  ///< 1 if the trial's collision was unavoidable.
+  std::vector<char> trial_doomed_start; ///< 1 if the trial failed from a doomed start.
   std::vector<TrialTrace> traces;
   double unavoidable_share() const {
     return collisions > 0 ? static_cast<double>(unavoidable_collisions) / collisions : 0.0;
@@ -69,6 +77,14 @@ std::mt19937_64 TrialGenerator(std::uint64_t seed, int trial, std::uint32_t stre
 /// @throws std::logic_error if `before`'s episode is over.
 bool CollisionUnavoidable(const dynamics::Room& before, const std::mt19937_64& world_rng,
                           int count);
+
+/// True if no sequence of `count` turns per cycle (an even grid over [-max_turn, max_turn])
+/// stepped from `start` with the world generator `world_rng` survives `cycles` cycles: every
+/// one collides or leaves the room first (reaching the goal survives). Depth-first, so a start
+/// with a way out costs a few steps.
+/// @throws std::logic_error if `start`'s episode is over.
+bool StartDoomed(const dynamics::Room& start, const std::mt19937_64& world_rng, int count,
+                 int cycles);
 
 /// Runs the trials of `policy` (cloned per thread; results do not depend on the thread count).
 /// @throws std::invalid_argument on invalid options.

@@ -44,6 +44,10 @@ bool PlannerOptions::IsValid(std::string* error) const {
     out << "goal_weight is " << goal_weight << ", expected >= 0";
   } else if (depth < 1 || depth > 4 || lookahead_candidates < 1) {
     out << "depth must be in [1, 4] and lookahead_candidates >= 1";
+  } else if (survival_depth < 0 || survival_depth > 8 || survival_budget < 1) {
+    out << "survival_depth must be in [0, 8] and survival_budget >= 1";
+  } else if (memory < 0) {
+    out << "memory is " << memory << ", expected >= 0 cycles";
   } else if (!(extra_prediction_cycles >= 0.0 && extra_prediction_cycles <= 10.0)) {
     out << "extra_prediction_cycles is " << extra_prediction_cycles << ", expected in [0, 10]";
   } else {
@@ -104,6 +108,9 @@ ObstacleMinValue::ObstacleMinValue(const RbfNetwork& v1, const V1Table* table,
   for (int i = 0; i < n; ++i) {
     lookahead_turns_.push_back(n == 1 ? 0.0 : -room.max_turn + 2.0 * room.max_turn * i / (n - 1));
   }
+  survival_turns_ = lookahead_turns_;
+  std::stable_sort(survival_turns_.begin(), survival_turns_.end(),
+                   [](double a, double b) { return std::abs(a) < std::abs(b); });
 }
 
 double ObstacleMinValue::ObstacleValue(double turn) const {
@@ -122,36 +129,71 @@ double ObstacleMinValue::DoomedScore(int level) {
   return -1.0 + 0.1 * level;
 }
 
-double ObstacleMinValue::Score(const Eigen::Vector2d& position, double heading, double turn,
-                               int level, double* obstacle_value) const {
-  heading += turn;
-  const Eigen::Vector2d end =
-      position + room_.step_length * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+ObstacleMinValue::CycleOutcome ObstacleMinValue::Cycle(const Eigen::Vector2d& position,
+                                                       double heading, int level,
+                                                       Eigen::Vector2d* end) const {
+  *end = position + room_.step_length * Eigen::Vector2d(std::cos(heading), std::sin(heading));
   const double radii = 0.5 * (room_.robot_diameter + room_.obstacle_diameter);
   const dynamics::ClosestApproach goal_approach =
-      dynamics::ComputeClosestApproach(position, end, goal_, goal_);
+      dynamics::ComputeClosestApproach(position, *end, goal_, goal_);
   const bool reaches_goal = goal_approach.distance <= room_.goal_radius;
   double collision_tau = 2.0;
   for (const PredictedObstacle& o : obstacles_) {
     const Eigen::Vector2d v = o.end - o.start;
     const Eigen::Vector2d a = o.start + level * v;
     const dynamics::ClosestApproach c =
-        dynamics::ComputeCollisionApproach(position, end, a, a + v, room_.continuous_collisions);
+        dynamics::ComputeCollisionApproach(position, *end, a, a + v, room_.continuous_collisions);
     if (c.distance < radii + o.margin) collision_tau = std::min(collision_tau, c.tau);
   }
   // The room's order: a collision counts unless the goal was passed earlier in the cycle.
   if (collision_tau <= 1.0 && !(reaches_goal && goal_approach.tau < collision_tau)) {
+    return CycleOutcome::kDoomed;
+  }
+  if (reaches_goal) return CycleOutcome::kGoal;
+  const double half = 0.5 * room_.robot_diameter;
+  if (options_.avoid_walls &&
+      (end->minCoeff() < half || end->maxCoeff() > room_.room_size - half)) {
+    return CycleOutcome::kDoomed;
+  }
+  return CycleOutcome::kFree;
+}
+
+int ObstacleMinValue::Survival(const Eigen::Vector2d& position, double heading, int level,
+                               int remaining, int* budget) const {
+  if (remaining <= 0) return 0;
+  int longest = 0;
+  for (double turn : survival_turns_) {
+    if (--*budget < 0) return remaining;  // Unknown counts as surviving.
+    Eigen::Vector2d end;
+    const CycleOutcome outcome = Cycle(position, heading + turn, level, &end);
+    if (outcome == CycleOutcome::kGoal) return remaining;
+    if (outcome == CycleOutcome::kDoomed) continue;
+    longest = std::max(longest, 1 + Survival(end, heading + turn, level + 1, remaining - 1, budget));
+    if (longest == remaining) break;
+  }
+  return longest;
+}
+
+double ObstacleMinValue::Score(const Eigen::Vector2d& position, double heading, double turn,
+                               int level, double* obstacle_value) const {
+  heading += turn;
+  Eigen::Vector2d end;
+  const CycleOutcome outcome = Cycle(position, heading, level, &end);
+  if (outcome == CycleOutcome::kDoomed) {
     *obstacle_value = 0.0;
     return DoomedScore(level);
   }
-  if (reaches_goal) {
+  if (outcome == CycleOutcome::kGoal) {
     *obstacle_value = 1.0;
     return kReachGoal - 0.01 * level;  // Sooner is better.
   }
-  const double half = 0.5 * room_.robot_diameter;
-  if (options_.avoid_walls && (end.minCoeff() < half || end.maxCoeff() > room_.room_size - half)) {
-    *obstacle_value = 0.0;
-    return DoomedScore(level);
+  if (level == 0 && options_.survival_depth > 0) {
+    int budget = options_.survival_budget;
+    const int lasts = Survival(end, heading, 1, options_.survival_depth, &budget);
+    if (lasts < options_.survival_depth) {
+      *obstacle_value = 0.0;
+      return DoomedScore(1 + lasts);
+    }
   }
   if (level + 1 >= options_.depth) return Leaf(end, heading, level + 1, obstacle_value);
   double best = -2.0;
@@ -256,6 +298,7 @@ ValueFunctionPolicy::ValueFunctionPolicy(std::shared_ptr<const RbfNetwork> v1,
 
 void ValueFunctionPolicy::Reset() {
   last_seen_.clear();
+  memory_.clear();
   last_step_ = -1;
   previous_turn_.clear();
 }
@@ -298,6 +341,22 @@ std::vector<PredictedObstacle> ValueFunctionPolicy::Predict(const dynamics::Room
     }
     predicted.push_back({at, next, margin});
     seen_now[p.index] = at;
+    if (options_.memory > 0) memory_[p.index] = {at, next - at, margin, room.steps()};
+  }
+  if (options_.memory > 0) {
+    for (auto it = memory_.begin(); it != memory_.end();) {
+      const int age = room.steps() - it->second.step;
+      if (age > options_.memory || age < 0) {
+        it = memory_.erase(it);
+        continue;
+      }
+      if (age > 0) {
+        const Remembered& r = it->second;
+        const Eigen::Vector2d now = r.position + age * r.displacement;
+        predicted.push_back({now, now + r.displacement, r.margin});
+      }
+      ++it;
+    }
   }
   last_seen_ = std::move(seen_now);
   last_step_ = room.steps();

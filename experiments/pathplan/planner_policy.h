@@ -82,6 +82,21 @@ struct PlannerOptions {
   /// their predicted displacement every cycle.
   int depth = 3;                 ///< Tuned on seed 1000 (docs/pathplan.md); the paper's rule is 1.
   int lookahead_candidates = 7;
+  /// A viability check beyond the scored lookahead, not in the paper: a candidate whose
+  /// successor has no collision-free continuation of this many further cycles (depth-first over
+  /// the lookahead turns, the obstacles on their predicted motion) is doomed, scored by how long
+  /// its longest continuation lasts. 0 = off. Cheap where the way is open (the first branch
+  /// survives); `survival_budget` caps the nodes one check may visit, and a check that runs out
+  /// of budget counts as surviving (unknown is not doomed). The default, 8, was chosen on the
+  /// tuning seed 1000 (docs/pathplan.md, "Memory and the survival check"); at most 8, so that
+  /// doomed scores stay below surviving ones.
+  int survival_depth = 8;
+  int survival_budget = 2000;
+  /// Obstacles seen in the last `memory` cycles but not perceived now stay known, moved along
+  /// their last observed displacement (0 for a standing one): a local map for the lookahead's
+  /// collision checks (V1 at a leaf still sees only what is perceived from it). 0 = off, the
+  /// paper's perception-only state. Default 20 (tuning seed 1000, with survival_depth).
+  int memory = 20;
   /// The walls enter the min as obstacles: the wall points nearest to the successor and
   /// +-1, +-2 m along each wall, placed one obstacle radius outside it (so the gap is the
   /// robot's distance to the wall), when perceived.
@@ -119,12 +134,23 @@ class ObstacleMinValue final : public ActionValue {
                double* obstacle_value) const;
   double Leaf(const Eigen::Vector2d& position, double heading, int level,
               double* obstacle_value) const;
+  enum class CycleOutcome { kFree, kGoal, kDoomed };
+  // One cycle from `position` along `heading` (the turn already applied) at lookahead level
+  // `level`, in the room's order: a predicted collision (unless the goal is passed first), the
+  // goal, then leaving the room (avoid_walls). *end gets the robot's end position.
+  CycleOutcome Cycle(const Eigen::Vector2d& position, double heading, int level,
+                     Eigen::Vector2d* end) const;
+  // The most cycles (<= remaining) a collision-free continuation from the pose lasts, by
+  // depth-first search; `remaining` if *budget runs out first.
+  int Survival(const Eigen::Vector2d& position, double heading, int level, int remaining,
+               int* budget) const;
   double V1(double gap, double angle) const;
   static double DoomedScore(int level);
 
   const RbfNetwork& v1_;
   const V1Table* table_;
   std::vector<double> lookahead_turns_;
+  std::vector<double> survival_turns_;  // lookahead_turns_, straight on first
   dynamics::Room::Options room_;
   PlannerOptions options_;
   Eigen::Vector2d position_;
@@ -160,6 +186,13 @@ class ValueFunctionPolicy final : public dynamics::RoomPolicy {
   std::unique_ptr<ActionMaximizer> maximizer_;
   std::shared_ptr<const V1Table> table_;
   std::unordered_map<int, Eigen::Vector2d> last_seen_;  // index -> position one cycle ago
+  struct Remembered {
+    Eigen::Vector2d position;      // where it was last seen
+    Eigen::Vector2d displacement;  // per cycle, as last observed (or predicted)
+    double margin = 0.0;
+    int step = 0;                  // the cycle it was last seen
+  };
+  std::unordered_map<int, Remembered> memory_;  // planner.memory: index -> last sighting
   int last_step_ = -1;
   std::vector<double> previous_turn_;
 };

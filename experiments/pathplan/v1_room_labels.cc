@@ -42,6 +42,10 @@ V1RoomPatterns AddV1RoomPatterns(const dynamics::Room::Options& room, const V1Da
   PlannerOptions planner;
   planner.depth = options.room_depth;
   planner.prediction = "static";
+  // The planner these patterns were measured with (docs/pathplan.md, "V1 labels"): no survival
+  // check, no memory.
+  planner.survival_depth = 0;
+  planner.memory = 0;
   ValueFunctionPolicy policy(std::make_shared<const RbfNetwork>(v1), planner);
   const double radii = 0.5 * (room.robot_diameter + room.obstacle_diameter);
   std::seed_seq seq{options.seed, options.seed >> 32, static_cast<std::uint64_t>(round),

@@ -115,9 +115,11 @@ TEST(V1TableTest, MatchesTheNetwork) {
   EXPECT_LT(worst, 0.01) << "at d = " << worst_gap << " m, alpha = " << worst_angle << " rad";
 }
 
-PlannerOptions OneStep() {
+PlannerOptions OneStep() {  // the paper's rule: one step, no survival check, no memory
   PlannerOptions o;
   o.depth = 1;
+  o.survival_depth = 0;
+  o.memory = 0;
   o.prediction = "static";
   return o;
 }
@@ -175,6 +177,95 @@ TEST(ObstacleMinValueTest, CollisionsGoalAndWalls) {
   EXPECT_GE(values(2), 0.0);
 }
 
+// The same dead end as above, seen by the one-step rule with the survival check: the left turn
+// has no free continuation even one cycle long, so it is doomed (but ranked above colliding
+// now), and a check that runs out of budget does not doom it.
+TEST(ObstacleMinValueTest, SurvivalCheckDoomsADeadEnd) {
+  const RbfNetwork& v1 = *SmallV1();
+  const Room::Options room;
+  const Eigen::Vector2d robot(20.0, 20.0);
+  const Eigen::Vector2d ahead(21.6, 20.0);
+  const Eigen::Vector2d left(20.0 + std::sqrt(0.5), 20.0 + std::sqrt(0.5));
+  std::vector<PredictedObstacle> obstacles{{ahead, ahead}};
+  for (int i = 0; i <= 5; ++i) {
+    const double a = DegreesToRadians(22.5 * i);
+    const Eigen::Vector2d p = left + 1.9 * Eigen::Vector2d(std::cos(a), std::sin(a));
+    obstacles.push_back({p, p});
+  }
+  Eigen::MatrixXd turns(1, 3);
+  turns << 0.0, DegreesToRadians(45.0), -DegreesToRadians(45.0);
+  Eigen::VectorXd values;
+  PlannerOptions options = OneStep();
+  options.survival_depth = 3;
+  const ObstacleMinValue checked(v1, nullptr, room, options, robot, 0.0, Eigen::Vector2d(5.0, 5.0),
+                                 obstacles);
+  checked.Values(turns, &values);
+  EXPECT_LT(values(0), values(1));  // colliding now is worse than having no way on
+  EXPECT_LT(values(1), 0.0);
+  EXPECT_GE(values(2), 0.0);        // the right turn's way stays open
+  EXPECT_EQ(checked.ObstacleValue(DegreesToRadians(45.0)), 0.0);
+
+  options.survival_budget = 1;  // the first node exhausts it: unknown, not doomed
+  const ObstacleMinValue unknown(v1, nullptr, room, options, robot, 0.0,
+                                 Eigen::Vector2d(5.0, 5.0), obstacles);
+  unknown.Values(turns, &values);
+  EXPECT_GE(values(1), 0.0);
+
+  // A free room: the check dooms nothing, and the values equal those without it.
+  const ObstacleMinValue plain(v1, nullptr, room, OneStep(), robot, 0.0,
+                               Eigen::Vector2d(5.0, 5.0), {{ahead, ahead}});
+  Eigen::VectorXd plain_values;
+  options.survival_budget = 2000;
+  const ObstacleMinValue open_checked(v1, nullptr, room, options, robot, 0.0,
+                                      Eigen::Vector2d(5.0, 5.0), {{ahead, ahead}});
+  open_checked.Values(turns, &values);
+  plain.Values(turns, &plain_values);
+  EXPECT_EQ(values(1), plain_values(1));
+  EXPECT_EQ(values(2), plain_values(2));
+}
+
+// planner.memory: an obstacle that drops out of view stays known for `memory` cycles.
+TEST(PlannerPolicyTest, MemoryKeepsObstaclesOutOfView) {
+  Room::Options options;
+  options.num_obstacles = 1;
+  options.moving_obstacles = false;
+  Room room(options);
+  const Eigen::Vector2d obstacle(23.0, 20.0);  // 2 m gap dead ahead
+  const double turn = DegreesToRadians(45.0);
+  for (int memory : {0, 1, 5}) {
+    room.SetState(Eigen::Vector2d(20.0, 20.0), 0.0, Eigen::Vector2d(5.0, 35.0), {obstacle},
+                  {obstacle});
+    PlannerOptions planner;
+    planner.memory = memory;
+    ValueFunctionPolicy policy(SmallV1(), planner);
+    policy.Reset();
+    std::mt19937_64 rng(1);
+    std::vector<size_t> known;
+    for (int step = 0; step < 4; ++step) {
+      known.push_back(policy.Predict(room).size());
+      room.Step(turn, &rng);  // turning left: the obstacle leaves the view after two cycles
+    }
+    EXPECT_EQ(known[0], 1u);
+    EXPECT_EQ(known[1], 1u);  // still perceived (-62 deg, gap 1.4 m)
+    EXPECT_EQ(known[2], memory >= 1 ? 1u : 0u) << "memory " << memory;
+    EXPECT_EQ(known[3], memory >= 2 ? 1u : 0u) << "memory " << memory;
+  }
+  PlannerOptions remembered;
+  remembered.memory = 5;
+  ValueFunctionPolicy policy(SmallV1(), remembered);
+  room.SetState(Eigen::Vector2d(20.0, 20.0), 0.0, Eigen::Vector2d(5.0, 35.0), {obstacle},
+                {obstacle});
+  policy.Reset();
+  std::mt19937_64 rng(1);
+  policy.Predict(room);
+  room.Step(turn, &rng);
+  room.Step(turn, &rng);
+  const std::vector<PredictedObstacle> out_of_view = policy.Predict(room);
+  ASSERT_EQ(out_of_view.size(), 1u);
+  EXPECT_NEAR((out_of_view[0].start - obstacle).norm(), 0.0, 1e-9);  // standing: it stays put
+  EXPECT_NEAR((out_of_view[0].end - obstacle).norm(), 0.0, 1e-9);
+}
+
 TEST(PlannerPolicyTest, ConstantVelocityPredictsTheLastDisplacement) {
   Room::Options options;
   options.num_obstacles = 1;
@@ -200,6 +291,12 @@ TEST(PlannerPolicyTest, ConstantVelocityPredictsTheLastDisplacement) {
   bad = PlannerOptions();
   bad.depth = 0;
   EXPECT_THROW(ValueFunctionPolicy(SmallV1(), bad), std::invalid_argument);
+  bad = PlannerOptions();
+  bad.survival_depth = 9;  // doomed scores would reach the surviving ones
+  EXPECT_THROW(ValueFunctionPolicy(SmallV1(), bad), std::invalid_argument);
+  bad = PlannerOptions();
+  bad.memory = -1;
+  EXPECT_THROW(ValueFunctionPolicy(SmallV1(), bad), std::invalid_argument);
   EXPECT_THROW(ValueFunctionPolicy(nullptr, PlannerOptions()), std::invalid_argument);
 }
 
@@ -219,6 +316,31 @@ TEST(PathplanTrialsTest, UnavoidableCollisions) {
   room.SetState(Eigen::Vector2d(20.0, 20.0), 0.0, Eigen::Vector2d(5.0, 5.0), {ahead}, {ahead});
   EXPECT_FALSE(CollisionUnavoidable(room, rng, 40));
   EXPECT_TRUE(CollisionUnavoidable(room, rng, 1));  // straight on only
+}
+
+TEST(PathplanTrialsTest, DoomedStarts) {
+  Room::Options options;
+  options.moving_obstacles = false;
+  Room room(options);
+  std::mt19937_64 rng(1);
+  // Facing the wall 0.3 m away: every turn of the first cycle leaves the room.
+  room.SetState(Eigen::Vector2d(39.2, 20.0), 0.0, Eigen::Vector2d(5.0, 5.0), {}, {});
+  EXPECT_TRUE(StartDoomed(room, rng, 9, 1));
+  EXPECT_TRUE(StartDoomed(room, rng, 9, 4));
+  // 3 m from the wall: turning hard (45 deg per cycle) clears it; straight on leaves.
+  room.SetState(Eigen::Vector2d(37.0, 20.0), 0.0, Eigen::Vector2d(5.0, 5.0), {}, {});
+  EXPECT_FALSE(StartDoomed(room, rng, 9, 4));
+  EXPECT_TRUE(StartDoomed(room, rng, 1, 4));
+  EXPECT_FALSE(StartDoomed(room, rng, 9, 0));  // no cycles checked: never doomed
+  // Inside a closed ring of obstacles: every continuation collides within a few cycles.
+  std::vector<Eigen::Vector2d> ring;
+  for (int i = 0; i < 16; ++i) {
+    const double a = 2 * kPi * i / 16;
+    ring.emplace_back(20.0 + 2.2 * std::cos(a), 20.0 + 2.2 * std::sin(a));
+  }
+  room.SetState(Eigen::Vector2d(20.0, 20.0), 0.0, Eigen::Vector2d(5.0, 5.0), ring, ring);
+  EXPECT_TRUE(StartDoomed(room, rng, 9, 4));
+  EXPECT_FALSE(StartDoomed(room, rng, 9, 1));  // the first cycle alone is free
 }
 
 TEST(PathplanTrialsTest, SameRoomsAsTheRoomRunner) {
@@ -271,7 +393,7 @@ TEST(PathplanTrialsTest, SameSeedSameResultsWhateverTheThreads) {
 // the evaluation seed 1): static in the paper's room; dynamic with 50 obstacles, where the
 // paper's 250 leave even an oracle planner below 20% (docs/pathplan.md).
 TEST(PathplanTrialsTest, ReducedConfigurationSucceeds) {
-  const PlannerOptions planner;  // the defaults: depth 3
+  const PlannerOptions planner;  // the defaults: depth 3, survival check, memory
   const ValueFunctionPolicy policy(SmallV1(), planner);
   PathplanRunOptions options;
   options.run.trials = 60;
@@ -282,7 +404,8 @@ TEST(PathplanTrialsTest, ReducedConfigurationSucceeds) {
   const PathplanSummary stat_straight =
       RunPathplanTrials(options, dynamics::StraightToGoalPolicy());
   std::printf("static: %s\n", stat.BriefReport().c_str());
-  // Measured (Release, this seed): 57/60 = 0.95; straight: a few percent.
+  // Measured (Release, this seed): 59/60 = 0.98 (57/60 before the survival check and memory);
+  // straight: a few percent.
   EXPECT_GE(stat.success_rate, 0.8) << stat.BriefReport();
   EXPECT_GE(stat.success_rate, stat_straight.success_rate + 0.4);
   options.run.room.moving_obstacles = true;
@@ -290,7 +413,7 @@ TEST(PathplanTrialsTest, ReducedConfigurationSucceeds) {
   const PathplanSummary dyn = RunPathplanTrials(options, policy);
   const PathplanSummary dyn_straight = RunPathplanTrials(options, dynamics::StraightToGoalPolicy());
   std::printf("dynamic, 50 obstacles: %s\n", dyn.BriefReport().c_str());
-  // Measured (Release, this seed): 27/60 = 0.45 against straight 7/60 = 0.12.
+  // Measured (Release, this seed): 26/60 = 0.43 against straight 7/60 = 0.12.
   EXPECT_GE(dyn.success_rate, 0.3) << dyn.BriefReport();
   EXPECT_GE(dyn.success_rate, dyn_straight.success_rate + 0.2) << dyn_straight.BriefReport();
 }

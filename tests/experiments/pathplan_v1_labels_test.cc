@@ -200,8 +200,10 @@ TEST(V1GreedyLabelsTest, OneStepPlannerDoesBetterWithGreedyLabels) {
   // The check holds for the greedy V1 too.
   EXPECT_LT(EvaluateV1(*greedy, 1.5, 0.0) + 0.05, EvaluateV1(*greedy, 1.5, kPi));
   EXPECT_LT(EvaluateV1(*greedy, -0.5, 0.0), 0.15);
-  PlannerOptions planner;
+  PlannerOptions planner;  // the paper's rule: one step, no survival check, no memory
   planner.depth = 1;
+  planner.survival_depth = 0;
+  planner.memory = 0;
   PathplanRunOptions options;
   options.run.trials = 200;
   options.run.seed = 1000;
