@@ -108,17 +108,20 @@ def main():
     pp = load(p("pathplan", "results.json"))
     w("## Path planning among 250 obstacles (paper section 4.1, `docs/pathplan.md`)\n")
     w(f"`vfa pathplan --trials {pp['static']['trials']} --out {out}/pathplan`\n")
-    w("| obstacles | paper | vfa value function (95% Wilson) | outcomes | baselines |\n|---|---|---|---|---|")
+    w("| obstacles | paper | vfa value function (95% Wilson) | outcomes | doomed starts | baselines |"
+      "\n|---|---|---|---|---|---|")
     for mode, paper in (("static", "98.8%"), ("dynamic", "88.6%")):
         m = pp[mode]
         base = "; ".join(f"{k} {pct(v['success_rate'])}" for k, v in m.get("baselines", {}).items())
-        w(f"| {mode} | {paper} | **{rate(m, 'trials')}** | {outcomes(m)} | {base} |")
+        w(f"| {mode} | {paper} | **{rate(m, 'trials')}** | {outcomes(m)} | "
+          f"{m.get('doomed_starts', '-')} | {base} |")
     short = [mode for mode, target in (("static", 0.988), ("dynamic", 0.886))
              if pp[mode]["success_rate"] < target]
     if short:
         w(f"\n**Not reproduced** ({', '.join(short)}): below the paper's figures; the diagnosis "
           "(an oracle of the obstacles' next move, collision counting, obstacle motion) is in "
-          "`docs/pathplan.md`.")
+          "`docs/pathplan.md`. Doomed starts are failed trials that no sequence of turns could "
+          "have saved in their first 4 cycles (a start facing a wall, for example).")
     w("")
 
     w("## Fitting backends (`docs/fitter_comparison.md`)\n")
