@@ -342,6 +342,12 @@ bool AutolandConfig::IsValid(std::string* error) const {
   } else if (value_iteration < 0 || value_iteration_actions < 1 || !(value_iteration_cutoff > 0)) {
     out << "value_iteration must be >= 0, value_iteration_actions >= 1 and "
            "value_iteration_cutoff > 0";
+  } else if (!(height_width_floor > 0 && height_width_floor <= 1)) {
+    out << "height_width_floor is " << height_width_floor << ", expected in (0, 1]";
+  } else if (!(height_width_scale > 0 && std::isfinite(height_width_scale))) {
+    out << "height_width_scale is " << height_width_scale << ", expected > 0 km";
+  } else if (!(height_width_offset >= 0 && std::isfinite(height_width_offset))) {
+    out << "height_width_offset is " << height_width_offset << ", expected >= 0 km";
   } else if (shape != "isotropic" && shape != "diagonal") {
     out << "shape is '" << shape << "', expected isotropic or diagonal";
   } else if (!(sigma > 0) || !(insert_sigma > 0)) {

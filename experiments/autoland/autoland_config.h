@@ -81,6 +81,14 @@ struct AutolandConfig {
   bool insert = true;             ///< Structure adaptation: insert neurons where errors stay high.
   int neurons = 100000;           ///< Initial neurons, placed on patterns (one per pattern by default).
   double sigma = 0.03;            ///< Initial width, feature space (the pattern box scaled to [0, 1]^5).
+  /// With epochs=0: neuron i's width along d_h is sigma * clamp((h_i + height_width_offset) /
+  /// height_width_scale, height_width_floor, 1) for its pattern's height h_i [km], so V resolves
+  /// altitude near the ground (SetHeightWidths; the network is then diagonal). 1 = off, every
+  /// width sigma (isotropic, the paper). 0.05, 1 km and 0.05 km were chosen on the validation
+  /// seed (docs/autoland.md, "Altitude resolution near the ground").
+  double height_width_floor = 0.05;
+  double height_width_scale = 1.0;   ///< [km]
+  double height_width_offset = 0.05; ///< [km]
   /// Trainer iterations per round; 0 (default) = no training: one neuron per pattern with
   /// w = its label is V, a sum of narrow Gaussian attractors (docs/autoland.md: the fitted
   /// 300-neuron network, epochs=100 neurons=300 sigma=0.08 max_patterns=5000, lands none).
@@ -215,6 +223,13 @@ struct AutolandConfig {
     a->Visit("insert", &insert, "structure adaptation: insert neurons where the error stays high");
     a->Visit("neurons", &neurons, "initial RBF neurons, placed on patterns");
     a->Visit("sigma", &sigma, "initial RBF width (feature space, pattern box = [0, 1]^5)");
+    a->Visit("height_width_floor", &height_width_floor,
+             "epochs=0: smallest fraction of sigma for the width along d_h near the ground "
+             "(1 = off, isotropic)");
+    a->Visit("height_width_scale", &height_width_scale,
+             "epochs=0: height [km] above which the d_h width is sigma");
+    a->Visit("height_width_offset", &height_width_offset,
+             "epochs=0: d_h width = sigma * (h + offset) / scale, clamped [km]");
     a->Visit("epochs", &epochs,
              "trainer iterations per structure-adaptation round (0 = no training: the neurons "
              "placed on the patterns are V)");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/patterns_csv.h"
+#include "vfa/assert.h"
 #include "vfa/pattern_value_iteration.h"
 #include "vfa/random.h"
 #include "vfa/rbf_fitter.h"
@@ -20,6 +21,25 @@ namespace vfa::experiments {
 Eigen::MatrixXd GridActions(const Box& bounds, int count) {
   return solvers::CandidateSetMaximizer({solvers::CandidateSetMaximizer::Generator::kGrid, count})
       .Candidates(bounds, nullptr);
+}
+
+void SetHeightWidths(const AutolandConfig& config, const Eigen::MatrixXd& points,
+                     RbfNetwork* network) {
+  VFA_THROW_UNLESS(network != nullptr && network->shape() == RbfNetwork::Shape::kDiagonal &&
+                       network->dim() == 5 && network->num_neurons() == points.cols() &&
+                       points.rows() == 5,
+                   "SetHeightWidths(): expected a diagonal 5-D network with one neuron per "
+                   "pattern");
+  constexpr int kHeight = 1;  // d_h, the state's second component
+  Eigen::VectorXd parameters = network->parameters();
+  const int per_neuron = network->parameters_per_neuron();
+  const double offset = 1000.0 * config.height_width_offset;  // km -> m
+  const double scale = 1000.0 * config.height_width_scale;
+  for (int i = 0; i < network->num_neurons(); ++i) {
+    const double f = std::clamp((points(kHeight, i) + offset) / scale, config.height_width_floor, 1.0);
+    parameters(static_cast<Eigen::Index>(i) * per_neuron + 5 + kHeight) *= f;  // [mu, sigma, w, theta]
+  }
+  network->set_parameters(parameters);
 }
 
 // Terminal failures labelled V = 0 (option failure_patterns): touchdowns (d_h in [-100 m, 0])
@@ -82,12 +102,18 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     points.col(j) = all.states.col(index[j]);
     targets(j) = all.values(index[j]);
   }
-  RbfNetwork network(5, RbfShapeFromString(config.shape));
+  // The untrained network is diagonal when its widths along d_h vary (height_width_floor < 1).
+  const bool diagonal = config.shape == "diagonal" ||
+                        (config.epochs == 0 && config.height_width_floor < 1.0);
+  RbfNetwork network(5, diagonal ? RbfNetwork::Shape::kDiagonal : RbfNetwork::Shape::kIsotropic);
   network.set_input_scaling(PatternScalingBox(points));
   NeuronPlacement placement;
   placement.count = std::min(config.neurons, count);
   placement.sigma = config.sigma;
   PlaceNeuronsOnPatterns(placement, points, targets, &network);
+  if (config.epochs == 0 && config.height_width_floor < 1.0) {
+    SetHeightWidths(config, points, &network);
+  }
   nlohmann::json iteration_info;
   if (config.epochs == 0 && config.value_iteration > 0) {
     PatternValueIteration::Options vi;
@@ -136,6 +162,8 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     std::fprintf(stderr, "[3/5] value function: %d neurons on %d patterns, no training, RMSE %g\n",
                  network.num_neurons(), count, rmse);
     *info = {{"patterns", count}, {"fitter", "none (epochs=0)"},
+             {"shape", diagonal ? "diagonal" : "isotropic"},
+             {"height_widths", config.height_width_floor < 1.0 ? "on" : "off"},
              {"initial_neurons", network.num_neurons()}, {"neurons", network.num_neurons()},
              {"initial_rmse", rmse}, {"final_rmse", rmse}, {"epochs", 0},
              {"value_weights", config.value_weights},

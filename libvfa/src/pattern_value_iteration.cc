@@ -214,12 +214,13 @@ PatternValueIteration::Summary PatternValueIteration::Run(
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return levels[a] < levels[b]; });
-  // V at pattern j's successors: sum over its neighbours i of weight_i exp(-e_ia), as one
-  // matrix product and one vectorised exp (|s - c|^2 = |s|^2 + |c|^2 - 2 c.s for isotropic
-  // neurons; a plain loop for diagonal ones).
+  // V at pattern j's successors: sum over its neighbours i of weight_i exp(-e_ia), as matrix
+  // products and one vectorised exp. Isotropic: |s - c|^2 = |s|^2 + |c|^2 - 2 c.s, scaled per
+  // neuron. Diagonal: sum_k (s_k - c_k)^2 / sigma_k^2 = P^T s^2 - 2 (C P)^T s + sum_k c_k^2 P_k
+  // with P = 1 / sigma^2 (each term >= 0 up to rounding, which the clamp at 0 absorbs).
   struct Workspace {
-    Eigen::MatrixXd c, e;
-    Eigen::VectorXd w, inv2s2;
+    Eigen::MatrixXd c, e, p, cp;
+    Eigen::VectorXd w, inv2s2, c_term;
     Eigen::RowVectorXd q, mass;
   };
   const double floor = options_.density_floor;
@@ -233,42 +234,43 @@ PatternValueIteration::Summary PatternValueIteration::Run(
     ws->q.setZero(m);
     ws->mass.setZero(m);
     if (count == 0) return;
+    ws->w.resize(count);
+    for (int l = 0; l < count; ++l) ws->w(l) = normalized ? v(list[l]) : weight(list[l]);
     if (s_size == 1) {
       ws->c.resize(d, count);
-      ws->w.resize(count);
       ws->inv2s2.resize(count);
       for (int l = 0; l < count; ++l) {
         ws->c.col(l) = centers.col(list[l]);
-        ws->w(l) = normalized ? v(list[l]) : weight(list[l]);
         ws->inv2s2(l) = 0.5 / (widths(0, list[l]) * widths(0, list[l]));
       }
       ws->e.noalias() = -2.0 * ws->c.transpose() * s;
       ws->e.colwise() += ws->c.colwise().squaredNorm().transpose();
       ws->e.rowwise() += s.colwise().squaredNorm();
       ws->e = (-(ws->e.array().max(0.0).colwise() * ws->inv2s2.array())).exp().matrix();
-      ws->q.noalias() = ws->w.transpose() * ws->e;
-      if (normalized) ws->mass += ws->e.colwise().sum();
-      if (clip) {
-        for (int a = 0; a < m; ++a) {
-          double top = 0.0;
-          for (int l = 0; l < count; ++l) {
-            if (ws->e(l, a) >= clip_gaussian) top = std::max(top, v(list[l]));
-          }
-          ws->q(a) = std::min(ws->q(a), top);
-        }
+    } else {
+      ws->p.resize(d, count);
+      ws->cp.resize(d, count);
+      ws->c_term.resize(count);
+      for (int l = 0; l < count; ++l) {
+        ws->p.col(l) = widths.col(list[l]).array().square().inverse().matrix();
+        ws->cp.col(l) = centers.col(list[l]).cwiseProduct(ws->p.col(l));
+        ws->c_term(l) = centers.col(list[l]).dot(ws->cp.col(l));
       }
-      return;
+      ws->e.noalias() = ws->p.transpose() * s.cwiseAbs2();
+      ws->e.noalias() -= 2.0 * ws->cp.transpose() * s;
+      ws->e.colwise() += ws->c_term;
+      ws->e = (-0.5 * ws->e.array().max(0.0)).exp().matrix();
     }
-    for (int a = 0; a < m; ++a) {
-      double sum = 0.0, top = 0.0;
-      for (int i : list) {
-        const double e = ((s.col(a) - centers.col(i)).array() / widths.col(i).array()).square().sum();
-        const double g = std::exp(-0.5 * e);
-        sum += (normalized ? v(i) : weight(i)) * g;
-        if (normalized) ws->mass(a) += g;
-        if (g >= clip_gaussian) top = std::max(top, v(i));
+    ws->q.noalias() = ws->w.transpose() * ws->e;
+    if (normalized) ws->mass += ws->e.colwise().sum();
+    if (clip) {
+      for (int a = 0; a < m; ++a) {
+        double top = 0.0;
+        for (int l = 0; l < count; ++l) {
+          if (ws->e(l, a) >= clip_gaussian) top = std::max(top, v(list[l]));
+        }
+        ws->q(a) = std::min(ws->q(a), top);
       }
-      ws->q(a) = clip ? std::min(sum, top) : sum;
     }
   };
   std::vector<double> backed(n);

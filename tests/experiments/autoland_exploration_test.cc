@@ -286,11 +286,12 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
 }
 
 TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
-  // The defaults (backward exploration, one neuron per pattern, 12 clipped sweeps of value
-  // iteration over the patterns) with the true projections and smaller budgets: 1200 backward
-  // trajectories, 30 evaluation runs from eval seed 5. Measured: 12 of 30 landed, and 0 of 30
-  // with the same patterns and no value iteration (with 600 trajectories: 3 of 30, too few
-  // patterns for the clipped backups; random and constant policies: 0 of 500,
+  // The defaults (backward exploration, one neuron per pattern with narrower d_h widths near
+  // the ground, 12 clipped sweeps of value iteration over the patterns) with the true
+  // projections and smaller budgets: 1200 backward trajectories, 30 evaluation runs from eval
+  // seed 5. Measured: 11 of 30 landed, and 8 of 30 with the same patterns and no value
+  // iteration (before the height widths, session 5: 12 and 0 of 30; with 600 trajectories: 3
+  // of 30, too few patterns for the clipped backups; random and constant policies: 0 of 500,
   // docs/autoland.md). A regression in any stage (exploration, labels, the backups, the greedy
   // policy) shows as fewer landings than the bound below.
   AutolandConfig c;

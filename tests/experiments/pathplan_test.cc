@@ -124,6 +124,20 @@ PlannerOptions OneStep() {  // the paper's rule: one step, no survival check, no
   return o;
 }
 
+// The robot at (20, 20) heading +x, `ahead` in front of it, and obstacles 1.9 m around its
+// left successor (45 deg turn) over headings 0..112.5 deg: every second step from there ends
+// within 1 m of one, while the right turn keeps a free continuation.
+std::vector<PredictedObstacle> DeadEndOnTheLeft(const Eigen::Vector2d& ahead) {
+  const Eigen::Vector2d left(20.0 + std::sqrt(0.5), 20.0 + std::sqrt(0.5));
+  std::vector<PredictedObstacle> obstacles{{ahead, ahead}};
+  for (int i = 0; i <= 5; ++i) {
+    const double a = DegreesToRadians(22.5 * i);
+    const Eigen::Vector2d p = left + 1.9 * Eigen::Vector2d(std::cos(a), std::sin(a));
+    obstacles.push_back({p, p});
+  }
+  return obstacles;
+}
+
 TEST(ObstacleMinValueTest, CollisionsGoalAndWalls) {
   const RbfNetwork& v1 = *SmallV1();
   const Room::Options room;
@@ -153,16 +167,9 @@ TEST(ObstacleMinValueTest, CollisionsGoalAndWalls) {
   wall.Values(turns, &values);
   EXPECT_LT(values(0), 0.0);
 
-  // A dead end after turning left: obstacles 1.9 m around the left successor over headings
-  // 0..112.5 deg block every second step from there (each ends within 1 m of one), while the
-  // right turn keeps a free continuation. One step cannot tell; two cycles of lookahead can.
-  const Eigen::Vector2d left(20.0 + std::sqrt(0.5), 20.0 + std::sqrt(0.5));
-  std::vector<PredictedObstacle> obstacles{{ahead, ahead}};
-  for (int i = 0; i <= 5; ++i) {
-    const double a = DegreesToRadians(22.5 * i);
-    const Eigen::Vector2d p = left + 1.9 * Eigen::Vector2d(std::cos(a), std::sin(a));
-    obstacles.push_back({p, p});
-  }
+  // A dead end after turning left (DeadEndOnTheLeft). One step cannot tell; two cycles of
+  // lookahead can.
+  const std::vector<PredictedObstacle> obstacles = DeadEndOnTheLeft(ahead);
   PlannerOptions two = OneStep();
   const ObstacleMinValue shallow(v1, nullptr, room, two, robot, 0.0, Eigen::Vector2d(5.0, 5.0),
                                  obstacles);
@@ -185,13 +192,7 @@ TEST(ObstacleMinValueTest, SurvivalCheckDoomsADeadEnd) {
   const Room::Options room;
   const Eigen::Vector2d robot(20.0, 20.0);
   const Eigen::Vector2d ahead(21.6, 20.0);
-  const Eigen::Vector2d left(20.0 + std::sqrt(0.5), 20.0 + std::sqrt(0.5));
-  std::vector<PredictedObstacle> obstacles{{ahead, ahead}};
-  for (int i = 0; i <= 5; ++i) {
-    const double a = DegreesToRadians(22.5 * i);
-    const Eigen::Vector2d p = left + 1.9 * Eigen::Vector2d(std::cos(a), std::sin(a));
-    obstacles.push_back({p, p});
-  }
+  const std::vector<PredictedObstacle> obstacles = DeadEndOnTheLeft(ahead);
   Eigen::MatrixXd turns(1, 3);
   turns << 0.0, DegreesToRadians(45.0), -DegreesToRadians(45.0);
   Eigen::VectorXd values;

@@ -142,6 +142,83 @@ TEST(PatternValueIterationTest, OverlappingNeuronsDiagonalEqualsIsotropicAndThre
   EXPECT_EQ(one_thread, two_threads);
 }
 
+// x+ = x + a, y+ = 0.9 y in the plane; the episode ends with reward 1 when x+ <= 0.5.
+class Plane final : public Dynamics {
+ public:
+  Plane() : Dynamics(2, 1, 1.0, Box(Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Ones(1))) {}
+  std::unique_ptr<Dynamics> Clone() const override { return std::make_unique<Plane>(); }
+
+ private:
+  void DoStep(CRef state, CRef action, Eigen::VectorXd* next) const override {
+    *next = Eigen::Vector2d(state(0) + action(0), 0.9 * state(1));
+  }
+};
+
+// Ellipsoidal neurons with a width per neuron and dimension (the matrix-product path for
+// diagonal neurons): one Jacobi sweep (every pattern on one level) with the clipped
+// density-weighted sum equals the backup computed here from the network itself.
+TEST(PatternValueIterationTest, DiagonalWidthsPerNeuronGiveTheBackupOfTheNetwork) {
+  const int n = 12;
+  Eigen::MatrixXd states(2, n);
+  Eigen::VectorXd start(n);
+  for (int j = 0; j < n; ++j) {
+    states.col(j) << 1.0 + j, 0.3 * (j % 3);
+    start(j) = 0.1 * (j % 7);
+  }
+  RbfNetwork network(2, RbfNetwork::Shape::kDiagonal);
+  network.set_input_scaling(Box(Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(12.0, 0.6)));
+  for (int j = 0; j < n; ++j) {
+    network.AddNeuron(network.ToFeatureSpace(states.col(j)),
+                      Eigen::Vector2d(0.05 + 0.02 * (j % 4), 0.2 + 0.15 * (j % 3)), 0.0, 0.0);
+  }
+  Eigen::MatrixXd actions(1, 3);
+  actions << -1.0, 0.0, 1.0;
+  auto ending = [](CRef z, double* reward) {
+    if (z(0) > 0.5) return false;
+    *reward = 1.0;
+    return true;
+  };
+  PatternValueIteration::Options options;
+  options.normalized = false;
+  options.clip_sigmas = 2.0;
+  options.gamma = 0.9;
+  options.max_sweeps = 1;
+  options.cutoff_sigmas = 12.0;  // no truncation
+  Eigen::VectorXd values = start;
+  RbfNetwork backed_up = network;
+  PatternValueIteration(options).Run(Plane(), actions, ending, states, std::vector<int>(n, 0),
+                                     &values, &backed_up);
+  // The reference: w = V / D on the start values, read at each successor, clipped at the best
+  // start value among the neurons whose Gaussian there is >= exp(-2).
+  const Eigen::VectorXd density = NeuronDensity(network, states);
+  RbfNetwork weighted = network;
+  weighted.set_weights(start.cwiseQuotient(density));
+  const Plane plane;
+  for (int j = 0; j < n; ++j) {
+    double best = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      Eigen::VectorXd next;
+      plane.Step(states.col(j), actions.col(a), &next);
+      double reward = 0.0;
+      if (ending(next, &reward)) {
+        best = std::max(best, reward);
+        continue;
+      }
+      const Eigen::VectorXd u = network.ToFeatureSpace(next);
+      double top = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const double e = ((u - network.center(i)).array() / network.sigma(i).array()).square().sum();
+        if (std::exp(-0.5 * e) >= std::exp(-2.0)) top = std::max(top, start(i));
+      }
+      best = std::max(best, 0.9 * std::min(weighted.Evaluate(next), top));
+    }
+    EXPECT_NEAR(values(j), std::min(best, 1.0), 1e-12) << "pattern " << j;
+  }
+  EXPECT_NEAR(values(0), 1.0, 1e-12);  // x = 1 steps onto the goal
+  // The weights written back are the backed-up values over the density.
+  for (int j = 0; j < n; ++j) EXPECT_NEAR(backed_up.weight(j), values(j) / density(j), 1e-12);
+}
+
 TEST(PatternValueIterationTest, ClippingStopsTheDensityWeightedSumFromInflating) {
   // Overlapping neurons: the density-weighted sum's gain exceeds 1 and its values climb past
   // what any successor can deliver (gamma times the goal's reward); clipped to the best value
