@@ -23,21 +23,22 @@ Eigen::MatrixXd GridActions(const Box& bounds, int count) {
       .Candidates(bounds, nullptr);
 }
 
-void SetHeightWidths(const AutolandConfig& config, const Eigen::MatrixXd& points,
-                     RbfNetwork* network) {
+void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network) {
   VFA_THROW_UNLESS(network != nullptr && network->shape() == RbfNetwork::Shape::kDiagonal &&
-                       network->dim() == 5 && network->num_neurons() == points.cols() &&
-                       points.rows() == 5,
-                   "SetHeightWidths(): expected a diagonal 5-D network with one neuron per "
-                   "pattern");
+                       network->dim() == 5,
+                   "SetHeightWidths(): expected a diagonal 5-D network over the aircraft state");
   constexpr int kHeight = 1;  // d_h, the state's second component
   Eigen::VectorXd parameters = network->parameters();
   const int per_neuron = network->parameters_per_neuron();
   const double offset = 1000.0 * config.height_width_offset;  // km -> m
   const double scale = 1000.0 * config.height_width_scale;
   for (int i = 0; i < network->num_neurons(); ++i) {
-    const double f = std::clamp((points(kHeight, i) + offset) / scale, config.height_width_floor, 1.0);
-    parameters(static_cast<Eigen::Index>(i) * per_neuron + 5 + kHeight) *= f;  // [mu, sigma, w, theta]
+    // The neuron's height, back from feature space (u = (z - offset) .* scale).
+    const Eigen::Index at = static_cast<Eigen::Index>(i) * per_neuron;  // [mu, sigma, w, theta]
+    const double height = parameters(at + kHeight) / network->input_scale()(kHeight) +
+                          network->input_offset()(kHeight);
+    const double f = std::clamp((height + offset) / scale, config.height_width_floor, 1.0);
+    parameters(at + 5 + kHeight) *= f;
   }
   network->set_parameters(parameters);
 }
@@ -112,7 +113,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
   placement.sigma = config.sigma;
   PlaceNeuronsOnPatterns(placement, points, targets, &network);
   if (config.epochs == 0 && config.height_width_floor < 1.0) {
-    SetHeightWidths(config, points, &network);
+    SetHeightWidths(config, &network);
   }
   nlohmann::json iteration_info;
   if (config.epochs == 0 && config.value_iteration > 0) {

@@ -24,13 +24,11 @@ void AddFailurePatterns(const AutolandConfig& config, const dynamics::AutolandTa
 
 /// Option height_width_floor < 1 (with epochs = 0): the width of neuron i along d_h becomes
 /// sigma * clamp((h_i + height_width_offset) / height_width_scale, height_width_floor, 1),
-/// h_i the height of the pattern it sits on (column i of `points`, state units, d_h in m; the
-/// keys in km). The other widths stay sigma. Why: in the pattern box d_h spans 8 km, so sigma
+/// h_i the height of its centre (d_h in m; the keys in km). The other widths stay sigma. Why: in the pattern box d_h spans 8 km, so sigma
 /// 0.03 is 240 m of altitude, and near the ground, where the flare takes the last ~100 m, V
 /// cannot tell 100 m from touchdown (docs/autoland.md, "Altitude resolution near the ground").
-/// @throws std::invalid_argument unless `network` is diagonal with one neuron per column.
-void SetHeightWidths(const AutolandConfig& config, const Eigen::MatrixXd& points,
-                     RbfNetwork* network);
+/// @throws std::invalid_argument unless `network` is a diagonal 5-D network.
+void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network);
 
 /// The value function of the keys epochs, neurons, sigma, value_iteration*, value_average ...:
 /// neurons on a seeded subset of `all`, backed up with `forward` (P+) and the task's endings, or

@@ -37,7 +37,7 @@ TEST(HeightWidthsTest, NarrowTheHeightWidthNearTheGroundOnly) {
   RbfNetwork network = OnPatterns(points, RbfNetwork::Shape::kDiagonal);
   AutolandConfig config;
   config.height_width_floor = 0.2;  // binding at the ground (the default 0.05 is not)
-  SetHeightWidths(config, points, &network);
+  SetHeightWidths(config, &network);
   // sigma * clamp((h + 0.05) / 1, 0.2, 1): 0 km -> 0.2, 0.5 km -> 0.55, 2 and 8 km -> 1.
   const double expected[] = {0.2 * 0.03, 0.55 * 0.03, 0.03, 0.03};
   for (int i = 0; i < 4; ++i) {
@@ -48,17 +48,17 @@ TEST(HeightWidthsTest, NarrowTheHeightWidthNearTheGroundOnly) {
   }
   // The defaults (floor 0.05, scale 1 km, offset 0.05 km): 0 km -> 0.05.
   RbfNetwork defaults = OnPatterns(points, RbfNetwork::Shape::kDiagonal);
-  SetHeightWidths(AutolandConfig(), points, &defaults);
+  SetHeightWidths(AutolandConfig(), &defaults);
   EXPECT_NEAR(defaults.sigma(0)(1), 0.05 * 0.03, 1e-15);
   EXPECT_NEAR(defaults.sigma(1)(1), 0.55 * 0.03, 1e-15);
   config.height_width_floor = 1.0;  // off: every width stays sigma
   RbfNetwork unchanged = OnPatterns(points, RbfNetwork::Shape::kDiagonal);
-  SetHeightWidths(config, points, &unchanged);
+  SetHeightWidths(config, &unchanged);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(unchanged.sigma(i)(1), 0.03);
 
   RbfNetwork isotropic = OnPatterns(points, RbfNetwork::Shape::kIsotropic);
-  EXPECT_THROW(SetHeightWidths(config, points, &isotropic), std::invalid_argument);
-  EXPECT_THROW(SetHeightWidths(config, points.leftCols(3), &network), std::invalid_argument);
+  EXPECT_THROW(SetHeightWidths(config, &isotropic), std::invalid_argument);
+  EXPECT_THROW(SetHeightWidths(config, nullptr), std::invalid_argument);
 }
 
 TEST(HeightWidthsTest, BadKeysAreRejectedNamingThem) {
