@@ -98,7 +98,7 @@ TEST(PatternValueIterationTest, LevelsInStepOrderConvergeInOneSweep) {
 
 TEST(PatternValueIterationTest, OverlappingNeuronsDiagonalEqualsIsotropicAndThreadsAgree) {
   // Wide neurons overlap, so the normalised average and the vectorised isotropic path matter;
-  // a diagonal network with the same widths takes the plain loop.
+  // a diagonal network with the same widths takes the diagonal matrix-product path.
   PatternValueIteration::Options options;
   options.gamma = 0.95;
   options.max_sweeps = 500;
