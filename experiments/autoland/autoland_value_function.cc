@@ -38,7 +38,7 @@ void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network) {
     const double height = parameters(at + kHeight) / network->input_scale()(kHeight) +
                           network->input_offset()(kHeight);
     const double f = std::clamp((height + offset) / scale, config.height_width_floor, 1.0);
-    parameters(at + 5 + kHeight) *= f;
+    parameters(at + network->dim() + kHeight) *= f;
   }
   network->set_parameters(parameters);
 }
@@ -104,17 +104,15 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     targets(j) = all.values(index[j]);
   }
   // The untrained network is diagonal when its widths along d_h vary (height_width_floor < 1).
-  const bool diagonal = config.shape == "diagonal" ||
-                        (config.epochs == 0 && config.height_width_floor < 1.0);
+  const bool height_widths = config.epochs == 0 && config.height_width_floor < 1.0;
+  const bool diagonal = config.shape == "diagonal" || height_widths;
   RbfNetwork network(5, diagonal ? RbfNetwork::Shape::kDiagonal : RbfNetwork::Shape::kIsotropic);
   network.set_input_scaling(PatternScalingBox(points));
   NeuronPlacement placement;
   placement.count = std::min(config.neurons, count);
   placement.sigma = config.sigma;
   PlaceNeuronsOnPatterns(placement, points, targets, &network);
-  if (config.epochs == 0 && config.height_width_floor < 1.0) {
-    SetHeightWidths(config, &network);
-  }
+  if (height_widths) SetHeightWidths(config, &network);
   nlohmann::json iteration_info;
   if (config.epochs == 0 && config.value_iteration > 0) {
     PatternValueIteration::Options vi;
@@ -164,7 +162,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
                  network.num_neurons(), count, rmse);
     *info = {{"patterns", count}, {"fitter", "none (epochs=0)"},
              {"shape", diagonal ? "diagonal" : "isotropic"},
-             {"height_widths", config.height_width_floor < 1.0 ? "on" : "off"},
+             {"height_widths", height_widths ? "on" : "off"},
              {"initial_neurons", network.num_neurons()}, {"neurons", network.num_neurons()},
              {"initial_rmse", rmse}, {"final_rmse", rmse}, {"epochs", 0},
              {"value_weights", config.value_weights},

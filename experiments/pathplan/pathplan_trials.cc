@@ -41,10 +41,18 @@ std::mt19937_64 TrialGenerator(std::uint64_t seed, int trial, std::uint32_t stre
   return TrialRng(seed, static_cast<std::uint64_t>(trial), stream);
 }
 
+namespace {
+
+// Turn i of `count` on an even grid over [-max_turn, max_turn], endpoints included (0 if one).
+double GridTurn(double max_turn, int i, int count) {
+  return count == 1 ? 0.0 : -max_turn + 2.0 * max_turn * i / (count - 1);
+}
+
+}  // namespace
+
 bool CollisionUnavoidable(const Room& before, const std::mt19937_64& world_rng, int count) {
-  const double max_turn = before.options().max_turn;
   for (int i = 0; i < count; ++i) {
-    const double turn = count == 1 ? 0.0 : -max_turn + 2.0 * max_turn * i / (count - 1);
+    const double turn = GridTurn(before.options().max_turn, i, count);
     Room room = before;
     std::mt19937_64 rng = world_rng;  // The obstacles' true next move (and new targets).
     if (room.Step(turn, &rng) != RoomOutcome::kCollision) return false;
@@ -54,9 +62,8 @@ bool CollisionUnavoidable(const Room& before, const std::mt19937_64& world_rng, 
 
 bool StartDoomed(const Room& start, const std::mt19937_64& world_rng, int count, int cycles) {
   if (cycles <= 0) return false;
-  const double max_turn = start.options().max_turn;
   for (int i = 0; i < count; ++i) {
-    const double turn = count == 1 ? 0.0 : -max_turn + 2.0 * max_turn * i / (count - 1);
+    const double turn = GridTurn(start.options().max_turn, i, count);
     Room room = start;
     std::mt19937_64 rng = world_rng;
     const RoomOutcome outcome = room.Step(turn, &rng);

@@ -223,6 +223,15 @@ PatternValueIteration::Summary PatternValueIteration::Run(
     Eigen::VectorXd w, inv2s2, c_term;
     Eigen::RowVectorXd q, mass;
   };
+  // Diagonal neurons' per-neuron factors depend on the network only: computed once, gathered
+  // per backup.
+  Eigen::MatrixXd inverse_squares, scaled_centers;
+  Eigen::VectorXd center_terms;
+  if (s_size != 1) {
+    inverse_squares = widths.array().square().inverse().matrix();
+    scaled_centers = centers.cwiseProduct(inverse_squares);
+    center_terms = centers.cwiseProduct(scaled_centers).colwise().sum().transpose();
+  }
   const double floor = options_.density_floor;
   const bool clip = !normalized && options_.clip_sigmas > 0.0;
   const double clip_gaussian = std::exp(-0.5 * options_.clip_sigmas * options_.clip_sigmas);
@@ -252,9 +261,9 @@ PatternValueIteration::Summary PatternValueIteration::Run(
       ws->cp.resize(d, count);
       ws->c_term.resize(count);
       for (int l = 0; l < count; ++l) {
-        ws->p.col(l) = widths.col(list[l]).array().square().inverse().matrix();
-        ws->cp.col(l) = centers.col(list[l]).cwiseProduct(ws->p.col(l));
-        ws->c_term(l) = centers.col(list[l]).dot(ws->cp.col(l));
+        ws->p.col(l) = inverse_squares.col(list[l]);
+        ws->cp.col(l) = scaled_centers.col(list[l]);
+        ws->c_term(l) = center_terms(list[l]);
       }
       ws->e.noalias() = ws->p.transpose() * s.cwiseAbs2();
       ws->e.noalias() -= 2.0 * ws->cp.transpose() * s;
