@@ -284,6 +284,13 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "forward_episodes and combined_episodes must be >= 1, combined_rounds >= 0";
   } else if (!(combined_epsilon >= 0 && combined_epsilon <= 1)) {
     out << "combined_epsilon is " << combined_epsilon << ", expected in [0, 1]";
+  } else if (!one_of(combined_plant, {"learned", "simulator"})) {
+    out << "combined_plant is '" << combined_plant << "', expected learned or simulator";
+  } else if (!one_of(combined_label, {"landed", "visited"})) {
+    out << "combined_label is '" << combined_label << "', expected landed or visited";
+  } else if (combined_label == "visited" && (epochs != 0 || value_iteration < 1)) {
+    out << "combined_label=visited needs epochs=0 and value_iteration >= 1 (value iteration "
+           "gives the failed episodes' states their values)";
   } else if (trajectories < 1) {
     out << "trajectories is " << trajectories << ", expected >= 1";
   } else if (max_steps_back < 1) {
@@ -431,8 +438,13 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
       auto refit = [&](const LabelledPatterns& all, nlohmann::json* info) {
         return FitValueFunction(config, task, projections.forward.get(), all, info);
       };
-      results_combined = CombineExploration(config, task, projections.forward, refit, &patterns,
-                                            &value_function, &fit_info);
+      const std::unique_ptr<dynamics::AircraftDynamics> simulator =
+          dynamics::MakeAircraftDynamics(config.integrator);
+      const Dynamics& plant = config.combined_plant == "simulator"
+                                  ? static_cast<const Dynamics&>(*simulator)
+                                  : *projections.forward;
+      results_combined = CombineExploration(config, task, projections.forward, plant, refit,
+                                            &patterns, &value_function, &fit_info);
       seconds["combined_exploration"] = Seconds(t0);
     }
     WriteFileAtomically(out_dir + "/patterns.csv", PatternsCsv(patterns));

@@ -44,6 +44,16 @@ struct AutolandConfig {
   int combined_rounds = 3;        ///< exploration=combined: greedy-episode / refit rounds.
   int combined_episodes = 500;    ///< Greedy episodes on P+ per round (training starts).
   double combined_epsilon = 0.1;  ///< Probability of a uniform random action per step.
+  /// exploration=combined: which greedy episodes become patterns. landed (the paper's future
+  /// work): the landed ones, labelled gamma^(steps to touchdown). visited: every episode; the
+  /// states of the failed ones start at V = 0 and value iteration backs them up (needs
+  /// epochs=0 and value_iteration > 0; docs/autoland.md).
+  std::string combined_label = "landed";
+  /// exploration=combined: where the greedy episodes fly. learned: on the learned P+ (no more
+  /// contact with the plant than forward exploration's). simulator: on the true simulator
+  /// (`integrator`), from training starts: more interaction with the plant, as the paper's
+  /// forward exploration has (docs/autoland.md).
+  std::string combined_plant = "learned";
   int trajectories = 2000;        ///< Backward trajectories (restarts from target states).
   int max_steps_back = 400;       ///< K.
   double gamma = 0.985;           ///< Discount of eq. 2 (0.985^300 = 0.011).
@@ -179,6 +189,12 @@ struct AutolandConfig {
              "exploration=combined: greedy episodes on P+ per round, from training starts");
     a->Visit("combined_epsilon", &combined_epsilon,
              "exploration=combined: probability of a uniform random action per greedy step");
+    a->Visit("combined_label", &combined_label,
+             "exploration=combined: landed (the landed greedy episodes become patterns) or "
+             "visited (every episode; value iteration backs up the failed ones' states)");
+    a->Visit("combined_plant", &combined_plant,
+             "exploration=combined: the greedy episodes fly on the learned P+ (learned) or on "
+             "the true simulator (simulator, from training starts)");
     a->Visit("trajectories", &trajectories, "backward trajectories from target states");
     a->Visit("max_steps_back", &max_steps_back, "K: longest backward trajectory");
     a->Visit("gamma", &gamma, "discount of eq. 2 (V = gamma^k)");

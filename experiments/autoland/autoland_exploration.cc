@@ -36,24 +36,28 @@ Box StartTargetHull(const dynamics::AutolandTask& task) {
 }
 
 LabelledPatterns LabelLandedEpisodes(const std::vector<dynamics::AutolandEpisode>& episodes,
-                                     double gamma, int record_every, int trajectory_offset) {
+                                     double gamma, int record_every, int trajectory_offset,
+                                     int failed_level) {
   VFA_THROW_UNLESS(gamma > 0.0 && gamma <= 1.0,
                    "LabelLandedEpisodes(): gamma is " << gamma << ", expected in (0, 1]");
   VFA_THROW_UNLESS(record_every >= 1,
                    "LabelLandedEpisodes(): record_every is " << record_every << ", expected >= 1");
   std::vector<int> columns, steps, trajectories;
+  std::vector<bool> landed;
   std::vector<const Eigen::MatrixXd*> sources;
   for (std::size_t e = 0; e < episodes.size(); ++e) {
     const dynamics::AutolandEpisode& episode = episodes[e];
-    if (episode.outcome != dynamics::AutolandOutcome::kLanded) continue;
+    const bool success = episode.outcome == dynamics::AutolandOutcome::kLanded;
+    if (!success && failed_level < 0) continue;
     const int last = static_cast<int>(episode.states.cols()) - 1;
     if (last < 0) continue;  // Not traced.
     for (int t = last; t >= 0; --t) {
-      const int k = last - t;  // Steps from state t to the touchdown state.
+      const int k = last - t;  // Steps from state t to the episode's last state.
       if (k % record_every != 0) continue;
       sources.push_back(&episode.states);
       columns.push_back(t);
-      steps.push_back(k);
+      steps.push_back(success ? k : failed_level + k);
+      landed.push_back(success);
       trajectories.push_back(trajectory_offset + static_cast<int>(e));
     }
   }
@@ -66,7 +70,7 @@ LabelledPatterns LabelLandedEpisodes(const std::vector<dynamics::AutolandEpisode
   p.trajectory.resize(n);
   for (int j = 0; j < n; ++j) {
     p.states.col(j) = sources[j]->col(columns[j]);
-    p.values(j) = std::pow(gamma, steps[j]);
+    p.values(j) = landed[j] ? std::pow(gamma, steps[j]) : 0.0;
     p.steps(j) = steps[j];
     p.trajectory(j) = trajectories[j];
   }
@@ -145,7 +149,7 @@ LabelledPatterns ExploreForwards(const AutolandConfig& config, const dynamics::A
 // from all patterns after each round that added any.
 nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::AutolandTask& task,
                                   const std::shared_ptr<const Dynamics>& forward,
-                                  const ValueFit& fit, LabelledPatterns* patterns,
+                                  const Dynamics& plant, const ValueFit& fit, LabelledPatterns* patterns,
                                   std::shared_ptr<RbfNetwork>* value_function,
                                   nlohmann::json* fit_info) {
   VFA_THROW_UNLESS(forward != nullptr && fit && patterns != nullptr && value_function != nullptr &&
@@ -161,20 +165,27 @@ nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::
         MakeGreedy(config, task, forward, *value_function),
         config.combined_epsilon);
     const std::vector<dynamics::AutolandEpisode> episodes =
-        FlyEpisodes(*forward, task, policy, starts, config.seed + 1 + r, config.threads, n,
+        FlyEpisodes(plant, task, policy, starts, config.seed + 1 + r, config.threads, n,
                     "combined round " + std::to_string(r + 1));
     const int offset = patterns->size() > 0 ? patterns->trajectory.maxCoeff() + 1 : 0;
-    const LabelledPatterns landed = LabelLandedEpisodes(episodes, config.gamma, config.record_every, offset);
+    // Failed episodes' states go after every existing level (value iteration's order).
+    const int failed_level = config.combined_label == "visited"
+                                 ? (patterns->size() > 0 ? patterns->steps.maxCoeff() + 1 : 0)
+                                 : -1;
+    const LabelledPatterns landed =
+        LabelLandedEpisodes(episodes, config.gamma, config.record_every, offset, failed_level);
     const nlohmann::json stats = EpisodeStatistics(episodes);
-    std::fprintf(stderr, "[2/5] combined round %d: %d of %d greedy episodes on P+ landed, %d new patterns\n",
-                 r + 1, stats["successes"].get<int>(), n, landed.size());
+    std::fprintf(stderr, "[2/5] combined round %d: %d of %d greedy episodes on the %s landed, %d new patterns\n",
+                 r + 1, stats["successes"].get<int>(), n,
+                 config.combined_plant == "simulator" ? "simulator" : "learned P+", landed.size());
     rounds.push_back({{"round", r + 1}, {"episodes", n}, {"landed", stats["successes"]},
                       {"outcomes", stats["outcomes"]}, {"new_patterns", landed.size()}});
     if (landed.size() == 0) continue;
     AppendPatterns(landed, patterns);
     *value_function = std::make_shared<RbfNetwork>(fit(*patterns, fit_info));
   }
-  return {{"rounds", rounds}, {"epsilon", config.combined_epsilon}, {"patterns", patterns->size()}};
+  return {{"rounds", rounds}, {"epsilon", config.combined_epsilon}, {"plant", config.combined_plant},
+          {"label", config.combined_label}, {"patterns", patterns->size()}};
 }
 
 TimeReversed::TimeReversed(std::shared_ptr<const Dynamics> model)

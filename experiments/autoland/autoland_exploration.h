@@ -35,11 +35,15 @@ Box StartTargetHull(const dynamics::AutolandTask& task);
 
 /// Eq. 2 along landed episodes: every state of a traced episode that landed after T steps gets
 /// V = gamma^(T - t) (the touchdown state itself V = 1), every record_every-th t kept; episodes
-/// that did not land, or are not traced, add nothing. `trajectory_offset` numbers the episodes'
-/// trajectories after the existing ones. @throws std::invalid_argument on gamma outside (0, 1],
-/// record_every < 1 or a null output.
+/// that are not traced add nothing. Episodes that did not land add nothing if failed_level < 0;
+/// otherwise their states are added too, with V = 0 and steps = failed_level + (T - t), as start
+/// values for value iteration to back up (combined_label=visited): the levels put them after
+/// every backward pattern, the state nearest the failure first. `trajectory_offset` numbers the
+/// episodes' trajectories after the existing ones. @throws std::invalid_argument on gamma
+/// outside (0, 1] or record_every < 1.
 LabelledPatterns LabelLandedEpisodes(const std::vector<dynamics::AutolandEpisode>& episodes,
-                                     double gamma, int record_every, int trajectory_offset);
+                                     double gamma, int record_every, int trajectory_offset,
+                                     int failed_level = -1);
 
 /// Appends `more` to `patterns` (sizes must agree unless one is empty).
 void AppendPatterns(const LabelledPatterns& more, LabelledPatterns* patterns);
@@ -65,11 +69,13 @@ LabelledPatterns ExploreBidirectional(const AutolandConfig& config, const dynami
 using ValueFit = std::function<RbfNetwork(const LabelledPatterns&, nlohmann::json*)>;
 
 /// exploration=combined, after the backward patterns were fitted: config.combined_rounds rounds
-/// of config.combined_episodes epsilon-greedy episodes on `forward` from fresh training starts;
-/// the landed episodes' states are added to *patterns and *value_function is refitted with
-/// `fit` after every round that added any. Returns the rounds' statistics.
+/// of config.combined_episodes epsilon-greedy episodes (the greedy planning with `forward`, P+)
+/// flown on `plant` (P+ itself, or the simulator: combined_plant) from fresh training starts;
+/// the episodes' states (config.combined_label) are added to *patterns and *value_function is
+/// refitted with `fit` after every round that added any. Returns the rounds' statistics.
 nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::AutolandTask& task,
                                   const std::shared_ptr<const Dynamics>& forward,
+                                  const Dynamics& plant,
                                   const ValueFit& fit, LabelledPatterns* patterns,
                                   std::shared_ptr<RbfNetwork>* value_function,
                                   nlohmann::json* fit_info);

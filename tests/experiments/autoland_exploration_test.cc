@@ -59,6 +59,33 @@ TEST(AutolandExplorationTest, LabelsLandedEpisodesWithGammaToTheStepsToTouchdown
   EXPECT_THROW(LabelLandedEpisodes(episodes, 0.9, 0, 0), std::invalid_argument);
 }
 
+TEST(AutolandExplorationTest, VisitedLabelsAddTheFailedEpisodesAtZeroAfterTheFailedLevel) {
+  const std::vector<AutolandEpisode> episodes = {
+      Traced(AutolandOutcome::kLanded, 3, 10.0), Traced(AutolandOutcome::kCrashed, 5, 0.0),
+      Traced(AutolandOutcome::kOvershoot, 2, 30.0)};
+  const LabelledPatterns p = LabelLandedEpisodes(episodes, 0.9, 1, 0, 100);
+  ASSERT_EQ(p.size(), 4 + 6 + 3);  // Every state of every episode.
+  int failed = 0;
+  for (int j = 0; j < p.size(); ++j) {
+    const int e = p.trajectory(j);
+    const int last = e == 0 ? 3 : (e == 1 ? 5 : 2);
+    const double base = e == 0 ? 10.0 : (e == 1 ? 0.0 : 30.0);
+    if (e == 0) {  // Landed: as without failed_level.
+      EXPECT_EQ(p.states(0, j), base + last - p.steps(j));
+      EXPECT_DOUBLE_EQ(p.values(j), std::pow(0.9, p.steps(j)));
+    } else {  // Failed: V = 0, level 100 + steps to the episode's last state.
+      ++failed;
+      EXPECT_GE(p.steps(j), 100);
+      EXPECT_EQ(p.states(0, j), base + last - (p.steps(j) - 100));
+      EXPECT_EQ(p.values(j), 0.0);
+    }
+  }
+  EXPECT_EQ(failed, 9);
+  // record_every thins the failed episodes by their steps to the end, as the landed ones.
+  const LabelledPatterns every2 = LabelLandedEpisodes(episodes, 0.9, 2, 0, 100);
+  EXPECT_EQ(every2.size(), 2 + 3 + 2);
+}
+
 TEST(AutolandExplorationTest, LabelsRealLandingsOfTheReferenceController) {
   const dynamics::AutolandTask task;
   const auto truth = dynamics::MakeAircraftDynamics("euler");
@@ -249,6 +276,17 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   }
   EXPECT_EQ(r["combined_exploration"]["patterns"].get<int>(),
             r["backward_exploration"]["patterns"].get<int>() + added);
+  EXPECT_EQ(r["combined_exploration"]["plant"], "learned");
+  // With projection=true P+ is the Euler simulator itself, so flying the rounds on the
+  // simulator must give the same episodes, patterns and evaluation.
+  c.combined_plant = "simulator";
+  const nlohmann::json on_simulator = RunAutoland(c, dir2, "");
+  EXPECT_EQ(on_simulator["combined_exploration"]["plant"], "simulator");
+  EXPECT_EQ(on_simulator["combined_exploration"]["rounds"], rounds);
+  EXPECT_EQ(on_simulator["successes"], r["successes"]);
+  c.combined_plant = "plant";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_plant is 'plant'"), std::string::npos) << error;
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(dir2);
 
@@ -283,6 +321,17 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   c.combined_epsilon = 2.0;
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("combined_epsilon"), std::string::npos) << error;
+  c = Reduced();
+  c.combined_label = "all";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_label is 'all'"), std::string::npos) << error;
+  c.combined_label = "visited";
+  c.epochs = 5;  // A trained network: nothing would back up the failed states' V = 0.
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_label=visited needs epochs=0"), std::string::npos) << error;
+  c.epochs = 0;
+  c.value_iteration = 3;
+  EXPECT_TRUE(c.IsValid(&error)) << error;
 }
 
 TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
