@@ -25,11 +25,11 @@ if [ $quick = 1 ]; then
   out=runs/results-quick; report=$out/RESULTS.md
   runs=40; trials=200; seeds=1; method_seeds=1; sweep_runs=20; ref_runs=200
   # The default pipeline with small budgets: P+ / P- trained for 100 epochs instead of 800,
-  # 300 backward trajectories instead of 2000 (about 5500 patterns; the value iteration's cost
+  # 300 backward trajectories instead of 4000 (about 5500 patterns; the value iteration's cost
   # grows with their square), smaller combined rounds where the exploration sweep turns them on.
   # The quick budgets check that every step runs; they do not reproduce the figures: with
   # 1200 (or 600) trajectories and the learned P+ the default pipeline already lands 0 of 40
-  # (session 4), it needs the full 2000 (docs/autoland.md).
+  # (session 4), it needs thousands (4000 by default since session 7, docs/autoland.md).
   budget=(--set trajectories=300 --set projections.epochs=100 --set combined_rounds=1
           --set combined_episodes=50)
   fitters=(--set rprop_epochs=100 --set ceres_iterations=5 --set max_seconds=5
@@ -40,8 +40,8 @@ if [ $quick = 1 ]; then
   qbins=4,6; qepisodes=(--set qlearning.episodes=20000)
 else
   out=runs/results; report=docs/RESULTS.md
-  # A row of a sweep over the default pipeline trains it anew (about 4 CPU minutes: backward
-  # exploration and 12 sweeps of value iteration over about 38000 patterns), so those sweeps run
+  # A row of a sweep over the default pipeline trains it anew (about 5 CPU minutes: backward
+  # exploration and 12 sweeps of value iteration over about 54000 patterns), so those sweeps run
   # one training seed per row; three would take the script from about 1.5 to about 4 hours on
   # 2 cores. The sweeps over the paper's fitted network train in seconds and run three.
   runs=500; trials=3000; seeds=3; method_seeds=1; sweep_runs=200; ref_runs=1000

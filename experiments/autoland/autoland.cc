@@ -149,6 +149,9 @@ Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task
   if (config.backward_box == "hull") {
     const Box hull = StartTargetHull(task);
     box = Box(box.lower.cwiseMax(hull.lower), box.upper.cwiseMin(hull.upper));
+  } else if (config.backward_box == "near") {
+    // Only the hull's far d_x bound: states beyond the start region (plus 10%) serve no start.
+    box.upper(dynamics::kDx) = std::min(box.upper(dynamics::kDx), StartTargetHull(task).upper(dynamics::kDx));
   } else if (config.backward_box == "domain" && p.learned != nullptr) {
     const Box& domain = p.learned->inverse().domain();
     box = Box(box.lower.cwiseMax(domain.lower), box.upper.cwiseMin(domain.upper));
@@ -193,6 +196,12 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   const BackwardExploration::Summary s =
       BackwardExploration(o).Run(*p.backward, sample, airborne, &patterns);
   std::fprintf(stderr, "[2/5] backward exploration: %s\n", s.message.c_str());
+  const int recorded = patterns.size();
+  if (config.record_high_every > 1) {
+    patterns = ThinHighPatterns(patterns, 1000.0 * config.record_high_above, config.record_high_every);
+    std::fprintf(stderr, "[2/5] thinned above %g km to every %d steps: %d of %d patterns kept\n",
+                 config.record_high_above, config.record_high_every, patterns.size(), recorded);
+  }
   // Coverage diagnostics: patterns in the start region, and those at its distance (d_x in the
   // start region's range) with their median speed and height in paper units.
   int in_start = 0;
@@ -213,9 +222,11 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
     return v[v.size() / 2];
   };
   *info = {{"message", s.message},          {"trajectories", s.trajectories},
-           {"kept_trajectories", s.kept_trajectories}, {"patterns", s.patterns},
+           {"kept_trajectories", s.kept_trajectories}, {"patterns", patterns.size()},
+           {"recorded_patterns", recorded},
            {"steps", s.steps}, {"retries", s.retries}, {"backtracks", s.backtracks},
-           {"restarts", s.restarts}, {"biased_steps", s.biased_steps},              {"ended_no_predecessor", s.ended_no_predecessor},
+           {"restarts", s.restarts}, {"biased_steps", s.biased_steps},
+           {"ended_no_predecessor", s.ended_no_predecessor},
            {"ended_left_box", s.ended_left_box}, {"ended_max_steps", s.ended_max_steps},
            {"ended_in_start_region", s.ended_in_reach_region},
            {"longest_kept", s.longest_kept}, {"patterns_in_start_region", in_start},
@@ -307,8 +318,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "ou_theta must lie in [0, 1] and ou_sigma be >= 0";
   } else if (!(persistence >= 0 && persistence <= 1)) {
     out << "persistence is " << persistence << ", expected in [0, 1]";
-  } else if (!one_of(backward_box, {"task", "hull", "domain"})) {
-    out << "backward_box is '" << backward_box << "', expected task, hull or domain";
+  } else if (!one_of(backward_box, {"task", "near", "hull", "domain"})) {
+    out << "backward_box is '" << backward_box << "', expected task, near, hull or domain";
   } else if (!one_of(keep, {"all", "start-region"})) {
     out << "keep is '" << keep << "', expected all or start-region";
   } else if (retries < 0 || backtrack_steps < 0 || max_backtracks < 0) {
@@ -328,6 +339,9 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "failure_patterns is " << failure_patterns << ", expected >= 0";
   } else if (record_every < 1) {
     out << "record_every is " << record_every << ", expected >= 1";
+  } else if (record_high_every < 1 || !(record_high_above >= 0.0)) {
+    out << "record_high_every is " << record_high_every << " and record_high_above "
+        << record_high_above << ", expected >= 1 and >= 0";
   } else if (max_patterns < 1 || neurons < 1 || epochs < 0 || rounds < 1 || max_neurons < 1) {
     out << "max_patterns, neurons, rounds and max_neurons must be >= 1, epochs >= 0";
   } else if (!one_of(value_weights, {"label", "density"})) {

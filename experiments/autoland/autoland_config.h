@@ -54,7 +54,9 @@ struct AutolandConfig {
   /// (`integrator`), from training starts: more interaction with the plant, as the paper's
   /// forward exploration has (docs/autoland.md).
   std::string combined_plant = "learned";
-  int trajectories = 2000;        ///< Backward trajectories (restarts from target states).
+  /// Backward trajectories (restarts from target states). 4000 since session 7 (2000 before):
+  /// the middle of the approach is covered by the fresh ones only (docs/autoland.md).
+  int trajectories = 4000;
   int max_steps_back = 400;       ///< K.
   double gamma = 0.985;           ///< Discount of eq. 2 (0.985^300 = 0.011).
   std::string action_policy = "persistent";  ///< random | persistent | ou.
@@ -64,9 +66,10 @@ struct AutolandConfig {
   double persistence = 0.95;      ///< Probability of keeping the previous backward action.
   double ou_theta = 0.15;         ///< action_policy=ou: mean reversion per step.
   double ou_sigma = 0.2;          ///< action_policy=ou: noise per step (half-widths of the bounds).
-  /// task (the task's state box, airborne) | hull (also inside the start and target regions'
-  /// bounding box widened by 10%) | domain (the task box and P-'s data box).
-  std::string backward_box = "task";
+  /// task (the task's state box, airborne) | near (the task box up to the far d_x bound of the
+  /// hull) | hull (also inside the start and target regions' bounding box widened by 10%) |
+  /// domain (the task box and P-'s data box).
+  std::string backward_box = "near";  ///< Session 7 (task before): half the patterns' cost.
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
   int backtrack_steps = 1;        ///< On a dead end, back up this many states and explore anew.
@@ -80,6 +83,11 @@ struct AutolandConfig {
   /// `point` (a point drawn uniformly in it per trajectory, BackwardExploration::BiasAim).
   std::string bias_aim = "region";
   int record_every = 2;           ///< Keep every k-th backward state as a pattern.
+  /// Above record_high_above km of d_h, keep only the states with k % record_high_every == 0
+  /// (1 = as record_every): more trajectories for the same number of patterns, thinned only
+  /// where the widths are widest (docs/autoland.md, session 7).
+  int record_high_every = 1;
+  double record_high_above = 1.0;
 
   // Stage 3: the value function.
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
@@ -206,8 +214,9 @@ struct AutolandConfig {
              "candidates, value_iteration_actions of them)");
     a->Visit("ou_sigma", &ou_sigma, "action_policy=ou: noise per step, in half-widths of the action bounds");
     a->Visit("backward_box", &backward_box,
-             "predecessors must stay in: task (state box, airborne), hull (also the start/target "
-             "regions' bounding box + 10%) or domain (also P-'s data box)");
+             "predecessors must stay in: task (state box, airborne), near (the task box up to "
+             "the hull's far d_x), hull (also the start/target regions' bounding box + 10%) or "
+             "domain (also P-'s data box)");
     a->Visit("keep", &keep, "backward trajectories kept: all or start-region (those entering it)");
     a->Visit("retries", &retries,
              "new random actions tried when a predecessor is missing or inadmissible");
@@ -228,6 +237,11 @@ struct AutolandConfig {
              "biased steps and restarts head for the start region (region) or a point drawn in "
              "it per trajectory (point)");
     a->Visit("record_every", &record_every, "keep every k-th backward state as a pattern");
+    a->Visit("record_high_every", &record_high_every,
+             "above record_high_above, keep only the backward states k steps from the target "
+             "with k % record_high_every == 0 (1 = all recorded ones)");
+    a->Visit("record_high_above", &record_high_above,
+             "height [km] above which record_high_every thins the backward patterns");
     a->Visit("failure_patterns", &failure_patterns,
              "touchdown states outside the target region added with V = 0 (0 = none, the paper)");
     a->Visit("fitter", &fitter, "value function trainer: rprop+, rprop-, irprop+, irprop-, "

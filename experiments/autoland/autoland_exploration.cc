@@ -77,6 +77,32 @@ LabelledPatterns LabelLandedEpisodes(const std::vector<dynamics::AutolandEpisode
   return p;
 }
 
+LabelledPatterns ThinHighPatterns(const LabelledPatterns& patterns, double height, int every) {
+  VFA_THROW_UNLESS(every >= 1, "ThinHighPatterns(): every is " << every << ", expected >= 1");
+  VFA_THROW_UNLESS(patterns.size() == 0 || patterns.states.rows() == 5,
+                   "ThinHighPatterns(): states of size " << patterns.states.rows()
+                                                         << ", expected 5");
+  std::vector<int> kept;
+  for (int j = 0; j < patterns.size(); ++j) {
+    if (patterns.states(dynamics::kDh, j) <= height || patterns.steps(j) % every == 0) {
+      kept.push_back(j);
+    }
+  }
+  LabelledPatterns out;
+  const int n = static_cast<int>(kept.size());
+  out.states.resize(patterns.size() > 0 ? 5 : 0, n);
+  out.values.resize(n);
+  out.steps.resize(n);
+  out.trajectory.resize(n);
+  for (int i = 0; i < n; ++i) {
+    out.states.col(i) = patterns.states.col(kept[i]);
+    out.values(i) = patterns.values(kept[i]);
+    out.steps(i) = patterns.steps(kept[i]);
+    out.trajectory(i) = patterns.trajectory(kept[i]);
+  }
+  return out;
+}
+
 void AppendPatterns(const LabelledPatterns& more, LabelledPatterns* patterns) {
   VFA_THROW_UNLESS(patterns != nullptr, "AppendPatterns(): patterns is null");
   if (more.size() == 0) return;

@@ -45,6 +45,13 @@ LabelledPatterns LabelLandedEpisodes(const std::vector<dynamics::AutolandEpisode
                                      double gamma, int record_every, int trajectory_offset,
                                      int failed_level = -1);
 
+/// The patterns higher than `height` (d_h, m) kept only where steps % every == 0, all others
+/// kept, in order (record_high_every): along a trajectory high up the successive states are
+/// close in widths and thinning them costs little coverage, while near the ground, where the
+/// d_h widths shrink, each state counts. every = 1 keeps everything. @throws
+/// std::invalid_argument if every < 1 or the state size is not 5.
+LabelledPatterns ThinHighPatterns(const LabelledPatterns& patterns, double height, int every);
+
 /// Appends `more` to `patterns` (sizes must agree unless one is empty).
 void AppendPatterns(const LabelledPatterns& more, LabelledPatterns* patterns);
 

@@ -13,6 +13,7 @@
 
 #include "autoland/autoland.h"
 #include "autoland/autoland_evaluation.h"
+#include "common/patterns_csv.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/rbf_network.h"
 
@@ -334,13 +335,75 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   EXPECT_TRUE(c.IsValid(&error)) << error;
 }
 
+TEST(AutolandExplorationTest, ThinHighPatternsKeepsEveryStateNearTheGround) {
+  LabelledPatterns p;
+  const int n = 8;
+  p.states = Eigen::MatrixXd::Zero(5, n);
+  p.values.resize(n);
+  p.steps.resize(n);
+  p.trajectory.resize(n);
+  for (int j = 0; j < n; ++j) {
+    p.states(dynamics::kDh, j) = j < 4 ? 500.0 : 2000.0;  // Four low, four high.
+    p.steps(j) = 2 * j;                                   // k = 0, 2, ..., 14.
+    p.values(j) = std::pow(0.9, p.steps(j));
+    p.trajectory(j) = j % 3;
+  }
+  const LabelledPatterns thin = ThinHighPatterns(p, 1000.0, 4);
+  // Low: all four (k = 0, 2, 4, 6); high: k = 8 and 12 of 8, 10, 12, 14.
+  ASSERT_EQ(thin.size(), 6);
+  const std::vector<int> expected = {0, 1, 2, 3, 4, 6};
+  for (int i = 0; i < thin.size(); ++i) {
+    const int j = expected[i];
+    EXPECT_EQ(thin.states.col(i), p.states.col(j));
+    EXPECT_EQ(thin.steps(i), p.steps(j));
+    EXPECT_EQ(thin.values(i), p.values(j));
+    EXPECT_EQ(thin.trajectory(i), p.trajectory(j));
+  }
+  EXPECT_EQ(ThinHighPatterns(p, 1000.0, 1).size(), n);
+  EXPECT_EQ(ThinHighPatterns(p, 5000.0, 4).size(), n);  // Nothing is high.
+  EXPECT_THROW(ThinHighPatterns(p, 1000.0, 0), std::invalid_argument);
+  AutolandConfig c;
+  c.record_high_every = 0;
+  std::string error;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("record_high_every is 0"), std::string::npos) << error;
+}
+
+TEST(AutolandExplorationTest, TheNearBackwardBoxDropsStatesBeyondTheStartRegion) {
+  // Backward trajectories pass the start region (d_x 20-30 km) and go on to the state box's
+  // 40 km; backward_box=near stops them at the hull's far d_x bound, and changes nothing else
+  // of the box.
+  const double far = StartTargetHull(dynamics::AutolandTask()).upper(dynamics::kDx);
+  EXPECT_NEAR(far, 33000.0, 1e-6);  // 30 km + 10% of the hull's 30 km.
+  AutolandConfig c = Reduced();
+  c.runs = 1;
+  double farthest[2] = {0.0, 0.0};
+  int i = 0;
+  for (const char* box : {"task", "near"}) {
+    c.backward_box = box;
+    const std::string dir = TempDir(std::string("box_") + box);
+    RunAutoland(c, dir, "");
+    const LabelledPatterns p = ReadPatternsCsv(dir + "/patterns.csv");
+    ASSERT_GT(p.size(), 0) << box;
+    farthest[i++] = p.states.row(dynamics::kDx).maxCoeff();
+    std::filesystem::remove_all(dir);
+  }
+  EXPECT_GT(farthest[0], far);
+  EXPECT_LE(farthest[1], far);
+  std::string error;
+  c.backward_box = "close";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("backward_box is 'close'"), std::string::npos) << error;
+}
+
 TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
-  // The defaults (backward exploration, one neuron per pattern with narrower d_h widths near
-  // the ground, 12 clipped sweeps of value iteration over the patterns) with the true
-  // projections and smaller budgets: 1200 backward trajectories, 30 evaluation runs from eval
-  // seed 5. Measured: 11 of 30 landed, and 8 of 30 with the same patterns and no value
-  // iteration (before the height widths, session 5: 12 and 0 of 30; with 600 trajectories: 3
-  // of 30, too few patterns for the clipped backups; random and constant policies: 0 of 500,
+  // The defaults (backward exploration inside the near box, one neuron per pattern with
+  // narrower d_h widths near the ground, 12 clipped sweeps of value iteration over the
+  // patterns) with the true projections and smaller budgets: 1200 backward trajectories, 30
+  // evaluation runs from eval seed 5. Measured: 23 of 30 landed, and 6 of 30 with the same
+  // patterns and no value iteration (session 6, backward_box=task: 11 and 8 of 30; before the
+  // height widths, session 5: 12 and 0 of 30; with 600 trajectories: 3 of 30, too few
+  // patterns for the clipped backups; random and constant policies: 0 of 500,
   // docs/autoland.md). A regression in any stage (exploration, labels, the backups, the greedy
   // policy) shows as fewer landings than the bound below.
   AutolandConfig c;
@@ -354,7 +417,7 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   const std::string dir = TempDir("default_pipeline");
   const nlohmann::json r = RunAutoland(c, dir, "");
   std::fprintf(stderr, "default pipeline: %d of 30 landed\n", r["successes"].get<int>());
-  EXPECT_GE(r["successes"].get<int>(), 6) << r["outcomes"].dump();
+  EXPECT_GE(r["successes"].get<int>(), 15) << r["outcomes"].dump();
   const nlohmann::json& vi = r["value_function"]["value_iteration"];
   EXPECT_EQ(vi["sweeps"].get<int>(), 12) << vi.dump();
   EXPECT_GT(vi["rewarded_successors"].get<int>(), 0) << vi.dump();
