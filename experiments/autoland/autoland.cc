@@ -156,6 +156,9 @@ Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task
     const Box& domain = p.learned->inverse().domain();
     box = Box(box.lower.cwiseMax(domain.lower), box.upper.cwiseMin(domain.upper));
   }
+  // Keeps the backward trajectories off the box's sink-rate limit, where a state P- calls
+  // admissible can lie beyond the limit on the true simulator.
+  box.lower(dynamics::kVh) += config.backward_vh_margin / 3.6;
   return box;
 }
 
@@ -320,6 +323,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "persistence is " << persistence << ", expected in [0, 1]";
   } else if (!one_of(backward_box, {"task", "near", "hull", "domain"})) {
     out << "backward_box is '" << backward_box << "', expected task, near, hull or domain";
+  } else if (!(backward_vh_margin >= 0.0 && backward_vh_margin < 1080.0)) {
+    out << "backward_vh_margin is " << backward_vh_margin << ", expected in [0, 1080) km/h";
   } else if (!one_of(keep, {"all", "start-region"})) {
     out << "keep is '" << keep << "', expected all or start-region";
   } else if (retries < 0 || backtrack_steps < 0 || max_backtracks < 0) {

@@ -42,7 +42,7 @@ struct AutolandConfig {
   int forward_trajectories = 2000;  ///< exploration=bidirectional: forward trajectories on P+.
   double join_radius = 0.02;      ///< exploration=bidirectional: join distance (box widths).
   int combined_rounds = 3;        ///< exploration=combined: greedy-episode / refit rounds.
-  int combined_episodes = 500;    ///< Greedy episodes on P+ per round (training starts).
+  int combined_episodes = 500;    ///< Greedy episodes per round (training starts).
   double combined_epsilon = 0.1;  ///< Probability of a uniform random action per step.
   /// exploration=combined: which greedy episodes become patterns. landed (the paper's future
   /// work): the landed ones, labelled gamma^(steps to touchdown). visited: every episode; the
@@ -70,6 +70,9 @@ struct AutolandConfig {
   /// hull) | hull (also inside the start and target regions' bounding box widened by 10%) |
   /// domain (the task box and P-'s data box).
   std::string backward_box = "near";  ///< Session 7 (task before): half the patterns' cost.
+  /// Backward predecessors must sink slower than the box's limit by this many km/h (0 = the
+  /// box itself; docs/autoland.md, session 7).
+  double backward_vh_margin = 0.0;
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
   int backtrack_steps = 1;        ///< On a dead end, back up this many states and explore anew.
@@ -194,7 +197,7 @@ struct AutolandConfig {
              "backward box) to a backward pattern joins it");
     a->Visit("combined_rounds", &combined_rounds, "exploration=combined: greedy/refit rounds");
     a->Visit("combined_episodes", &combined_episodes,
-             "exploration=combined: greedy episodes on P+ per round, from training starts");
+             "exploration=combined: greedy episodes per round, from training starts");
     a->Visit("combined_epsilon", &combined_epsilon,
              "exploration=combined: probability of a uniform random action per greedy step");
     a->Visit("combined_label", &combined_label,
@@ -217,6 +220,9 @@ struct AutolandConfig {
              "predecessors must stay in: task (state box, airborne), near (the task box up to "
              "the hull's far d_x), hull (also the start/target regions' bounding box + 10%) or "
              "domain (also P-'s data box)");
+    a->Visit("backward_vh_margin", &backward_vh_margin,
+             "backward predecessors sink at least this much [km/h] slower than the state box's "
+             "V_h limit (0 = the box)");
     a->Visit("keep", &keep, "backward trajectories kept: all or start-region (those entering it)");
     a->Visit("retries", &retries,
              "new random actions tried when a predecessor is missing or inadmissible");

@@ -396,6 +396,28 @@ TEST(AutolandExplorationTest, TheNearBackwardBoxDropsStatesBeyondTheStartRegion)
   EXPECT_NE(error.find("backward_box is 'close'"), std::string::npos) << error;
 }
 
+TEST(AutolandExplorationTest, TheSinkRateMarginKeepsBackwardStatesOffTheBoxLimit) {
+  AutolandConfig c = Reduced();
+  c.runs = 1;
+  const double limit = dynamics::AutolandTask().options().state_box.lower(dynamics::kVh);
+  double slowest[2] = {0.0, 0.0};
+  int i = 0;
+  for (double margin : {0.0, 150.0}) {
+    c.backward_vh_margin = margin;
+    const std::string dir = TempDir("vh_margin");
+    RunAutoland(c, dir, "");
+    slowest[i++] = ReadPatternsCsv(dir + "/patterns.csv").states.row(dynamics::kVh).minCoeff();
+    std::filesystem::remove_all(dir);
+  }
+  // Without the margin the trajectories reach within 150 km/h of the limit; with it, not.
+  EXPECT_LT(slowest[0], limit + 150.0 / 3.6);
+  EXPECT_GE(slowest[1], limit + 150.0 / 3.6);
+  std::string error;
+  c.backward_vh_margin = -1.0;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("backward_vh_margin is -1"), std::string::npos) << error;
+}
+
 TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   // The defaults (backward exploration inside the near box, one neuron per pattern with
   // narrower d_h widths near the ground, 12 clipped sweeps of value iteration over the
