@@ -71,8 +71,8 @@ struct AutolandConfig {
   /// domain (the task box and P-'s data box).
   std::string backward_box = "near";  ///< Session 7 (task before): half the patterns' cost.
   /// Backward predecessors must sink slower than the box's limit by this many km/h (0 = the
-  /// box itself; docs/autoland.md, session 7).
-  double backward_vh_margin = 0.0;
+  /// box itself, the default before session 7; docs/autoland.md).
+  double backward_vh_margin = 150.0;
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
   int backtrack_steps = 1;        ///< On a dead end, back up this many states and explore anew.

@@ -422,8 +422,9 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   // The defaults (backward exploration inside the near box, one neuron per pattern with
   // narrower d_h widths near the ground, 12 clipped sweeps of value iteration over the
   // patterns) with the true projections and smaller budgets: 1200 backward trajectories, 30
-  // evaluation runs from eval seed 5. Measured: 23 of 30 landed, and 6 of 30 with the same
-  // patterns and no value iteration (session 6, backward_box=task: 11 and 8 of 30; before the
+  // evaluation runs from eval seed 5. Measured: 22 of 30 landed, and 8 of 30 with the same
+  // patterns and no value iteration (without the sink-rate margin: 23 and 6; session 6,
+  // backward_box=task: 11 and 8 of 30; before the
   // height widths, session 5: 12 and 0 of 30; with 600 trajectories: 3 of 30, too few
   // patterns for the clipped backups; random and constant policies: 0 of 500,
   // docs/autoland.md). A regression in any stage (exploration, labels, the backups, the greedy
