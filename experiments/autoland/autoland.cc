@@ -458,10 +458,10 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
         return FitValueFunction(config, task, projections.forward.get(), all, info);
       };
       const std::unique_ptr<dynamics::AircraftDynamics> simulator =
-          dynamics::MakeAircraftDynamics(config.integrator);
-      const Dynamics& plant = config.combined_plant == "simulator"
-                                  ? static_cast<const Dynamics&>(*simulator)
-                                  : *projections.forward;
+          config.combined_plant == "simulator" ? dynamics::MakeAircraftDynamics(config.integrator)
+                                               : nullptr;
+      const Dynamics& plant = simulator ? static_cast<const Dynamics&>(*simulator)
+                                        : *projections.forward;
       results_combined = CombineExploration(config, task, projections.forward, plant, refit,
                                             &patterns, &value_function, &fit_info);
       seconds["combined_exploration"] = Seconds(t0);

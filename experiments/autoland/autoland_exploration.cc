@@ -89,17 +89,10 @@ LabelledPatterns ThinHighPatterns(const LabelledPatterns& patterns, double heigh
     }
   }
   LabelledPatterns out;
-  const int n = static_cast<int>(kept.size());
-  out.states.resize(patterns.size() > 0 ? 5 : 0, n);
-  out.values.resize(n);
-  out.steps.resize(n);
-  out.trajectory.resize(n);
-  for (int i = 0; i < n; ++i) {
-    out.states.col(i) = patterns.states.col(kept[i]);
-    out.values(i) = patterns.values(kept[i]);
-    out.steps(i) = patterns.steps(kept[i]);
-    out.trajectory(i) = patterns.trajectory(kept[i]);
-  }
+  out.states = patterns.states(Eigen::all, kept);
+  out.values = patterns.values(kept);
+  out.steps = patterns.steps(kept);
+  out.trajectory = patterns.trajectory(kept);
   return out;
 }
 
