@@ -52,6 +52,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/vfa/version.h
 #   same as aligned ones on AVX2/AVX-512 hardware.
 target_compile_definitions(vfa_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
 
-# See rbf_kernel.h: contraction is explicit in the kernel, so evaluation is bit-reproducible
-# whatever the alignment of the neuron arrays.
-set_source_files_properties(src/rbf_network.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# See rbf_kernel.h and backup_kernel.h: contraction is explicit in the kernels, so evaluation and
+# value iteration are bit-reproducible whatever the alignment of the neuron arrays.
+set_source_files_properties(src/rbf_network.cc src/pattern_value_iteration.cc PROPERTIES
+                            COMPILE_OPTIONS -ffp-contract=off)

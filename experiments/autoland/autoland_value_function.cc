@@ -139,7 +139,8 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
                       {"mean_value_after", s.mean_value_after},
                       {"terminal_successors", s.terminal_successors},
                       {"rewarded_successors", s.rewarded_successors},
-                      {"mean_neighbours", s.mean_neighbours}};
+                      {"mean_neighbours", s.mean_neighbours},
+                      {"mean_candidates", s.mean_candidates}};
     targets = values;  // the RMSE below is against the backed-up values
   } else if (config.value_iteration > 0) {
     iteration_info = {{"report", "not applied: epochs > 0 (a trained network)"}};

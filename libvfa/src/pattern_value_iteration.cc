@@ -5,8 +5,11 @@
 #include <numeric>
 #include <sstream>
 #include <thread>
+#include <cstdint>
 
 #include "vfa/assert.h"
+
+#include "backup_kernel.h"
 
 namespace vfa {
 namespace {
@@ -73,7 +76,8 @@ std::string PatternValueIteration::Summary::BriefReport() const {
       << (converged ? ", converged" : ", not converged") << "), mean V " << mean_value_before
       << " -> " << mean_value_after << ", " << terminal_patterns << " terminal patterns, "
       << terminal_successors << " terminal successors ("
-      << rewarded_successors << " rewarded), " << mean_neighbours << " neurons per backup";
+      << rewarded_successors << " rewarded), " << mean_neighbours << " neurons per successor ("
+      << mean_candidates << " candidates per pattern)";
   return out.str();
 }
 
@@ -132,16 +136,43 @@ PatternValueIteration::Summary PatternValueIteration::Run(
   std::vector<std::vector<int>> neighbours(n);
   std::vector<double> fixed(n, std::numeric_limits<double>::quiet_NaN());
   std::vector<char> failed(static_cast<std::size_t>(n) * m, 0);  // P+ gave no successor
-  // Neurons sorted by their first feature coordinate, so a pattern's neighbours come from a
-  // window of that order instead of a pass over all n.
-  std::vector<int> by_first(n);
-  std::iota(by_first.begin(), by_first.end(), 0);
-  std::sort(by_first.begin(), by_first.end(),
-            [&](int a, int b) { return centers(0, a) < centers(0, b); });
-  Eigen::VectorXd first(n);
-  for (int k = 0; k < n; ++k) first(k) = centers(0, by_first[k]);
-  const double max_width = widths.maxCoeff();
+  // Neurons sorted by their first feature coordinate, so a pattern's candidates come from a
+  // window of that order instead of a pass over all n; their centres and cut-off reaches
+  // cut sigma_k in that order, one dimension per row, so the tests over a window vectorise.
   const double cut = options_.cutoff_sigmas;
+  // Per dimension: the neurons by centre (ties by index), and each neuron's place in that order.
+  std::vector<std::vector<int>> along(d), rank(d);
+  for (int k = 0; k < d; ++k) {
+    along[k].resize(n);
+    std::iota(along[k].begin(), along[k].end(), 0);
+    std::sort(along[k].begin(), along[k].end(), [&](int a, int b) {
+      return centers(k, a) < centers(k, b) || (centers(k, a) == centers(k, b) && a < b);
+    });
+    rank[k].resize(n);
+    for (int o = 0; o < n; ++o) rank[k][along[k][o]] = o;
+  }
+  const std::vector<int>& by_first = along[0];
+  Eigen::VectorXd first(n);
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMatrix sorted_centers(d, n), sorted_reach(d, n);
+  for (int o = 0; o < n; ++o) {
+    const int i = by_first[o];
+    first(o) = centers(0, i);
+    sorted_centers.col(o) = centers.col(i);
+    for (int k = 0; k < d; ++k) sorted_reach(k, o) = cut * widths(s_size == 1 ? 0 : k, i);
+  }
+  const double max_width = widths.maxCoeff();
+  // Each pattern's candidates are sorted along the dimension its successors spread most in
+  // (in the candidates' widest width), so that a successor's own neighbours lie within `reach`
+  // of it in that order.
+  std::vector<int> sort_dim(n, 0);
+  std::vector<double> reach(n, 0.0);
+  struct Scratch {
+    std::vector<char> near;              // per neuron of the window
+    std::vector<std::uint64_t> members;  // bit r: the neuron of rank r is a candidate
+  };
+  std::vector<Scratch> scratch(threads);
+  for (Scratch& s : scratch) s.members.assign((n + 63) / 64, 0);
   std::vector<std::unique_ptr<Dynamics>> models(threads);
   for (auto& model : models) model = forward.Clone();
   ParallelFor(n, threads, [&](int begin, int end, int t) {
@@ -170,17 +201,42 @@ PatternValueIteration::Summary PatternValueIteration::Run(
         }
       }
       if (!(low(0) <= high(0))) continue;  // every successor terminal or failed
-      const auto lo = std::lower_bound(first.data(), first.data() + n, low(0) - cut * max_width);
-      const auto hi = std::upper_bound(first.data(), first.data() + n, high(0) + cut * max_width);
-      for (auto it = lo; it != hi; ++it) {
-        const int i = by_first[it - first.data()];
-        bool near = true;
-        for (int k = 0; k < d && near; ++k) {
-          const double s = widths(s_size == 1 ? 0 : k, i);
-          const double outside = std::max({low(k) - centers(k, i), 0.0, centers(k, i) - high(k)});
-          near = outside <= cut * s;
+      const double* const f0 = first.data();
+      const Eigen::Index lo = std::lower_bound(f0, f0 + n, low(0) - cut * max_width) - f0;
+      const Eigen::Index hi = std::upper_bound(f0, f0 + n, high(0) + cut * max_width) - f0;
+      std::vector<char>& near = scratch[t].near;
+      near.assign(hi - lo, 1);
+      for (int k = 0; k < d; ++k) {
+        const double* c = sorted_centers.row(k).data() + lo;
+        const double* reach_k = sorted_reach.row(k).data() + lo;
+        const double below = low(k), above = high(k);
+        for (Eigen::Index o = 0; o < hi - lo; ++o) {
+          const double outside = std::max(below - c[o], c[o] - above);
+          near[o] &= static_cast<char>(outside <= reach_k[o]);
         }
-        if (near) neighbours[j].push_back(i);
+      }
+      std::vector<int>& list = neighbours[j];
+      for (Eigen::Index o = 0; o < hi - lo; ++o) {
+        if (near[o]) list.push_back(by_first[lo + o]);
+      }
+      if (list.empty()) continue;
+      Eigen::VectorXd widest = Eigen::VectorXd::Zero(d);  // over the candidates
+      for (int i : list) {
+        for (int k = 0; k < d; ++k) widest(k) = std::max(widest(k), widths(s_size == 1 ? 0 : k, i));
+      }
+      const Eigen::VectorXd spread = (high - low).cwiseQuotient(widest);
+      spread.maxCoeff(&sort_dim[j]);
+      const int key = sort_dim[j];
+      reach[j] = cut * widest(key);
+      // Into the order along `key` through a bitmap of ranks: O(n / 64 + candidates).
+      std::vector<std::uint64_t>& members = scratch[t].members;
+      for (int i : list) members[rank[key][i] >> 6] |= std::uint64_t{1} << (rank[key][i] & 63);
+      list.clear();
+      for (std::size_t w = 0; w < members.size(); ++w) {
+        for (std::uint64_t bits = members[w]; bits != 0; bits &= bits - 1) {
+          list.push_back(along[key][w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))]);
+        }
+        members[w] = 0;
       }
     }
   });
@@ -201,7 +257,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
   for (double f : fixed) summary.terminal_patterns += std::isnan(f) ? 0 : 1;
   std::size_t total_neighbours = 0;
   for (const auto& list : neighbours) total_neighbours += list.size();
-  summary.mean_neighbours = static_cast<double>(total_neighbours) / n;
+  summary.mean_candidates = static_cast<double>(total_neighbours) / n;
 
   const bool normalized = options_.normalized;
   // Only the density-weighted sum needs D at the patterns (one O(n^2) pass).
@@ -214,72 +270,65 @@ PatternValueIteration::Summary PatternValueIteration::Run(
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return levels[a] < levels[b]; });
-  // V at pattern j's successors: sum over its neighbours i of weight_i exp(-e_ia), as matrix
-  // products and one vectorised exp. Isotropic: |s - c|^2 = |s|^2 + |c|^2 - 2 c.s, scaled per
-  // neuron. Diagonal: sum_k (s_k - c_k)^2 / sigma_k^2 = P^T s^2 - 2 (C P)^T s + sum_k c_k^2 P_k
-  // with P = 1 / sigma^2 (each term >= 0 up to rounding, which the clamp at 0 absorbs).
+  // V at pattern j's successors: per successor, one fused pass (backup_kernel.h) over the window
+  // of j's candidates, sorted along sort_dim[j], that can hold the successor's neighbours, on a
+  // copy of their centres, precisions and weights gathered into contiguous arrays and padded to
+  // whole packets with neurons that add 0.
+  const Eigen::MatrixXd precisions = (0.5 * widths.array().square().inverse()).matrix();
   struct Workspace {
-    Eigen::MatrixXd c, e, p, cp;
-    Eigen::VectorXd w, inv2s2, c_term;
+    // Column-major, `total` rows: c has d columns, p s_size; std::vector keeps its capacity.
+    std::vector<double> c, p, w, unit, value;
     Eigen::RowVectorXd q, mass;
+    double inside = 0.0;  // neurons in the successors' backups, summed
   };
-  // Diagonal neurons' per-neuron factors depend on the network only: computed once, gathered
-  // per backup.
-  Eigen::MatrixXd inverse_squares, scaled_centers;
-  Eigen::VectorXd center_terms;
-  if (s_size != 1) {
-    inverse_squares = widths.array().square().inverse().matrix();
-    scaled_centers = centers.cwiseProduct(inverse_squares);
-    center_terms = centers.cwiseProduct(scaled_centers).colwise().sum().transpose();
-  }
   const double floor = options_.density_floor;
   const bool clip = !normalized && options_.clip_sigmas > 0.0;
-  const double clip_gaussian = std::exp(-0.5 * options_.clip_sigmas * options_.clip_sigmas);
+  const double clip_gaussian = clip ? std::exp(-0.5 * options_.clip_sigmas * options_.clip_sigmas)
+                                    : std::numeric_limits<double>::infinity();
+  const double half_cut2 = 0.5 * cut * cut;
+  constexpr int kPacket = internal::kRbfPacket;
   std::vector<Workspace> workspaces(threads);
   auto BackedUpValues = [&](int j, Workspace* ws) {
     const std::vector<int>& list = neighbours[j];
     const int count = static_cast<int>(list.size());
-    const auto s = successors.middleCols(static_cast<Eigen::Index>(j) * m, m);
     ws->q.setZero(m);
     ws->mass.setZero(m);
     if (count == 0) return;
-    ws->w.resize(count);
-    for (int l = 0; l < count; ++l) ws->w(l) = normalized ? v(list[l]) : weight(list[l]);
-    if (s_size == 1) {
-      ws->c.resize(d, count);
-      ws->inv2s2.resize(count);
-      for (int l = 0; l < count; ++l) {
-        ws->c.col(l) = centers.col(list[l]);
-        ws->inv2s2(l) = 0.5 / (widths(0, list[l]) * widths(0, list[l]));
+    const int total = (count + kPacket - 1) / kPacket * kPacket;
+    ws->c.assign(static_cast<std::size_t>(total) * d, 0.0);
+    ws->p.assign(static_cast<std::size_t>(total) * s_size, 0.0);
+    ws->w.assign(total, 0.0);
+    ws->unit.assign(total, 0.0);
+    ws->value.assign(total, 0.0);
+    for (int l = 0; l < count; ++l) {
+      const int i = list[l];
+      for (int k = 0; k < d; ++k) ws->c[static_cast<std::size_t>(k) * total + l] = centers(k, i);
+      for (int k = 0; k < s_size; ++k) {
+        ws->p[static_cast<std::size_t>(k) * total + l] = precisions(k, i);
       }
-      ws->e.noalias() = -2.0 * ws->c.transpose() * s;
-      ws->e.colwise() += ws->c.colwise().squaredNorm().transpose();
-      ws->e.rowwise() += s.colwise().squaredNorm();
-      ws->e = (-(ws->e.array().max(0.0).colwise() * ws->inv2s2.array())).exp().matrix();
-    } else {
-      ws->p.resize(d, count);
-      ws->cp.resize(d, count);
-      ws->c_term.resize(count);
-      for (int l = 0; l < count; ++l) {
-        ws->p.col(l) = inverse_squares.col(list[l]);
-        ws->cp.col(l) = scaled_centers.col(list[l]);
-        ws->c_term(l) = center_terms(list[l]);
-      }
-      ws->e.noalias() = ws->p.transpose() * s.cwiseAbs2();
-      ws->e.noalias() -= 2.0 * ws->cp.transpose() * s;
-      ws->e.colwise() += ws->c_term;
-      ws->e = (-0.5 * ws->e.array().max(0.0)).exp().matrix();
+      ws->w[l] = normalized ? v(i) : weight(i);
+      ws->unit[l] = 1.0;
+      ws->value[l] = v(i);
     }
-    ws->q.noalias() = ws->w.transpose() * ws->e;
-    if (normalized) ws->mass += ws->e.colwise().sum();
-    if (clip) {
-      for (int a = 0; a < m; ++a) {
-        double top = 0.0;
-        for (int l = 0; l < count; ++l) {
-          if (ws->e(l, a) >= clip_gaussian) top = std::max(top, v(list[l]));
-        }
-        ws->q(a) = std::min(ws->q(a), top);
-      }
+    const int key_dim = sort_dim[j];
+    const double* key = ws->c.data() + static_cast<std::size_t>(key_dim) * total;
+    for (int a = 0; a < m; ++a) {
+      const Eigen::Index c = static_cast<Eigen::Index>(j) * m + a;
+      if (failed[c] || !std::isnan(reward(c))) continue;  // no value read off the network
+      const double* u = successors.col(c).data();
+      const double* const key_end = key + count;
+      const int lo = static_cast<int>(std::lower_bound(key, key_end, u[key_dim] - reach[j]) - key);
+      const int hi = static_cast<int>(std::upper_bound(key, key_end, u[key_dim] + reach[j]) - key);
+      const int begin = lo / kPacket * kPacket;
+      const int end = std::min(total, (hi + kPacket - 1) / kPacket * kPacket);
+      if (end <= begin) continue;
+      double top = 0.0, inside = 0.0;
+      internal::BackupSumsAnyDim(ws->c.data(), ws->p.data(), ws->w.data(), ws->unit.data(),
+                                 ws->value.data(), total, begin, end - begin, d, s_size != 1, u,
+                                 half_cut2, clip_gaussian, &ws->q(a), &ws->mass(a), &inside,
+                                 &top);
+      if (clip) ws->q(a) = std::min(ws->q(a), top);
+      ws->inside += inside;
     }
   };
   std::vector<double> backed(n);
@@ -302,10 +351,10 @@ PatternValueIteration::Summary PatternValueIteration::Run(
           double best = 0.0;
           for (int a = 0; a < m; ++a) {
             const Eigen::Index c = static_cast<Eigen::Index>(j) * m + a;
+            const double norm = normalized ? std::max(floor, w.mass(a)) : 1.0;
             const double q = failed[c]                 ? 0.0
                              : !std::isnan(reward(c)) ? reward(c)
-                                                      : options_.gamma * w.q(a) /
-                                                            (normalized ? std::max(floor, w.mass(a)) : 1.0);
+                                                      : options_.gamma * w.q(a) / norm;
             best = std::max(best, q);
           }
           backed[j] = std::min(best, 1.0);
@@ -319,6 +368,13 @@ PatternValueIteration::Summary PatternValueIteration::Run(
       }
       for (double c : thread_change) max_change = std::max(max_change, c);
       start = stop;
+    }
+    if (sweep == 0) {
+      double inside = 0.0;
+      for (const Workspace& w : workspaces) inside += w.inside;
+      const int open = n * m - summary.terminal_successors - summary.failed_successors -
+                       summary.terminal_patterns * m;
+      summary.mean_neighbours = open > 0 ? inside / open : 0.0;
     }
     summary.max_change.push_back(max_change);
     summary.sweeps = sweep + 1;

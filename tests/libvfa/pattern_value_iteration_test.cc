@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "vfa/random.h"
 #include "vfa/structure_adaptation.h"
 
 namespace vfa {
@@ -97,8 +98,8 @@ TEST(PatternValueIterationTest, LevelsInStepOrderConvergeInOneSweep) {
 }
 
 TEST(PatternValueIterationTest, OverlappingNeuronsDiagonalEqualsIsotropicAndThreadsAgree) {
-  // Wide neurons overlap, so the normalised average and the vectorised isotropic path matter;
-  // a diagonal network with the same widths takes the diagonal matrix-product path.
+  // Wide neurons overlap, so the normalised average and the isotropic kernel matter; a diagonal
+  // network with the same widths takes the diagonal kernel.
   PatternValueIteration::Options options;
   options.gamma = 0.95;
   options.max_sweeps = 500;
@@ -154,8 +155,8 @@ class Plane final : public Dynamics {
   }
 };
 
-// Ellipsoidal neurons with a width per neuron and dimension (the matrix-product path for
-// diagonal neurons): one Jacobi sweep (every pattern on one level) with the clipped
+// Ellipsoidal neurons with a width per neuron and dimension (the diagonal kernel): one Jacobi
+// sweep (every pattern on one level) with the clipped
 // density-weighted sum equals the backup computed here from the network itself.
 TEST(PatternValueIterationTest, DiagonalWidthsPerNeuronGiveTheBackupOfTheNetwork) {
   const int n = 12;
@@ -217,6 +218,79 @@ TEST(PatternValueIterationTest, DiagonalWidthsPerNeuronGiveTheBackupOfTheNetwork
   EXPECT_NEAR(values(0), 1.0, 1e-12);  // x = 1 steps onto the goal
   // The weights written back are the backed-up values over the density.
   for (int j = 0; j < n; ++j) EXPECT_NEAR(backed_up.weight(j), values(j) / density(j), 1e-12);
+}
+
+// The cutoff is per successor: a neuron enters a successor's backup only if it lies within
+// cutoff_sigmas of its widths of that successor in every dimension, although the pattern's
+// candidates (the box around all its successors) are wider. One Jacobi sweep over a cloud of
+// 80 neurons with widths per neuron, both shapes, against sums computed here neuron by neuron;
+// the truncation is made to matter (cutoff 1.5), and two threads give the same bits.
+TEST(PatternValueIterationTest, EachSuccessorSumsTheNeuronsWithinItsOwnCutoff) {
+  const int n = 80;
+  Rng rng(5);
+  const Eigen::MatrixXd states =
+      UniformPoints(Box(Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(9.0, 1.0)), n, &rng);
+  Eigen::VectorXd start(n);
+  for (int j = 0; j < n; ++j) start(j) = 0.05 + 0.9 * std::abs(std::sin(3.0 * j));
+  Eigen::MatrixXd actions(1, 7);
+  actions << -1.0, -2.0 / 3, -1.0 / 3, 0.0, 1.0 / 3, 2.0 / 3, 1.0;
+  auto ending = [](CRef z, double* reward) {
+    if (z(0) > 0.5) return false;
+    *reward = 1.0;
+    return true;
+  };
+  for (const auto shape : {RbfNetwork::Shape::kIsotropic, RbfNetwork::Shape::kDiagonal}) {
+    RbfNetwork network(2, shape);
+    network.set_input_scaling(Box(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(10.0, 1.0)));
+    for (int j = 0; j < n; ++j) {
+      const Eigen::VectorXd sigma =
+          shape == RbfNetwork::Shape::kIsotropic
+              ? Eigen::VectorXd::Constant(1, 0.04 + 0.01 * (j % 3))
+              : Eigen::VectorXd(Eigen::Vector2d(0.03 + 0.01 * (j % 4), 0.08 + 0.04 * (j % 3)));
+      network.AddNeuron(network.ToFeatureSpace(states.col(j)), sigma, 0.0, 0.0);
+    }
+    PatternValueIteration::Options options;
+    options.normalized = false;
+    options.gamma = 0.9;
+    options.max_sweeps = 1;
+    options.cutoff_sigmas = 1.5;
+    Eigen::VectorXd values = start, threaded = start;
+    RbfNetwork backed_up = network, backed_up2 = network;
+    PatternValueIteration(options).Run(Plane(), actions, ending, states, std::vector<int>(n, 0),
+                                       &values, &backed_up);
+    options.threads = 2;
+    PatternValueIteration(options).Run(Plane(), actions, ending, states, std::vector<int>(n, 0),
+                                       &threaded, &backed_up2);
+    EXPECT_EQ(values, threaded);
+    const Eigen::VectorXd density = NeuronDensity(network, states);
+    const Plane plane;
+    double largest_truncation = 0.0;
+    for (int j = 0; j < n; ++j) {
+      double best = 0.0;
+      for (int a = 0; a < actions.cols(); ++a) {
+        Eigen::VectorXd next;
+        plane.Step(states.col(j), actions.col(a), &next);
+        double reward = 0.0;
+        if (ending(next, &reward)) {
+          best = std::max(best, reward);
+          continue;
+        }
+        const Eigen::VectorXd u = network.ToFeatureSpace(next);
+        double within = 0.0, all = 0.0;
+        for (int i = 0; i < n; ++i) {
+          const Eigen::ArrayXd t = (u - network.center(i)).array() /
+                                   network.sigma(i).array().replicate(2 / network.sigma_size(), 1);
+          const double term = start(i) / density(i) * std::exp(-0.5 * t.square().sum());
+          all += term;
+          if ((t.abs() <= 1.5).all()) within += term;
+        }
+        largest_truncation = std::max(largest_truncation, all - within);
+        best = std::max(best, 0.9 * within);
+      }
+      EXPECT_NEAR(values(j), std::min(best, 1.0), 1e-12) << "pattern " << j;
+    }
+    EXPECT_GT(largest_truncation, 1e-3);  // the cutoff left out neurons that matter
+  }
 }
 
 TEST(PatternValueIterationTest, ClippingStopsTheDensityWeightedSumFromInflating) {

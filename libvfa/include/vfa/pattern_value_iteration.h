@@ -43,17 +43,19 @@ RbfNetwork DensityNetwork(const RbfNetwork& network);
 /// previous sweep, in parallel, and then written; so a sweep carries a change along a whole
 /// trajectory found backwards, and the result does not depend on the thread count.
 ///
-/// Successors, their terminal rewards and each pattern's neighbouring neurons (within
-/// `cutoff_sigmas` of the box of its successors) are computed once; a sweep costs one Gaussian
-/// per (pattern, action, neighbour).
+/// Successors, their terminal rewards and each pattern's candidate neurons (within
+/// `cutoff_sigmas` widths of the box of its successors, sorted along the dimension the
+/// successors spread most in) are computed once. A successor's backup sums the neurons within
+/// `cutoff_sigmas` widths of it in every dimension; a sweep costs one Gaussian per (pattern,
+/// successor, candidate in the successor's window of that order).
 class PatternValueIteration {
  public:
   struct Options {
     double gamma = 0.985;       ///< Discount per step (the autoland default, docs/autoland.md).
     int max_sweeps = 5;         ///< Gauss-Seidel sweeps at most.
     double tolerance = 1e-4;    ///< Stop after a sweep whose largest |change| is below this.
-    /// Neurons farther than this many widths from a pattern's successor box are left out of
-    /// its backups (their terms are below exp(-cutoff^2 / 2) = 3.7e-6 of their weight at 5).
+    /// Neurons farther than this many widths from a successor in some dimension are left out
+    /// of its backup (their terms are below exp(-cutoff^2 / 2) of their weight: 3.7e-6 at 5).
     double cutoff_sigmas = 5.0;
     int threads = 1;            ///< 0 = hardware concurrency.
     /// How V is read off the pattern values V_i. false: V(z) = sum_i (V_i / D_i) g_i(z), the
@@ -86,7 +88,10 @@ class PatternValueIteration {
     int terminal_successors = 0;     ///< (pattern, action) pairs that end the episode,
     int rewarded_successors = 0;     ///< of which with reward > 0,
     int failed_successors = 0;       ///< and successors P+ could not compute (worth 0).
-    double mean_neighbours = 0.0;    ///< Neurons per pattern in the backups.
+    /// Neurons per backup: the mean over successors that are not endings or failures of the
+    /// neurons within the cutoff of them.
+    double mean_neighbours = 0.0;
+    double mean_candidates = 0.0;    ///< Candidate neurons per pattern (the successor box's).
     bool converged = false;          ///< The last sweep's change was below the tolerance.
     std::string BriefReport() const;
   };
