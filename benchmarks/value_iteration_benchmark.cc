@@ -1,25 +1,23 @@
-// PatternValueIteration sweeps on a synthetic tube of patterns shaped like the
-// autoland's (docs/benchmarks.md, "Value iteration").
+// PatternValueIteration sweeps on a synthetic tube of patterns shaped like the autoland's
+// (docs/benchmarks.md, "Value iteration").
 //
-// The problem: 5-D states, patterns scattered around a line from the goal (x0 =
-// 0) outwards, one diagonal neuron of width 0.03 (feature space) on each; the
-// model drifts one step down the line per second and the 36 grid actions push
-// the other coordinates by up to 0.1, so a pattern's successors spread over
-// several widths, as the aircraft's do. Endings: x0 <= 0 (reward 1).
+// The problem: 5-D states, patterns scattered around a line from the goal (x0 = 0) outwards, one
+// diagonal neuron of width 0.03 (feature space) on each; the model drifts one step down the line
+// per second and the 36 grid actions push the other coordinates by up to 0.1, so a pattern's
+// successors spread over several widths, as the aircraft's do. Endings: x0 <= 0 (reward 1).
 //
-// BM_ValueIteration_Sweeps runs the library's value iteration (setup once per
-// run, then `sweeps` Gauss-Seidel sweeps); BM_PlainLoop_Sweep is the baseline:
-// one sweep of the same backups written as a plain loop over every neuron with
-// one std::exp each, the same cutoff box per successor, and the successors
-// precomputed (so it times the sums only). The speed-up is the ratio of a
-// plain-loop sweep to the difference between the 4- and 1-sweep rows.
-
-#include <benchmark/benchmark.h>
+// BM_ValueIteration_Sweeps runs the library's value iteration (setup once per run, then `sweeps`
+// Gauss-Seidel sweeps); BM_PlainLoop_Sweep is the baseline: one sweep of the same backups written
+// as a plain loop over every neuron with one std::exp each, the same cutoff box per successor, and
+// the successors precomputed (so it times the sums only). The speed-up is the ratio of a plain-loop
+// sweep to the difference between the 4- and 1-sweep rows.
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "vfa/dynamics.h"
 #include "vfa/pattern_value_iteration.h"
@@ -34,8 +32,7 @@ constexpr double kSigma = 0.03;
 constexpr double kCutoff = 3.0;  // the autoland default (value_iteration_cutoff)
 constexpr double kClip = 2.0;    // value_iteration_clip
 
-// z+ = z + drift + B a: one step of 0.01 down x0, the two actions moving
-// x2..x4.
+// z+ = z + drift + B a: one step of 0.01 down x0, the two actions moving x2..x4.
 class Drift final : public vfa::Dynamics {
  public:
   Drift()
@@ -66,8 +63,8 @@ struct Problem {
   vfa::RbfNetwork network{kDim, vfa::RbfNetwork::Shape::kDiagonal};
 };
 
-// `n` patterns along x0 in (0, 1], the other coordinates within 0.05 of 0.5: about 300 neurons
-// per backup at n = 4000 (the autoland's default run has about 1400, over 49836 patterns).
+// `n` patterns along x0 in (0, 1], the other coordinates within 0.05 of 0.5: about 300 neurons per
+// backup at n = 4000 (the autoland's default run has about 1400, over 49836 patterns).
 Problem MakeTube(int n) {
   Problem p;
   vfa::Rng rng(11);
@@ -124,9 +121,8 @@ BENCHMARK(BM_ValueIteration_Sweeps)
     ->Args({4000, 4})
     ->Unit(benchmark::kMillisecond);
 
-// The baseline: one sweep over all patterns (in index order: the order changes
-// the values, not the work) as a plain loop over all neurons, testing each
-// against the successor's cutoff box.
+// The baseline: one sweep over all patterns (in index order: the order changes the values, not the
+// work) as a plain loop over all neurons, testing each against the successor's cutoff box.
 void BM_PlainLoop_Sweep(benchmark::State& state) {
   const Problem problem = MakeTube(static_cast<int>(state.range(0)));
   const int n = static_cast<int>(problem.states.cols());
@@ -135,8 +131,7 @@ void BM_PlainLoop_Sweep(benchmark::State& state) {
   const vfa::RbfNetwork density_network = vfa::DensityNetwork(problem.network);
   Eigen::VectorXd density;
   density_network.EvaluateBatch(problem.states, &density);
-  // The input scaling is the identity (the tube lies in [0, 1]^5), so states
-  // are features.
+  // The input scaling is the identity (the tube lies in [0, 1]^5), so states are features.
   std::vector<Eigen::MatrixXd> successors(n);
   for (int j = 0; j < n; ++j)
     model.StepMany(problem.states.col(j), problem.actions, &successors[j]);

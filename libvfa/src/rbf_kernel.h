@@ -117,6 +117,20 @@ inline void ExpNegativeInPlace(int len, double* q) {
 /// One fused pass for neurons [start, start + len): out_i = w_i exp(-q_i(u)), with the input
 /// dimension D a compile-time constant so the loop over dimensions unrolls into registers and
 /// the whole body vectorises over neurons (no q array written and re-read per dimension).
+/// The per-dimension column pointers of neurons [start, ...) and the point's coordinates, for
+/// the fixed-dimension kernels (the caller declares the arrays __restrict).
+template <int D, bool kDiagonal>
+VFA_ALWAYS_INLINE void FixedDimColumns(const double* centers, const double* precision, long stride,
+                                       int start, const double* u,
+                                       const double* __restrict* c,
+                                       const double* __restrict* p, double* uk) {
+  for (int k = 0; k < D; ++k) {
+    c[k] = centers + k * stride + start;
+    p[k] = precision + (kDiagonal ? k * stride : 0) + start;
+    uk[k] = u[k];
+  }
+}
+
 template <int D, bool kDiagonal>
 inline void WeightedGaussiansFixedDim(const double* centers, const double* precision,
                                       const double* weights, long stride, int start, int len,
@@ -124,11 +138,7 @@ inline void WeightedGaussiansFixedDim(const double* centers, const double* preci
   const double* __restrict c[D];
   const double* __restrict p[D];
   double uk[D];
-  for (int k = 0; k < D; ++k) {
-    c[k] = centers + k * stride + start;
-    p[k] = precision + (kDiagonal ? k * stride : 0) + start;
-    uk[k] = u[k];
-  }
+  FixedDimColumns<D, kDiagonal>(centers, precision, stride, start, u, c, p, uk);
   const double* __restrict w = weights + start;
   for (int i = 0; i < len; ++i) {
     double q = 0.0;

@@ -155,6 +155,27 @@ class Plane final : public Dynamics {
   }
 };
 
+// The reference backup of `state` computed here: the max over the actions of the ending's
+// reward, or of value(next, u) at a successor `next` (u its feature-space point) that does not
+// end the episode.
+template <typename Value>
+double ReferenceBackup(const Dynamics& model, const RbfNetwork& network,
+                       const Eigen::MatrixXd& actions, const TerminalTest& ending, CRef state,
+                       const Value& value) {
+  double best = 0.0;
+  for (int a = 0; a < actions.cols(); ++a) {
+    Eigen::VectorXd next;
+    model.Step(state, actions.col(a), &next);
+    double reward = 0.0;
+    if (ending(next, &reward)) {
+      best = std::max(best, reward);
+      continue;
+    }
+    best = std::max(best, value(next, network.ToFeatureSpace(next)));
+  }
+  return best;
+}
+
 // Ellipsoidal neurons with a width per neuron and dimension (the diagonal kernel): one Jacobi
 // sweep (every pattern on one level) with the clipped
 // density-weighted sum equals the backup computed here from the network itself.
@@ -194,25 +215,18 @@ TEST(PatternValueIterationTest, DiagonalWidthsPerNeuronGiveTheBackupOfTheNetwork
   const Eigen::VectorXd density = NeuronDensity(network, states);
   RbfNetwork weighted = network;
   weighted.set_weights(start.cwiseQuotient(density));
-  const Plane plane;
   for (int j = 0; j < n; ++j) {
-    double best = 0.0;
-    for (int a = 0; a < 3; ++a) {
-      Eigen::VectorXd next;
-      plane.Step(states.col(j), actions.col(a), &next);
-      double reward = 0.0;
-      if (ending(next, &reward)) {
-        best = std::max(best, reward);
-        continue;
-      }
-      const Eigen::VectorXd u = network.ToFeatureSpace(next);
-      double top = 0.0;
-      for (int i = 0; i < n; ++i) {
-        const double e = ((u - network.center(i)).array() / network.sigma(i).array()).square().sum();
-        if (std::exp(-0.5 * e) >= std::exp(-2.0)) top = std::max(top, start(i));
-      }
-      best = std::max(best, 0.9 * std::min(weighted.Evaluate(next), top));
-    }
+    const double best = ReferenceBackup(
+        Plane(), network, actions, ending, states.col(j),
+        [&](const Eigen::VectorXd& next, const Eigen::VectorXd& u) {
+          double top = 0.0;
+          for (int i = 0; i < n; ++i) {
+            const double e =
+                ((u - network.center(i)).array() / network.sigma(i).array()).square().sum();
+            if (std::exp(-0.5 * e) >= std::exp(-2.0)) top = std::max(top, start(i));
+          }
+          return 0.9 * std::min(weighted.Evaluate(next), top);
+        });
     EXPECT_NEAR(values(j), std::min(best, 1.0), 1e-12) << "pattern " << j;
   }
   EXPECT_NEAR(values(0), 1.0, 1e-12);  // x = 1 steps onto the goal
@@ -263,30 +277,23 @@ TEST(PatternValueIterationTest, EachSuccessorSumsTheNeuronsWithinItsOwnCutoff) {
                                        &threaded, &backed_up2);
     EXPECT_EQ(values, threaded);
     const Eigen::VectorXd density = NeuronDensity(network, states);
-    const Plane plane;
     double largest_truncation = 0.0;
     for (int j = 0; j < n; ++j) {
-      double best = 0.0;
-      for (int a = 0; a < actions.cols(); ++a) {
-        Eigen::VectorXd next;
-        plane.Step(states.col(j), actions.col(a), &next);
-        double reward = 0.0;
-        if (ending(next, &reward)) {
-          best = std::max(best, reward);
-          continue;
-        }
-        const Eigen::VectorXd u = network.ToFeatureSpace(next);
-        double within = 0.0, all = 0.0;
-        for (int i = 0; i < n; ++i) {
-          const Eigen::ArrayXd t = (u - network.center(i)).array() /
-                                   network.sigma(i).array().replicate(2 / network.sigma_size(), 1);
-          const double term = start(i) / density(i) * std::exp(-0.5 * t.square().sum());
-          all += term;
-          if ((t.abs() <= 1.5).all()) within += term;
-        }
-        largest_truncation = std::max(largest_truncation, all - within);
-        best = std::max(best, 0.9 * within);
-      }
+      const double best = ReferenceBackup(
+          Plane(), network, actions, ending, states.col(j),
+          [&](const Eigen::VectorXd&, const Eigen::VectorXd& u) {
+            double within = 0.0, all = 0.0;
+            for (int i = 0; i < n; ++i) {
+              const Eigen::ArrayXd t =
+                  (u - network.center(i)).array() /
+                  network.sigma(i).array().replicate(2 / network.sigma_size(), 1);
+              const double term = start(i) / density(i) * std::exp(-0.5 * t.square().sum());
+              all += term;
+              if ((t.abs() <= 1.5).all()) within += term;
+            }
+            largest_truncation = std::max(largest_truncation, all - within);
+            return 0.9 * within;
+          });
       EXPECT_NEAR(values(j), std::min(best, 1.0), 1e-12) << "pattern " << j;
     }
     EXPECT_GT(largest_truncation, 1e-3);  // the cutoff left out neurons that matter
