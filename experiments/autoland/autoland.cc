@@ -259,6 +259,27 @@ Eigen::VectorXd SliceAt(const LabelledPatterns& p, int lo, int hi) {
   return out;
 }
 
+// The task with training_target_region, if set, as its target region.
+dynamics::AutolandTask::Options TrainingTaskOptions(const AutolandConfig& config) {
+  dynamics::AutolandTask::Options o = config.task.ToOptions();
+  if (!config.training_target_region.empty()) {
+    o.target_region = AircraftBoxFromPaperString(config.training_target_region);
+    std::string error;
+    if (!o.IsValid(&error)) throw std::invalid_argument(error);
+  }
+  return o;
+}
+
+bool ValidTrainingTarget(const AutolandConfig& config, std::string* error) {
+  try {
+    TrainingTaskOptions(config);
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool AutolandConfig::IsValid(std::string* error) const {
@@ -380,6 +401,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "sigma and insert_sigma must be > 0";
   } else if (!task.IsValid(&detail)) {
     out << "task." << detail;
+  } else if (!ValidTrainingTarget(*this, &detail)) {
+    out << "training_target_region: " << detail;
   } else {
     try {
       solvers::MakeTrainer(fitter, {});
@@ -415,6 +438,8 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   const Clock::time_point begin = Clock::now();
   nlohmann::json seconds = nlohmann::json::object();
   const dynamics::AutolandTask task(config.task.ToOptions());
+  // Backward exploration and value iteration aim at this one; evaluation judges by `task`.
+  const dynamics::AutolandTask training_task(TrainingTaskOptions(config));
   AutolandConfig copy = config;
   WriteJson(out_dir + "/config.json", {{"config", ConfigToJson(copy)},
                                        {"load", load_dir},
@@ -437,7 +462,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     if (config.exploration == "forward") {
       patterns = ExploreForwards(config, task, *projections.forward, &backward_info);
     } else {
-      patterns = ExploreBackwards(config, task, projections, &backward_info);
+      patterns = ExploreBackwards(config, training_task, projections, &backward_info);
     }
     if (config.exploration == "bidirectional") {
       nlohmann::json info;
@@ -450,12 +475,12 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     seconds["backward_exploration"] = Seconds(t0);
     t0 = Clock::now();
     value_function = std::make_shared<RbfNetwork>(
-        FitValueFunction(config, task, projections.forward.get(), patterns, &fit_info));
+        FitValueFunction(config, training_task, projections.forward.get(), patterns, &fit_info));
     seconds["value_fit"] = Seconds(t0);
     if (config.exploration == "combined") {
       t0 = Clock::now();
       auto refit = [&](const LabelledPatterns& all, nlohmann::json* info) {
-        return FitValueFunction(config, task, projections.forward.get(), all, info);
+        return FitValueFunction(config, training_task, projections.forward.get(), all, info);
       };
       const std::unique_ptr<dynamics::AircraftDynamics> simulator =
           config.combined_plant == "simulator" ? dynamics::MakeAircraftDynamics(config.integrator)

@@ -94,6 +94,11 @@ struct AutolandConfig {
 
   // Stage 3: the value function.
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
+  /// The target region training aims at: backward exploration starts in it and value iteration
+  /// rewards touchdowns in it; "" (default) = task.target_region. Same format as the task's
+  /// regions. Evaluation always judges landings by task.target_region, so a region inside it
+  /// makes the values prefer touchdowns away from its edges (docs/autoland.md).
+  std::string training_target_region;
   std::string fitter = "irprop+"; ///< MakeTrainer name.
   int max_patterns = 100000;      ///< Random subset of the patterns used for the fit (all by default).
   std::string shape = "isotropic";  ///< Neuron shape: isotropic (the paper) | diagonal (ellipsoid).
@@ -248,6 +253,9 @@ struct AutolandConfig {
              "with k % record_high_every == 0 (1 = all recorded ones)");
     a->Visit("record_high_above", &record_high_above,
              "height [km] above which record_high_every thins the backward patterns");
+    a->Visit("training_target_region", &training_target_region,
+             "target region of backward exploration and value iteration's reward, as "
+             "task.target_region (\"\" = task.target_region; evaluation always uses the task's)");
     a->Visit("failure_patterns", &failure_patterns,
              "touchdown states outside the target region added with V = 0 (0 = none, the paper)");
     a->Visit("fitter", &fitter, "value function trainer: rprop+, rprop-, irprop+, irprop-, "

@@ -396,6 +396,41 @@ TEST(AutolandExplorationTest, TheNearBackwardBoxDropsStatesBeyondTheStartRegion)
   EXPECT_NE(error.find("backward_box is 'close'"), std::string::npos) << error;
 }
 
+TEST(AutolandExplorationTest, TheTrainingTargetRegionIsWhereBackwardTrajectoriesStart) {
+  // training_target_region moves the target states of backward exploration (steps 0) inside
+  // d_x <= 1.5 km and V_h >= -10 km/h; by default they fill the task's 3 km and -25 km/h.
+  AutolandConfig c = Reduced();
+  c.runs = 1;
+  double farthest[2] = {0.0, 0.0}, steepest[2] = {0.0, 0.0};
+  int i = 0;
+  for (const char* region : {"", "0:1.5,0:0,0:30,0:300,-10:0"}) {
+    c.training_target_region = region;
+    const std::string dir = TempDir("training_target");
+    RunAutoland(c, dir, "");
+    const LabelledPatterns p = ReadPatternsCsv(dir + "/patterns.csv");
+    std::filesystem::remove_all(dir);
+    double far = 0.0, steep = 0.0;
+    int targets = 0;
+    for (int j = 0; j < p.size(); ++j) {
+      if (p.steps(j) != 0) continue;
+      ++targets;
+      far = std::max(far, p.states(dynamics::kDx, j));
+      steep = std::min(steep, p.states(dynamics::kVh, j));
+    }
+    ASSERT_GT(targets, 10) << region;
+    farthest[i] = far;
+    steepest[i++] = steep;
+  }
+  EXPECT_GT(farthest[0], 1500.0);
+  EXPECT_LT(steepest[0], -10.0 / 3.6);
+  EXPECT_LE(farthest[1], 1500.0);
+  EXPECT_GE(steepest[1], -10.0 / 3.6 - 1e-9);
+  std::string error;
+  c.training_target_region = "0:1.5";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("training_target_region"), std::string::npos) << error;
+}
+
 TEST(AutolandExplorationTest, TheSinkRateMarginKeepsBackwardStatesOffTheBoxLimit) {
   AutolandConfig c = Reduced();
   c.runs = 1;
