@@ -17,6 +17,7 @@
 #include "common/config_archive.h"
 #include "common/output.h"
 #include "common/patterns_csv.h"
+#include "common/validates.h"
 #include "vfa/atomic_file.h"
 #include "vfa/backward_exploration.h"
 #include "vfa/dynamics/aircraft_controllers.h"
@@ -261,23 +262,11 @@ Eigen::VectorXd SliceAt(const LabelledPatterns& p, int lo, int hi) {
 
 // The task with training_target_region, if set, as its target region.
 dynamics::AutolandTask::Options TrainingTaskOptions(const AutolandConfig& config) {
-  dynamics::AutolandTask::Options o = config.task.ToOptions();
+  AutolandTaskConfig training = config.task;
   if (!config.training_target_region.empty()) {
-    o.target_region = AircraftBoxFromPaperString(config.training_target_region);
-    std::string error;
-    if (!o.IsValid(&error)) throw std::invalid_argument(error);
+    training.target_region = config.training_target_region;
   }
-  return o;
-}
-
-bool ValidTrainingTarget(const AutolandConfig& config, std::string* error) {
-  try {
-    TrainingTaskOptions(config);
-  } catch (const std::exception& e) {
-    *error = e.what();
-    return false;
-  }
-  return true;
+  return training.ToOptions();
 }
 
 }  // namespace
@@ -401,7 +390,7 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "sigma and insert_sigma must be > 0";
   } else if (!task.IsValid(&detail)) {
     out << "task." << detail;
-  } else if (!ValidTrainingTarget(*this, &detail)) {
+  } else if (!Validates([this] { TrainingTaskOptions(*this); }, &detail)) {
     out << "training_target_region: " << detail;
   } else {
     try {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/validates.h"
 #include "vfa/dynamics/angles.h"
 
 namespace vfa::experiments {
@@ -12,18 +13,6 @@ namespace {
 using dynamics::DegreesToRadians;
 using dynamics::RadiansToDegrees;
 constexpr double kKmh = 1.0 / 3.6;  // m/s per km/h
-
-// Runs `make` and turns its exception into an IsValid answer.
-template <typename F>
-bool Validates(F make, std::string* error) {
-  try {
-    make();
-    return true;
-  } catch (const std::exception& e) {
-    if (error != nullptr) *error = e.what();
-    return false;
-  }
-}
 
 }  // namespace
 

@@ -2,17 +2,17 @@
 
 #include <stdexcept>
 
+#include "common/validates.h"
+
 namespace vfa::experiments {
 
 bool SimulateAircraftConfig::IsValid(std::string* error) const {
-  try {
-    std::string detail;
-    if (!ToRunOptions().IsValid(&detail)) throw std::invalid_argument(detail);
-    return true;
-  } catch (const std::exception& e) {
-    if (error != nullptr) *error = e.what();
-    return false;
-  }
+  return Validates(
+      [this] {
+        std::string detail;
+        if (!ToRunOptions().IsValid(&detail)) throw std::invalid_argument(detail);
+      },
+      error);
 }
 
 dynamics::AutolandRunOptions SimulateAircraftConfig::ToRunOptions() const {

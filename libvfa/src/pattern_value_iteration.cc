@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <sstream>
 #include <thread>
-#include <cstdint>
 
 #include "vfa/assert.h"
 
@@ -312,11 +312,11 @@ PatternValueIteration::Summary PatternValueIteration::Run(
     }
     const int key_dim = sort_dim[j];
     const double* key = ws->c.data() + static_cast<std::size_t>(key_dim) * total;
+    const double* const key_end = key + count;
     for (int a = 0; a < m; ++a) {
       const Eigen::Index c = static_cast<Eigen::Index>(j) * m + a;
       if (failed[c] || !std::isnan(reward(c))) continue;  // no value read off the network
       const double* u = successors.col(c).data();
-      const double* const key_end = key + count;
       const int lo = static_cast<int>(std::lower_bound(key, key_end, u[key_dim] - reach[j]) - key);
       const int hi = static_cast<int>(std::upper_bound(key, key_end, u[key_dim] + reach[j]) - key);
       const int begin = lo / kPacket * kPacket;

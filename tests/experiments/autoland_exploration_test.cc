@@ -243,6 +243,15 @@ std::string TempDir(const std::string& name) {
   return dir;
 }
 
+// The patterns.csv of `c` run end to end in a scratch directory (removed again).
+LabelledPatterns TrainedPatterns(const AutolandConfig& c, const std::string& name) {
+  const std::string dir = TempDir(name);
+  RunAutoland(c, dir, "");
+  LabelledPatterns p = ReadPatternsCsv(dir + "/patterns.csv");
+  std::filesystem::remove_all(dir);
+  return p;
+}
+
 TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   std::string error;
   AutolandConfig c = Reduced();
@@ -381,12 +390,9 @@ TEST(AutolandExplorationTest, TheNearBackwardBoxDropsStatesBeyondTheStartRegion)
   int i = 0;
   for (const char* box : {"task", "near"}) {
     c.backward_box = box;
-    const std::string dir = TempDir(std::string("box_") + box);
-    RunAutoland(c, dir, "");
-    const LabelledPatterns p = ReadPatternsCsv(dir + "/patterns.csv");
+    const LabelledPatterns p = TrainedPatterns(c, std::string("box_") + box);
     ASSERT_GT(p.size(), 0) << box;
     farthest[i++] = p.states.row(dynamics::kDx).maxCoeff();
-    std::filesystem::remove_all(dir);
   }
   EXPECT_GT(farthest[0], far);
   EXPECT_LE(farthest[1], far);
@@ -405,10 +411,7 @@ TEST(AutolandExplorationTest, TheTrainingTargetRegionIsWhereBackwardTrajectories
   int i = 0;
   for (const char* region : {"", "0:1.5,0:0,0:30,0:300,-10:0"}) {
     c.training_target_region = region;
-    const std::string dir = TempDir("training_target");
-    RunAutoland(c, dir, "");
-    const LabelledPatterns p = ReadPatternsCsv(dir + "/patterns.csv");
-    std::filesystem::remove_all(dir);
+    const LabelledPatterns p = TrainedPatterns(c, "training_target");
     double far = 0.0, steep = 0.0;
     int targets = 0;
     for (int j = 0; j < p.size(); ++j) {
@@ -439,10 +442,7 @@ TEST(AutolandExplorationTest, TheSinkRateMarginKeepsBackwardStatesOffTheBoxLimit
   int i = 0;
   for (double margin : {0.0, 150.0}) {
     c.backward_vh_margin = margin;
-    const std::string dir = TempDir("vh_margin");
-    RunAutoland(c, dir, "");
-    slowest[i++] = ReadPatternsCsv(dir + "/patterns.csv").states.row(dynamics::kVh).minCoeff();
-    std::filesystem::remove_all(dir);
+    slowest[i++] = TrainedPatterns(c, "vh_margin").states.row(dynamics::kVh).minCoeff();
   }
   // Without the margin the trajectories reach within 150 km/h of the limit; with it, not.
   EXPECT_LT(slowest[0], limit + 150.0 / 3.6);
