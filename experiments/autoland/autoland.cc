@@ -18,6 +18,7 @@
 #include "common/output.h"
 #include "common/patterns_csv.h"
 #include "common/validates.h"
+#include "vfa/assert.h"
 #include "vfa/atomic_file.h"
 #include "vfa/backward_exploration.h"
 #include "vfa/dynamics/aircraft_controllers.h"
@@ -271,6 +272,22 @@ dynamics::AutolandTask::Options TrainingTaskOptions(const AutolandConfig& config
 
 }  // namespace
 
+LandingReward ConfiguredLandingReward(const AutolandConfig& config) {
+  LandingReward landing;
+  if (config.preferred_touchdown_region.empty()) return landing;
+  landing.preferred = AircraftBoxFromPaperString(config.preferred_touchdown_region);
+  landing.edge_reward = config.edge_landing_reward;
+  const Box target = TrainingTaskOptions(config).target_region;
+  for (int i : {dynamics::kDx, dynamics::kAlpha, dynamics::kVx, dynamics::kVh}) {
+    VFA_THROW_UNLESS(landing.preferred.lower[i] >= target.lower[i] &&
+                         landing.preferred.upper[i] <= target.upper[i],
+                     "ConfiguredLandingReward(): the preferred touchdown region '"
+                         << config.preferred_touchdown_region
+                         << "' is not inside the training target region in dimension " << i);
+  }
+  return landing;
+}
+
 bool AutolandConfig::IsValid(std::string* error) const {
   std::ostringstream out;
   std::string detail;
@@ -368,10 +385,10 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "value_average=normalized needs epochs=0 and value_weights=label";
   } else if (greedy_hold < 1) {
     out << "greedy_hold is " << greedy_hold << ", expected >= 1";
-  } else if (!one_of(greedy_backup, {"value", "bellman"})) {
-    out << "greedy_backup is '" << greedy_backup << "', expected value or bellman";
-  } else if (greedy_backup == "bellman" && value_average != "sum") {
-    out << "greedy_backup=bellman needs value_average=sum";
+  } else if (!one_of(greedy_backup, {"value", "bellman", "veto"})) {
+    out << "greedy_backup is '" << greedy_backup << "', expected value, bellman or veto";
+  } else if (greedy_backup != "value" && value_average != "sum") {
+    out << "greedy_backup=" << greedy_backup << " needs value_average=sum";
   } else if (!(value_iteration_clip >= 0) || value_iteration_clip > value_iteration_cutoff) {
     out << "value_iteration_clip is " << value_iteration_clip << ", expected in [0, "
         << "value_iteration_cutoff]";
@@ -392,6 +409,10 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "task." << detail;
   } else if (!Validates([this] { TrainingTaskOptions(*this); }, &detail)) {
     out << "training_target_region: " << detail;
+  } else if (!(edge_landing_reward >= 0 && edge_landing_reward <= 1)) {
+    out << "edge_landing_reward is " << edge_landing_reward << ", expected in [0, 1]";
+  } else if (!Validates([this] { ConfiguredLandingReward(*this); }, &detail)) {
+    out << "preferred_touchdown_region: " << detail;
   } else {
     try {
       solvers::MakeTrainer(fitter, {});

@@ -99,6 +99,12 @@ struct AutolandConfig {
   /// regions. Evaluation always judges landings by task.target_region, so a region inside it
   /// makes the values prefer touchdowns away from its edges (docs/autoland.md).
   std::string training_target_region;
+  /// A graded landing reward for value iteration (and greedy_backup=bellman): "" (default) =
+  /// every landing is worth 1. Else a region inside the training target region, same format:
+  /// touchdowns in it are worth 1, and the reward falls linearly to edge_landing_reward at the
+  /// target region's edge (LandingReward, docs/autoland.md).
+  std::string preferred_touchdown_region;
+  double edge_landing_reward = 0.5;  ///< The reward at the target region's edge, in [0, 1].
   std::string fitter = "irprop+"; ///< MakeTrainer name.
   int max_patterns = 100000;      ///< Random subset of the patterns used for the fit (all by default).
   std::string shape = "isotropic";  ///< Neuron shape: isotropic (the paper) | diagonal (ellipsoid).
@@ -146,9 +152,10 @@ struct AutolandConfig {
 
   // Stage 4: the greedy policy.
   std::string argmax = "grid-40"; ///< MakeActionMaximizer name.
-  /// What a candidate action is worth: `value` (eq. 3, V(P+(z, a))) or `bellman` (the value
+  /// What a candidate action is worth: `value` (eq. 3, V(P+(z, a))), `bellman` (the value
   /// iteration's own backup: the reward if P+(z, a) is an ending of the task, else
-  /// gamma V(P+(z, a)); docs/autoland.md). Needs value_average=sum.
+  /// gamma V(P+(z, a))) or `veto` (0 if P+(z, a) is a failing ending, else V(P+(z, a)): eq. 3
+  /// that knows the task's failures; docs/autoland.md). The last two need value_average=sum.
   std::string greedy_backup = "value";
   /// Each candidate action is projected this many steps ahead, held constant
   /// (vfa::HeldActionDynamics over P+), before V is read; 1 = eq. 3's one step. The decision is
@@ -256,6 +263,13 @@ struct AutolandConfig {
     a->Visit("training_target_region", &training_target_region,
              "target region of backward exploration and value iteration's reward, as "
              "task.target_region (\"\" = task.target_region; evaluation always uses the task's)");
+    a->Visit("preferred_touchdown_region", &preferred_touchdown_region,
+             "graded landing reward: touchdowns in this region (inside the training target "
+             "region, same format) are worth 1, falling to edge_landing_reward at the target "
+             "region's edge (\"\" = every landing worth 1)");
+    a->Visit("edge_landing_reward", &edge_landing_reward,
+             "with preferred_touchdown_region: the reward of a landing on the target region's "
+             "edge, in [0, 1]");
     a->Visit("failure_patterns", &failure_patterns,
              "touchdown states outside the target region added with V = 0 (0 = none, the paper)");
     a->Visit("fitter", &fitter, "value function trainer: rprop+, rprop-, irprop+, irprop-, "
@@ -299,8 +313,8 @@ struct AutolandConfig {
     a->Visit("max_neurons", &max_neurons, "never insert beyond this many neurons");
     a->Visit("argmax", &argmax, "action maximiser: grid-N, grid+previous-N, random-N, nlopt:ALG");
     a->Visit("greedy_backup", &greedy_backup,
-             "the greedy's q(a): value (V(P+(z, a)), eq. 3) or bellman (the reward at an "
-             "ending, else gamma V(P+(z, a)))");
+             "the greedy's q(a): value (V(P+(z, a)), eq. 3), bellman (the reward at an "
+             "ending, else gamma V(P+(z, a))) or veto (0 at a failing ending, else V(P+(z, a)))");
     a->Visit("greedy_hold", &greedy_hold,
              "the greedy reads V this many steps ahead along each candidate action held "
              "constant (1 = eq. 3)");

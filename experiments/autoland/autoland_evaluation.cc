@@ -141,14 +141,41 @@ void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::Vector
   has_previous_ = true;
 }
 
-TerminalTest TaskEndings(const dynamics::AutolandTask& task) {
+double LandingReward::operator()(CRef touchdown, const Box& target) const {
+  if (preferred.dim() == 0) return 1.0;
+  VFA_THROW_UNLESS(preferred.dim() == touchdown.size() && target.dim() == touchdown.size(),
+                   "LandingReward(): preferred region of dimension "
+                       << preferred.dim() << ", state of " << touchdown.size());
+  double way_to_edge = 0;  // 0 inside the preferred box, 1 on the target region's edge
+  for (int i : {dynamics::kDx, dynamics::kAlpha, dynamics::kVx, dynamics::kVh}) {
+    const double x = touchdown[i];
+    double part = 0;
+    if (x < preferred.lower[i] && preferred.lower[i] > target.lower[i]) {
+      part = (preferred.lower[i] - x) / (preferred.lower[i] - target.lower[i]);
+    } else if (x > preferred.upper[i] && preferred.upper[i] < target.upper[i]) {
+      part = (x - preferred.upper[i]) / (target.upper[i] - preferred.upper[i]);
+    }
+    way_to_edge = std::max(way_to_edge, std::min(part, 1.0));
+  }
+  return 1.0 - (1.0 - edge_reward) * way_to_edge;
+}
+
+TerminalTest TaskEndings(const dynamics::AutolandTask& task, LandingReward landing) {
   // Shared, so that copying the test (once per greedy decision) does not copy the task's boxes.
   auto shared = std::make_shared<const dynamics::AutolandTask>(task);
-  return [shared](CRef z, double* reward) {
+  return [shared, landing = std::move(landing)](CRef z, double* reward) {
     const dynamics::AutolandOutcome outcome = shared->Classify(z, 1);
-    *reward = outcome == dynamics::AutolandOutcome::kLanded ? 1.0 : 0.0;
+    *reward = outcome == dynamics::AutolandOutcome::kLanded
+                  ? landing(z, shared->options().target_region)
+                  : 0.0;
     return outcome != dynamics::AutolandOutcome::kInFlight;
   };
+}
+
+TerminalTest TaskFailures(const dynamics::AutolandTask& task) {
+  const TerminalTest endings = TaskEndings(task);
+  // A landing answers "goes on", so that q there stays V(P+(z, a)) like every flying successor.
+  return [endings](CRef z, double* reward) { return endings(z, reward) && *reward == 0.0; };
 }
 
 std::unique_ptr<GreedyController> MakeGreedy(const AutolandConfig& config,
@@ -165,7 +192,10 @@ std::unique_ptr<GreedyController> MakeGreedy(const AutolandConfig& config,
                                                    config.argmax, config.local_neurons,
                                                    config.greedy_density_floor());
   if (config.greedy_backup == "bellman") {
-    greedy->set_terminal(TaskEndings(task), std::pow(config.gamma, config.greedy_hold));
+    greedy->set_terminal(TaskEndings(task, ConfiguredLandingReward(config)),
+                         std::pow(config.gamma, config.greedy_hold));
+  } else if (config.greedy_backup == "veto") {
+    greedy->set_terminal(TaskFailures(task), 1.0);
   }
   return greedy;
 }

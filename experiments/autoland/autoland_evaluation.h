@@ -65,14 +65,39 @@ class GreedyController final : public dynamics::AircraftController {
   int failed_decisions_ = 0;
 };
 
-/// The task's endings for a backup: reward 1 for a landing (table 1's target region), 0 for
-/// every other ending (crash, overshoot, leaving the state box); false while in flight. Used by
-/// the value iteration and by the greedy policy with greedy_backup=bellman. Copies the task.
-TerminalTest TaskEndings(const dynamics::AutolandTask& task);
+/// What a landing is worth in a backup. Flat (every landing 1) unless `preferred` is set: a box
+/// on the aircraft state inside the task's target region (d_h ignored). Then a touchdown inside
+/// it is worth 1, and the reward falls linearly to `edge_reward` at the target region's edge,
+/// the dimension furthest on its way to the edge deciding. Landings keep a reward > 0 (at least
+/// edge_reward); the grading only says which landings the values should prefer.
+struct LandingReward {
+  Box preferred;             ///< Empty (dim 0): every landing is worth 1.
+  double edge_reward = 1.0;  ///< The reward at the target region's edge, in [0, 1].
+
+  /// The reward of `touchdown`, a landing inside `target`. @throws std::invalid_argument if
+  /// `preferred` is set but not of the state's size.
+  double operator()(CRef touchdown, const Box& target) const;
+};
+
+/// The LandingReward of keys preferred_touchdown_region and edge_landing_reward (flat if the
+/// region is ""). @throws std::invalid_argument if the region is malformed or not inside the
+/// training target region (training_target_region, else the task's).
+LandingReward ConfiguredLandingReward(const AutolandConfig& config);
+
+/// The task's endings for a backup: reward `landing` for a landing (table 1's target region), 0
+/// for every other ending (crash, overshoot, leaving the state box); false while in flight. Used
+/// by the value iteration and by the greedy policy with greedy_backup=bellman. Copies the task.
+TerminalTest TaskEndings(const dynamics::AutolandTask& task, LandingReward landing = {});
+
+/// The task's failing endings only (crash, overshoot, leaving the state box; reward 0): with
+/// gamma 1 in a backup, q(a) is 0 where P+(z, a) fails and V(P+(z, a)) everywhere else,
+/// landings included (greedy_backup=veto).
+TerminalTest TaskFailures(const dynamics::AutolandTask& task);
 
 /// The greedy policy of the configuration: P+ `forward` (HeldActionDynamics over it if
 /// greedy_hold > 1), V `value_function`, keys argmax, local_neurons, value_average (the density
-/// floor) and greedy_backup (with TaskEndings(task) and gamma^greedy_hold).
+/// floor) and greedy_backup (bellman: TaskEndings(task) and gamma^greedy_hold; veto:
+/// TaskFailures(task)).
 /// @throws std::invalid_argument if the configuration is invalid, and as GreedyController.
 std::unique_ptr<GreedyController> MakeGreedy(const AutolandConfig& config,
                                              const dynamics::AutolandTask& task,

@@ -127,7 +127,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
         GridActions(forward->action_bounds(), config.value_iteration_actions);
     std::vector<int> levels(count);
     for (int j = 0; j < count; ++j) levels[j] = all.steps(index[j]);
-    const TerminalTest terminal = TaskEndings(task);
+    const TerminalTest terminal = TaskEndings(task, ConfiguredLandingReward(config));
     Eigen::VectorXd values = targets;
     const PatternValueIteration::Summary s =
         PatternValueIteration(vi).Run(*forward, actions, terminal, points, levels, &values,

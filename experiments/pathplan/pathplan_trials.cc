@@ -1,7 +1,5 @@
 #include "pathplan/pathplan_trials.h"
 
-#include "vfa/random.h"
-
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -9,7 +7,9 @@
 #include <sstream>
 #include <thread>
 
+#include "pathplan/grid_turn.h"
 #include "vfa/assert.h"
+#include "vfa/random.h"
 #include "vfa/statistics.h"
 
 namespace vfa::experiments::pathplan {
@@ -40,15 +40,6 @@ bool PathplanRunOptions::IsValid(std::string* error) const {
 std::mt19937_64 TrialGenerator(std::uint64_t seed, int trial, std::uint32_t stream) {
   return TrialRng(seed, static_cast<std::uint64_t>(trial), stream);
 }
-
-namespace {
-
-// Turn i of `count` on an even grid over [-max_turn, max_turn], endpoints included (0 if one).
-double GridTurn(double max_turn, int i, int count) {
-  return count == 1 ? 0.0 : -max_turn + 2.0 * max_turn * i / (count - 1);
-}
-
-}  // namespace
 
 bool CollisionUnavoidable(const Room& before, const std::mt19937_64& world_rng, int count) {
   for (int i = 0; i < count; ++i) {

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <utility>
 
+#include "pathplan/grid_turn.h"
 #include "pathplan/v1_training.h"
 #include "vfa/assert.h"
 #include "vfa/solvers/candidate_set_maximizer.h"
@@ -106,7 +107,7 @@ ObstacleMinValue::ObstacleMinValue(const RbfNetwork& v1, const V1Table* table,
               Eigen::VectorXd::Constant(1, room.max_turn)) {
   const int n = options_.lookahead_candidates;
   for (int i = 0; i < n; ++i) {
-    lookahead_turns_.push_back(n == 1 ? 0.0 : -room.max_turn + 2.0 * room.max_turn * i / (n - 1));
+    lookahead_turns_.push_back(GridTurn(room.max_turn, i, n));
   }
   survival_turns_ = lookahead_turns_;
   std::stable_sort(survival_turns_.begin(), survival_turns_.end(),

@@ -2,6 +2,7 @@
 // the clones FlyEpisodes flies) and greedy_hold, built by MakeGreedy from a configuration.
 
 #include <atomic>
+#include <cmath>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "autoland/autoland_evaluation.h"
+#include "autoland/autoland_value_function.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/dynamics/autoland.h"
 #include "vfa/held_action_dynamics.h"
@@ -93,6 +95,96 @@ TEST(AutolandGreedyTest, MakeGreedyChecksTheConfigurationAndHoldsTheAction) {
     differ += a != c;
   }
   EXPECT_GT(differ, 0);
+}
+
+// A touchdown state (d_h < 0) in SI units from paper units: km, deg, km/h.
+Eigen::VectorXd Touchdown(double dx_km, double alpha_deg, double vx_kmh, double vh_kmh) {
+  Eigen::VectorXd z(5);
+  z << dx_km * 1000, -1.0, alpha_deg * M_PI / 180, vx_kmh / 3.6, vh_kmh / 3.6;
+  return z;
+}
+
+TEST(AutolandGreedyTest, AGradedLandingRewardFallsLinearlyFromThePreferredRegionToTheEdge) {
+  const dynamics::AutolandTask task;  // target: d_x 0..3 km, alpha 0..30, V_x 0..300, V_h -25..0
+  AutolandConfig config;
+  auto reward_of = [&](const Eigen::VectorXd& z) {
+    double r = -1;
+    EXPECT_TRUE(TaskEndings(task, ConfiguredLandingReward(config))(z, &r));
+    return r;
+  };
+  EXPECT_DOUBLE_EQ(reward_of(Touchdown(2.9, 5, 280, -24)), 1.0);  // flat by default
+  config.preferred_touchdown_region = "0.5:2.5,0:0,0:30,0:300,-15:0";
+  config.edge_landing_reward = 0.5;
+  std::string error;
+  ASSERT_TRUE(config.IsValid(&error)) << error;
+  EXPECT_DOUBLE_EQ(reward_of(Touchdown(1.5, 5, 280, -10)), 1.0);
+  // Halfway from 2.5 km to the 3 km edge: 1 - 0.5 * 0.5.
+  EXPECT_NEAR(reward_of(Touchdown(2.75, 5, 280, -10)), 0.75, 1e-12);
+  // Three quarters of the way from -15 to -25 km/h decides over d_x's half: 1 - 0.5 * 0.75.
+  EXPECT_NEAR(reward_of(Touchdown(2.75, 5, 280, -22.5)), 0.625, 1e-12);
+  EXPECT_NEAR(reward_of(Touchdown(0.25, 5, 280, -10)), 0.75, 1e-12);  // short of 0.5 km, too
+  // alpha's and V_x's preferred ranges are the whole target range: no grading there.
+  EXPECT_DOUBLE_EQ(reward_of(Touchdown(1.5, 29.9, 299, -10)), 1.0);
+  EXPECT_DOUBLE_EQ(reward_of(Touchdown(3.5, 5, 280, -10)), 0.0);  // crashed: outside the region
+  double r = -1;
+  Eigen::VectorXd airborne = Touchdown(2.75, 5, 280, -10);
+  airborne[1] = 100;
+  EXPECT_FALSE(TaskEndings(task, ConfiguredLandingReward(config))(airborne, &r));
+
+  config.preferred_touchdown_region = "0:3.5,0:0,0:30,0:300,-15:0";
+  EXPECT_FALSE(config.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("preferred_touchdown_region"));
+  config.preferred_touchdown_region = "0:2";
+  EXPECT_FALSE(config.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("preferred_touchdown_region"));
+  config.preferred_touchdown_region = "0.5:2.5,0:0,0:30,0:300,-15:0";
+  config.edge_landing_reward = 1.5;
+  EXPECT_FALSE(config.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("edge_landing_reward is 1.5"));
+}
+
+TEST(AutolandGreedyTest, TheVetoGreedyNeverStepsIntoAFailureThatPlainVPrefers) {
+  const dynamics::AutolandTask task;
+  std::shared_ptr<const Dynamics> model(dynamics::MakeAircraftDynamics("euler"));
+  // 5 m up, 4 km out (beyond the target region's 3 km), sinking: some of the 36 grid actions
+  // touch down next step (a crash), the others stay in the air.
+  Eigen::VectorXd z = Touchdown(4.0, 5, 280, -18);
+  z[1] = 5.0;
+  AutolandConfig config;
+  const Eigen::MatrixXd grid = GridActions(model->action_bounds(), 40);  // grid-40: 6 x 6
+  Eigen::VectorXd crash_successor;
+  int crashes = 0;
+  for (int a = 0; a < grid.cols(); ++a) {
+    Eigen::VectorXd next;
+    model->Step(z, grid.col(a), &next);
+    if (task.Classify(next, 1) == dynamics::AutolandOutcome::kCrashed) {
+      ++crashes;
+      crash_successor = next;
+    }
+  }
+  ASSERT_GT(crashes, 0);
+  ASSERT_LT(crashes, grid.cols());
+  // A value function that rewards exactly that crash: plain eq. 3 flies into it.
+  const auto v = OneNeuronValue(crash_successor);
+  std::mt19937_64 rng(5);
+  auto outcome_of = [&](const std::string& backup) {
+    config.greedy_backup = backup;
+    Eigen::VectorXd action, next;
+    MakeGreedy(config, task, model, v)->Act(z, &rng, &action);
+    model->Step(z, action, &next);
+    return task.Classify(next, 1);
+  };
+  EXPECT_EQ(outcome_of("value"), dynamics::AutolandOutcome::kCrashed);
+  EXPECT_EQ(outcome_of("veto"), dynamics::AutolandOutcome::kInFlight);
+  double reward = -1;
+  EXPECT_TRUE(TaskFailures(task)(crash_successor, &reward));
+  EXPECT_EQ(reward, 0.0);
+  EXPECT_FALSE(TaskFailures(task)(Touchdown(1.5, 5, 280, -10), &reward));  // a landing goes on
+  config.greedy_backup = "veto";
+  config.value_average = "normalized";
+  std::string error;
+  EXPECT_FALSE(config.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("greedy_backup=veto needs value_average=sum"));
 }
 
 }  // namespace
