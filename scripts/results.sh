@@ -7,7 +7,9 @@
 #                                # trials, 200 runs per sweep row; 3 seeds per row of the sweeps
 #                                # over the paper's fitted network and Q-learning, 1 seed per row
 #                                # of the sweeps that train the default pipeline (see below);
-#                                # measured: 88 min 30 s after the build on 2 shared cores
+#                                # measured: 88 min 30 s after the build on 2 shared cores,
+#                                # before session 9 added the five training seeds (about 25 min
+#                                # more: five trainings and 5 x 500 evaluation runs)
 #   scripts/results.sh --quick   # the same tables, small budgets (measured: 8 min 15 s after
 #                                # the build, with the CI beside it), written to
 #                                # runs/results-quick/RESULTS.md instead of docs/RESULTS.md
@@ -81,7 +83,10 @@ sweep() {  # name, seeds, then the grid (and any fixed --set) arguments
   step "sweep $name"
   "$vfa" ablate autoland "$@" "${P[@]}" --seeds "$n" --runs "$sweep_runs" --out "$out/abl-$name"
 }
-# The method as it runs by default.
+# The method as it runs by default, over five training seeds, each evaluated like the headline.
+step "sweep training-seeds"
+"$vfa" ablate autoland --set baselines=false "${budget[@]}" "${P[@]}" --seeds 5 --runs "$runs" \
+  --out "$out/abl-training-seeds"
 sweep integrator "$method_seeds" --grid integrator=euler,cvode "${budget[@]}"
 sweep projection "$method_seeds" --grid projection=learned,true "${budget[@]}"
 sweep exploration "$method_seeds" --grid exploration=backward,forward,combined,bidirectional "${budget[@]}"

@@ -104,6 +104,15 @@ def main():
         w(f"**Not reproduced**: {pct(a['success_rate'])} against the paper's \"always\" (the "
           "issue's target: 99%). Where the failures start and what was tried: "
           "`docs/autoland.md`.\n")
+    seeds_csv = p("abl-training-seeds", "ablation.csv")
+    if os.path.exists(seeds_csv):
+        with open(seeds_csv) as f:
+            row = next(csv.DictReader(f))
+        w(f"**The headline is one training seed** (`seed=1`, on which every setting was chosen). "
+          f"The same defaults over training seeds 1-{row['seeds']} land "
+          f"{pct(float(row['success_mean']))} on average (standard deviation over the seeds "
+          f"{100 * float(row['success_spread']):.1f} points; section \"the default pipeline over "
+          "five training seeds\" below).\n")
 
     pp = load(p("pathplan", "results.json"))
     w("## Path planning among 250 obstacles (paper section 4.1, `docs/pathplan.md`)\n")
@@ -186,6 +195,8 @@ def main():
     w("")
 
     sweeps = [
+        ("training-seeds", "the default pipeline over five training seeds (`seed`; P+ / P- "
+                           "from the headline run, the same for all)"),
         ("integrator", "Euler vs CVODE in the method's evaluation"),
         ("projection", "learned vs true projections"),
         ("shape", "isotropic vs ellipsoidal (diagonal) neurons (the paper's fitted network)"),
@@ -217,6 +228,13 @@ def main():
           f"--out {out}/abl-{name}`\n")
         with open(table) as f:
             w(f.read().strip() + "\n")
+        if name == "training-seeds":
+            per_seed = []
+            for run in load(p(f"abl-{name}", "manifest.json")).get("runs", []):
+                result = p(f"abl-{name}", "runs", run["id"], "results.json")
+                if os.path.exists(result):
+                    per_seed.append(f"seed {run['seed']}: {rate(load(result))}")
+            w("Per training seed: " + "; ".join(per_seed) + ".\n")
     text = "\n".join(lines) + "\n"
     tmp = report + ".tmp"
     with open(tmp, "w") as f:

@@ -272,6 +272,8 @@ dynamics::AutolandTask::Options TrainingTaskOptions(const AutolandConfig& config
 
 }  // namespace
 
+// Declared beside LandingReward (autoland_evaluation.h); defined here, next to the training
+// task it checks against.
 LandingReward ConfiguredLandingReward(const AutolandConfig& config) {
   LandingReward landing;
   if (config.preferred_touchdown_region.empty()) return landing;
