@@ -129,11 +129,11 @@ PatternValueIteration::Summary PatternValueIteration::Run(
                           ? options_.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 
-  // Once: successors in feature space, terminal rewards (NaN = not terminal), neighbours.
+  // Once: successors in feature space, terminal rewards (NaN = not terminal), candidates.
   Eigen::MatrixXd successors(d, static_cast<Eigen::Index>(n) * m);
   Eigen::VectorXd reward = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(n) * m,
                                                      std::numeric_limits<double>::quiet_NaN());
-  std::vector<std::vector<int>> neighbours(n);
+  std::vector<std::vector<int>> candidates(n);
   std::vector<double> fixed(n, std::numeric_limits<double>::quiet_NaN());
   std::vector<char> failed(static_cast<std::size_t>(n) * m, 0);  // P+ gave no successor
   // Neurons sorted by their first feature coordinate, so a pattern's candidates come from a
@@ -215,7 +215,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
           near[o] &= static_cast<char>(outside <= reach_k[o]);
         }
       }
-      std::vector<int>& list = neighbours[j];
+      std::vector<int>& list = candidates[j];
       for (Eigen::Index o = 0; o < hi - lo; ++o) {
         if (near[o]) list.push_back(by_first[lo + o]);
       }
@@ -255,9 +255,9 @@ PatternValueIteration::Summary PatternValueIteration::Run(
     }
   }
   for (double f : fixed) summary.terminal_patterns += std::isnan(f) ? 0 : 1;
-  std::size_t total_neighbours = 0;
-  for (const auto& list : neighbours) total_neighbours += list.size();
-  summary.mean_candidates = static_cast<double>(total_neighbours) / n;
+  std::size_t total_candidates = 0;
+  for (const auto& list : candidates) total_candidates += list.size();
+  summary.mean_candidates = static_cast<double>(total_candidates) / n;
 
   const bool normalized = options_.normalized;
   // Only the density-weighted sum needs D at the patterns (one O(n^2) pass).
@@ -289,7 +289,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
   constexpr int kPacket = internal::kRbfPacket;
   std::vector<Workspace> workspaces(threads);
   auto BackedUpValues = [&](int j, Workspace* ws) {
-    const std::vector<int>& list = neighbours[j];
+    const std::vector<int>& list = candidates[j];
     const int count = static_cast<int>(list.size());
     ws->q.setZero(m);
     ws->mass.setZero(m);

@@ -114,9 +114,6 @@ inline void ExpNegativeInPlace(int len, double* q) {
   for (int i = 0; i < len; ++i) q[i] = ExpNegative(q[i]);
 }
 
-/// One fused pass for neurons [start, start + len): out_i = w_i exp(-q_i(u)), with the input
-/// dimension D a compile-time constant so the loop over dimensions unrolls into registers and
-/// the whole body vectorises over neurons (no q array written and re-read per dimension).
 /// The per-dimension column pointers of neurons [start, ...) and the point's coordinates, for
 /// the fixed-dimension kernels (the caller declares the arrays __restrict).
 template <int D, bool kDiagonal>
@@ -131,6 +128,9 @@ VFA_ALWAYS_INLINE void FixedDimColumns(const double* centers, const double* prec
   }
 }
 
+/// One fused pass for neurons [start, start + len): out_i = w_i exp(-q_i(u)), with the input
+/// dimension D a compile-time constant so the loop over dimensions unrolls into registers and
+/// the whole body vectorises over neurons (no q array written and re-read per dimension).
 template <int D, bool kDiagonal>
 inline void WeightedGaussiansFixedDim(const double* centers, const double* precision,
                                       const double* weights, long stride, int start, int len,
