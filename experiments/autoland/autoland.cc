@@ -175,6 +175,7 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   o.record_every = config.record_every;
   o.restart_probability = config.restart_probability;
   o.restart_tournament = config.restart_tournament;
+  o.restart_islands = config.restart_islands;
   o.bias_probability = config.bias_probability;
   o.bias_candidates = config.bias_candidates;
   o.bias_horizon = config.bias_horizon;
@@ -235,6 +236,8 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
            {"ended_left_box", s.ended_left_box}, {"ended_max_steps", s.ended_max_steps},
            {"ended_in_start_region", s.ended_in_reach_region},
            {"longest_kept", s.longest_kept}, {"patterns_in_start_region", in_start},
+           {"start_region_roots", s.bias_region_roots},
+           {"start_region_top_root_share", s.bias_region_top_root_share},
            {"patterns_at_start_distance", far_vx.size()},
            {"median_v_x_kmh_at_start_distance", median(far_vx)},
            {"median_d_h_km_at_start_distance", median(far_dh)}};
@@ -369,6 +372,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "bias_horizon is " << bias_horizon << ", expected >= 0";
   } else if (restart_tournament < 1 || bias_candidates < 1) {
     out << "restart_tournament and bias_candidates must be >= 1";
+  } else if (restart_islands < 1 || restart_islands > trajectories) {
+    out << "restart_islands is " << restart_islands << ", expected in [1, trajectories]";
   } else if (failure_patterns < 0) {
     out << "failure_patterns is " << failure_patterns << ", expected >= 0";
   } else if (record_every < 1) {

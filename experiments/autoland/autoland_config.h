@@ -79,6 +79,8 @@ struct AutolandConfig {
   int max_backtracks = 50;        ///< Per trajectory.
   double restart_probability = 0.9;  ///< Start from a labelled state (eq. 2) instead of a target.
   int restart_tournament = 32;    ///< Labelled states compared per restart.
+  /// Independent restart populations (BackwardExploration::Options::restart_islands); 1 = one.
+  int restart_islands = 1;
   double bias_probability = 0.4;  ///< Steps that take the predecessor closest to the start region.
   int bias_candidates = 10;
   int bias_horizon = 30;          ///< Biased steps look this many held-action steps further back.
@@ -245,6 +247,9 @@ struct AutolandConfig {
              "backward trajectories started from a labelled state (the closest to the start "
              "region of restart_tournament) instead of a target state");
     a->Visit("restart_tournament", &restart_tournament, "labelled states compared per restart");
+    a->Visit("restart_islands", &restart_islands,
+             "independent restart populations: trajectory t restarts only from trajectories of "
+             "its island t % restart_islands (1 = one population)");
     a->Visit("bias_probability", &bias_probability,
              "backward steps that take the predecessor closest to the start region");
     a->Visit("bias_candidates", &bias_candidates, "actions compared by a biased step");

@@ -86,6 +86,8 @@ bool BackwardExploration::Options::IsValid(std::string* error) const {
     out << "restart_probability is " << restart_probability << ", expected in [0, 1]";
   } else if (restart_tournament < 1) {
     out << "restart_tournament is " << restart_tournament << ", expected >= 1";
+  } else if (restart_islands < 1 || restart_islands > std::max(1, num_trajectories)) {
+    out << "restart_islands is " << restart_islands << ", expected in [1, num_trajectories]";
   } else if (bias_horizon < 0) {
     out << "bias_horizon is " << bias_horizon << ", expected >= 0";
   } else if (bias_candidates < 1) {
@@ -156,8 +158,17 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
   std::vector<int> steps, trajectories;
   std::vector<Eigen::VectorXd> path;
   const bool use_restart = o.restart_probability > 0.0;
-  std::vector<Eigen::VectorXd> pool_states;  // Every state of the kept trajectories, for restarts.
-  std::vector<int> pool_steps;
+  // Every state of the kept trajectories, for restarts, per island (trajectory t restarts only
+  // from states of its own island t % restart_islands), with the fresh trajectory each descends
+  // from (its root).
+  struct Pool {
+    std::vector<Eigen::VectorXd> states;
+    std::vector<int> steps, roots;
+  };
+  std::vector<Pool> pools(static_cast<std::size_t>(o.restart_islands));
+  // Patterns inside bias_region per root: how many fresh trajectories the region's coverage
+  // descends from (restarts from the states nearest the region let a few founders dominate).
+  std::vector<int> bias_patterns_of_root(static_cast<std::size_t>(o.num_trajectories), 0);
   Eigen::VectorXd action(dynamics.action_size()), previous(n);
   for (int t = 0; t < o.num_trajectories; ++t) {
     std::seed_seq seeds{static_cast<std::uint32_t>(o.seed), static_cast<std::uint32_t>(o.seed >> 32),
@@ -175,24 +186,26 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
     // Eq. 2's "states from which the value is already known": with restart_probability, start
     // from a labelled state of an earlier trajectory instead of a target (the closest to
     // bias_region among restart_tournament random ones, if a bias region is given).
-    int k0 = 0;
+    int k0 = 0, root = t;
     Eigen::VectorXd state;
-    if (use_restart && !pool_states.empty() && Uniform01(&rng) < o.restart_probability) {
+    Pool& pool = pools[static_cast<std::size_t>(t % o.restart_islands)];
+    if (use_restart && !pool.states.empty() && Uniform01(&rng) < o.restart_probability) {
       std::size_t pick = 0;
       double best = std::numeric_limits<double>::infinity();
       for (int c = 0; c < o.restart_tournament; ++c) {
         const std::size_t i =
-            std::min(pool_states.size() - 1,
-                     static_cast<std::size_t>(Uniform01(&rng) * static_cast<double>(pool_states.size())));
-        const double d = o.bias_region.dim() > 0 ? guide_distance(pool_states[i]) : 0.0;
+            std::min(pool.states.size() - 1,
+                     static_cast<std::size_t>(Uniform01(&rng) * static_cast<double>(pool.states.size())));
+        const double d = o.bias_region.dim() > 0 ? guide_distance(pool.states[i]) : 0.0;
         if (d < best) {
           best = d;
           pick = i;
         }
       }
-      if (pool_steps[pick] < o.max_steps) {
-        state = pool_states[pick];
-        k0 = pool_steps[pick];
+      if (pool.steps[pick] < o.max_steps) {
+        state = pool.states[pick];
+        k0 = pool.steps[pick];
+        root = pool.roots[pick];
         ++summary.restarts;
       }
     }
@@ -297,10 +310,14 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
     for (std::size_t i = k0 > 0 ? 1 : 0; i < path.size(); ++i) {
       const int k = k0 + static_cast<int>(i);
       if (use_restart) {
-        pool_states.push_back(path[i]);
-        pool_steps.push_back(k);
+        pool.states.push_back(path[i]);
+        pool.steps.push_back(k);
+        pool.roots.push_back(root);
       }
       if (k % o.record_every != 0) continue;
+      if (o.bias_region.dim() > 0 && o.bias_region.Contains(path[i])) {
+        ++bias_patterns_of_root[static_cast<std::size_t>(root)];
+      }
       states.push_back(path[i]);
       values.push_back(std::pow(o.gamma, static_cast<double>(k)));
       steps.push_back(k);
@@ -319,6 +336,13 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
     patterns->trajectory(j) = trajectories[j];
   }
   summary.patterns = count;
+  int bias_patterns = 0, top = 0;
+  for (int c : bias_patterns_of_root) {
+    summary.bias_region_roots += c > 0 ? 1 : 0;
+    bias_patterns += c;
+    top = std::max(top, c);
+  }
+  summary.bias_region_top_root_share = bias_patterns > 0 ? double(top) / bias_patterns : 0.0;
   std::ostringstream message;
   message << summary.kept_trajectories << " of " << summary.trajectories
           << " trajectories kept, " << count << " patterns, " << summary.steps
@@ -327,6 +351,11 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
           << summary.ended_left_box << " left box, " << summary.ended_max_steps << " max steps, "
           << summary.ended_in_reach_region << " in reach region), longest kept "
           << summary.longest_kept;
+  if (o.bias_region.dim() > 0) {
+    message << "; " << bias_patterns << " patterns in the bias region, from "
+            << summary.bias_region_roots << " roots (the largest " << 100.0 * summary.bias_region_top_root_share
+            << "%)";
+  }
   summary.message = message.str();
   return summary;
 }

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -360,6 +362,78 @@ TEST(BackwardExplorationTest, RestartsFromLabelledStatesReachFartherWithConsiste
     }
     EXPECT_TRUE(has_successor) << "pattern " << j << " (k = " << p.steps(j) << ")";
   }
+}
+
+TEST(BackwardExplorationTest, RestartIslandsGrowIndependentPopulationsAndCountTheirRoots) {
+  // Fall from targets at random heights in [0, 1]: every restarted trajectory's first pattern
+  // has, one step closer to the target, its parent's state. Rebuilding the parents from the
+  // patterns gives each trajectory's root (the fresh trajectory it descends from): parents lie
+  // in the trajectory's own island, and the summary's roots of the bias region's patterns are
+  // the rebuilt ones.
+  const Fall fall;
+  BackwardExploration::Options options;
+  options.num_trajectories = 300;
+  options.max_steps = 150;
+  options.gamma = 0.97;
+  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
+  options.state_box = Box(Eigen::Vector2d(0.0, -1.5), Eigen::Vector2d(1e3, 1.5));
+  options.bias_region = Box(Eigen::Vector2d(60.0, -1.5), Eigen::Vector2d(1e3, 1.5));
+  options.restart_probability = 0.9;
+  const BackwardExploration::TargetSampler at_random_height = [](Rng* rng) {
+    return Eigen::Vector2d(std::uniform_real_distribution<double>(0.0, 1.0)(*rng), 0.0).eval();
+  };
+  for (int islands : {1, 3}) {
+    options.restart_islands = islands;
+    LabelledPatterns p;
+    const auto summary = BackwardExploration(options).Run(fall, at_random_height, nullptr, &p);
+    EXPECT_GT(summary.restarts, 200) << islands;
+    std::vector<int> first(options.num_trajectories, -1), root(options.num_trajectories, -1);
+    for (int j = 0; j < p.size(); ++j) {
+      if (first[p.trajectory(j)] < 0) first[p.trajectory(j)] = j;
+    }
+    for (int t = 0; t < options.num_trajectories; ++t) {
+      const int j = first[t];
+      if (j < 0) continue;
+      if (p.steps(j) == 0) {
+        root[t] = t;
+        continue;
+      }
+      int parent = -1;
+      for (int i = 0; i < p.size() && p.trajectory(i) < t; ++i) {
+        if (p.steps(i) == p.steps(j) - 1 &&
+            std::abs(p.states(0, i) - p.states(0, j) - p.states(1, i)) < 1e-9 &&
+            std::abs(p.states(1, i) - p.states(1, j)) <= 1.0) {
+          parent = p.trajectory(i);
+        }
+      }
+      ASSERT_GE(parent, 0) << "trajectory " << t;
+      EXPECT_EQ(parent % islands, t % islands) << "trajectory " << t;
+      root[t] = root[parent];
+    }
+    std::vector<int> in_region(options.num_trajectories, 0);
+    int total = 0;
+    for (int j = 0; j < p.size(); ++j) {
+      if (!options.bias_region.Contains(p.states.col(j))) continue;
+      ++in_region[root[p.trajectory(j)]];
+      ++total;
+    }
+    const int roots = static_cast<int>(std::count_if(in_region.begin(), in_region.end(),
+                                                     [](int c) { return c > 0; }));
+    ASSERT_GT(total, 0) << islands;
+    EXPECT_EQ(summary.bias_region_roots, roots) << islands;
+    EXPECT_DOUBLE_EQ(summary.bias_region_top_root_share,
+                     double(*std::max_element(in_region.begin(), in_region.end())) / total);
+    std::printf("%d islands: %d patterns in the region from %d roots (largest %.0f%%)\n", islands,
+                total, roots, 100.0 * summary.bias_region_top_root_share);
+  }
+  // One island per trajectory leaves nothing to restart from; none is not an option.
+  options.restart_islands = options.num_trajectories;
+  LabelledPatterns p;
+  EXPECT_EQ(BackwardExploration(options).Run(fall, at_random_height, nullptr, &p).restarts, 0);
+  options.restart_islands = 0;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("restart_islands"), std::string::npos) << error;
 }
 
 TEST(BackwardExplorationTest, BiasHorizonSeesEffectsThatTakeSeveralSteps) {

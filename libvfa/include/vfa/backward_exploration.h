@@ -111,6 +111,12 @@ class BackwardExploration {
     /// changes the predecessor's position only through later steps.
     double restart_probability = 0.0;
     int restart_tournament = 8;
+    /// Islands of restarts: trajectory t restarts only from states of earlier trajectories of its
+    /// own island, t % restart_islands, so the islands grow independent populations. With one
+    /// island (the default) the states nearest bias_region are soon those of a few early
+    /// trajectories, whose descendants then make up most of the coverage there (a founder
+    /// effect; Summary::bias_region_top_root_share measures it).
+    int restart_islands = 1;
     int record_every = 1;        ///< Keep every k-th state of a trajectory as a pattern (k = 0 kept).
     std::uint64_t seed = 1;
 
@@ -131,6 +137,10 @@ class BackwardExploration {
     int ended_max_steps = 0;
     int ended_in_reach_region = 0;
     int longest_kept = 0;        ///< Largest k of a kept trajectory (restarts included).
+    /// Fresh trajectories (roots) that patterns inside bias_region descend from through restarts,
+    /// and the share of those patterns from the largest root (0 without a bias region).
+    int bias_region_roots = 0;
+    double bias_region_top_root_share = 0.0;
     std::string message = "Run() was not called.";
   };
 
