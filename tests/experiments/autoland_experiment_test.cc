@@ -110,6 +110,10 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("gamma"), std::string::npos) << error;
   c = SmallConfig();
+  c.restart_islands = c.trajectories + 1;  // an island without a trajectory
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("restart_islands is 301"), std::string::npos) << error;
+  c = SmallConfig();
   c.greedy_backup = "q";
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("greedy_backup is 'q'"), std::string::npos) << error;
