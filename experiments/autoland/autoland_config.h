@@ -79,8 +79,10 @@ struct AutolandConfig {
   int max_backtracks = 50;        ///< Per trajectory.
   double restart_probability = 0.9;  ///< Start from a labelled state (eq. 2) instead of a target.
   int restart_tournament = 32;    ///< Labelled states compared per restart.
-  /// Independent restart populations (BackwardExploration::Options::restart_islands); 1 = one.
-  int restart_islands = 1;
+  /// Independent restart populations (BackwardExploration::Options::restart_islands). 10 since
+  /// session 10 (1 before, one population whose start-region coverage descended 75-100% from a
+  /// single target state): chosen on validation seed 98 over training seeds 1-10.
+  int restart_islands = 10;
   double bias_probability = 0.4;  ///< Steps that take the predecessor closest to the start region.
   int bias_candidates = 10;
   int bias_horizon = 30;          ///< Biased steps look this many held-action steps further back.

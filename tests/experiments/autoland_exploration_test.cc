@@ -454,11 +454,13 @@ TEST(AutolandExplorationTest, TheSinkRateMarginKeepsBackwardStatesOffTheBoxLimit
 }
 
 TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
-  // The defaults (backward exploration inside the near box, one neuron per pattern with
-  // narrower d_h widths near the ground, 12 clipped sweeps of value iteration over the
-  // patterns) with the true projections and smaller budgets: 1200 backward trajectories, 30
-  // evaluation runs from eval seed 5. Measured: 22 of 30 landed, and 8 of 30 with the same
-  // patterns and no value iteration (without the sink-rate margin: 23 and 6; session 6,
+  // The defaults (backward exploration inside the near box, in restart islands of 400
+  // trajectories, one neuron per pattern with narrower d_h widths near the ground, 12 clipped
+  // sweeps of value iteration over the patterns) with the true projections and smaller budgets:
+  // 1200 backward trajectories in 3 islands, 30 evaluation runs from eval seed 5. Measured: 28
+  // of 30 landed (one island: 22; 10 islands of 120 trajectories: 10, too few per island), and
+  // 15 of 30 with the same patterns and no value iteration (session 9, one island: 22 and 8;
+  // without the sink-rate margin: 23 and 6; session 6,
   // backward_box=task: 11 and 8 of 30; before the
   // height widths, session 5: 12 and 0 of 30; with 600 trajectories: 3 of 30, too few
   // patterns for the clipped backups; random and constant policies: 0 of 500,
@@ -467,6 +469,7 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   AutolandConfig c;
   c.projection = "true";
   c.trajectories = 1200;
+  c.restart_islands = 3;
   c.runs = 30;
   c.eval_seed = 5;
   c.threads = 2;
@@ -475,7 +478,7 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   const std::string dir = TempDir("default_pipeline");
   const nlohmann::json r = RunAutoland(c, dir, "");
   std::fprintf(stderr, "default pipeline: %d of 30 landed\n", r["successes"].get<int>());
-  EXPECT_GE(r["successes"].get<int>(), 15) << r["outcomes"].dump();
+  EXPECT_GE(r["successes"].get<int>(), 20) << r["outcomes"].dump();
   const nlohmann::json& vi = r["value_function"]["value_iteration"];
   EXPECT_EQ(vi["sweeps"].get<int>(), 12) << vi.dump();
   EXPECT_GT(vi["rewarded_successors"].get<int>(), 0) << vi.dump();
