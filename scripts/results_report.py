@@ -108,7 +108,7 @@ def main():
     if os.path.exists(seeds_csv):
         with open(seeds_csv) as f:
             row = next(csv.DictReader(f))
-        w(f"**The headline is one training seed** (`seed=1`, on which every setting was chosen). "
+        w(f"**The headline is one training seed** (`seed=1`). "
           f"The same defaults over training seeds 1-{row['seeds']} land "
           f"{pct(float(row['success_mean']))} on average (standard deviation over the seeds "
           f"{100 * float(row['success_spread']):.1f} points; section \"the default pipeline over "
