@@ -327,19 +327,31 @@ TEST(BackwardExplorationTest, SampledPointAimsSpreadTrajectoriesOverTheBiasRegio
   EXPECT_GT(lowest, 8.5);
 }
 
+// Fall with |v| <= 1.5, heights >= 0 and the bias region h >= 60: random actions, no retries.
+BackwardExploration::Options FallClimbOptions(int trajectories, int max_steps) {
+  BackwardExploration::Options options;
+  options.num_trajectories = trajectories;
+  options.max_steps = max_steps;
+  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
+  options.state_box = Box(Eigen::Vector2d(0.0, -1.5), Eigen::Vector2d(1e3, 1.5));
+  options.bias_region = Box(Eigen::Vector2d(60.0, -1.5), Eigen::Vector2d(1e3, 1.5));
+  return options;
+}
+
+// Pattern i is the Fall successor of pattern j under an admissible action (|a| <= 1).
+bool IsFallSuccessor(const LabelledPatterns& p, int i, int j) {
+  return std::abs(p.states(0, i) - p.states(0, j) - p.states(1, i)) < 1e-9 &&
+         std::abs(p.states(1, i) - p.states(1, j)) <= 1.0;
+}
+
 TEST(BackwardExplorationTest, RestartsFromLabelledStatesReachFartherWithConsistentLabels) {
   // The Fall system with |v| <= 1.5 and no retries or backtracking: trajectories from the
   // target die when h - v < 0 and climb slowly. Restarting from the labelled state closest to
   // h >= 60 grows the population up there; every pattern with k > 0 has a pattern with k - 1
   // that is its successor under an admissible action, and its label is gamma^k.
   const Fall fall;
-  BackwardExploration::Options options;
-  options.num_trajectories = 300;
-  options.max_steps = 150;
+  BackwardExploration::Options options = FallClimbOptions(300, 150);
   options.gamma = 0.97;
-  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
-  options.state_box = Box(Eigen::Vector2d(0.0, -1.5), Eigen::Vector2d(1e3, 1.5));
-  options.bias_region = Box(Eigen::Vector2d(60.0, -1.5), Eigen::Vector2d(1e3, 1.5));
   LabelledPatterns p;
   auto summary = BackwardExploration(options).Run(fall, AtOrigin(2), nullptr, &p);
   const double highest_without = p.states.row(0).maxCoeff();
@@ -357,8 +369,7 @@ TEST(BackwardExplorationTest, RestartsFromLabelledStatesReachFartherWithConsiste
     bool has_successor = false;
     for (int i = 0; i < p.size() && !has_successor; ++i) {
       if (p.steps(i) != p.steps(j) - 1) continue;
-      has_successor = std::abs(p.states(0, i) - p.states(0, j) - p.states(1, i)) < 1e-9 &&
-                      std::abs(p.states(1, i) - p.states(1, j)) <= 1.0;
+      has_successor = IsFallSuccessor(p, i, j);
     }
     EXPECT_TRUE(has_successor) << "pattern " << j << " (k = " << p.steps(j) << ")";
   }
@@ -371,13 +382,8 @@ TEST(BackwardExplorationTest, RestartIslandsGrowIndependentPopulationsAndCountTh
   // in the trajectory's own island, and the summary's roots of the bias region's patterns are
   // the rebuilt ones.
   const Fall fall;
-  BackwardExploration::Options options;
-  options.num_trajectories = 300;
-  options.max_steps = 150;
+  BackwardExploration::Options options = FallClimbOptions(300, 150);
   options.gamma = 0.97;
-  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
-  options.state_box = Box(Eigen::Vector2d(0.0, -1.5), Eigen::Vector2d(1e3, 1.5));
-  options.bias_region = Box(Eigen::Vector2d(60.0, -1.5), Eigen::Vector2d(1e3, 1.5));
   options.restart_probability = 0.9;
   const BackwardExploration::TargetSampler at_random_height = [](Rng* rng) {
     return Eigen::Vector2d(std::uniform_real_distribution<double>(0.0, 1.0)(*rng), 0.0).eval();
@@ -400,9 +406,7 @@ TEST(BackwardExplorationTest, RestartIslandsGrowIndependentPopulationsAndCountTh
       }
       int parent = -1;
       for (int i = 0; i < p.size() && p.trajectory(i) < t; ++i) {
-        if (p.steps(i) == p.steps(j) - 1 &&
-            std::abs(p.states(0, i) - p.states(0, j) - p.states(1, i)) < 1e-9 &&
-            std::abs(p.states(1, i) - p.states(1, j)) <= 1.0) {
+        if (p.steps(i) == p.steps(j) - 1 && IsFallSuccessor(p, i, j)) {
           parent = p.trajectory(i);
         }
       }
@@ -442,13 +446,8 @@ TEST(BackwardExplorationTest, BiasHorizonSeesEffectsThatTakeSeveralSteps) {
   // predecessor's speed (higher heights a few steps back) wins. Held actions leave the speed box
   // within a few steps, so the rollouts are short; still the climb is well above the random one.
   const Fall fall;
-  BackwardExploration::Options options;
-  options.num_trajectories = 20;
-  options.max_steps = 40;
+  BackwardExploration::Options options = FallClimbOptions(20, 40);
   options.retries = 5;
-  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
-  options.state_box = Box(Eigen::Vector2d(0.0, -1.5), Eigen::Vector2d(1e3, 1.5));
-  options.bias_region = Box(Eigen::Vector2d(60.0, -1.5), Eigen::Vector2d(1e3, 1.5));
   options.bias_probability = 1.0;
   auto mean_top = [&](int horizon) {
     options.bias_horizon = horizon;
