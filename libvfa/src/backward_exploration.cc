@@ -86,7 +86,7 @@ bool BackwardExploration::Options::IsValid(std::string* error) const {
     out << "restart_probability is " << restart_probability << ", expected in [0, 1]";
   } else if (restart_tournament < 1) {
     out << "restart_tournament is " << restart_tournament << ", expected >= 1";
-  } else if (restart_islands < 1 || restart_islands > std::max(1, num_trajectories)) {
+  } else if (restart_islands < 1 || restart_islands > num_trajectories) {
     out << "restart_islands is " << restart_islands << ", expected in [1, num_trajectories]";
   } else if (bias_horizon < 0) {
     out << "bias_horizon is " << bias_horizon << ", expected >= 0";
@@ -353,8 +353,8 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
           << summary.longest_kept;
   if (o.bias_region.dim() > 0) {
     message << "; " << bias_patterns << " patterns in the bias region, from "
-            << summary.bias_region_roots << " roots (the largest " << 100.0 * summary.bias_region_top_root_share
-            << "%)";
+            << summary.bias_region_roots << " roots (the largest "
+            << 100.0 * summary.bias_region_top_root_share << "%)";
   }
   summary.message = message.str();
   return summary;
