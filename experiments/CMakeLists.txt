@@ -24,6 +24,8 @@ vfa_set_codegen(vfa_experiments_common)
 add_library(vfa_experiments STATIC
   ablate/ablation.cc
   autoland/autoland.cc
+  autoland/autoland_config.cc
+  autoland/autoland_draws.cc
   autoland/autoland_exploration.cc
   autoland/autoland_evaluation.cc
   autoland/autoland_qlearning.cc

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "autoland/autoland_draws.h"
 #include "autoland/autoland_evaluation.h"
 #include "autoland/autoland_exploration.h"
 #include "autoland/autoland_qlearning.h"
@@ -44,6 +45,11 @@ double Seconds(Clock::time_point since) {
 
 bool Exists(const std::string& path) { return fs::exists(fs::path(path)); }
 
+// Adds the time since `since` to (*seconds)[stage] (stages that run once per training draw).
+void AddSeconds(nlohmann::json* seconds, const char* stage, Clock::time_point since) {
+  (*seconds)[stage] = seconds->value(stage, 0.0) + Seconds(since);
+}
+
 // The forward model the greedy policy uses and the model backward exploration steps back with.
 struct Projections {
   std::shared_ptr<const Dynamics> forward;
@@ -52,6 +58,13 @@ struct Projections {
   nlohmann::json info = nlohmann::json::object();
 };
 
+// Where greedy flights during training fly (combined_plant, draw_plant): `simulator`, the true
+// simulator (config.integrator), else the method's own P+.
+std::shared_ptr<const Dynamics> FlightPlant(const std::string& which, const AutolandConfig& config,
+                                            const Projections& p) {
+  if (which == "simulator") return dynamics::MakeAircraftDynamics(config.integrator);
+  return p.forward;
+}
 
 // Trains P+ and P- on box data (projection_data=box) into dir, learn-projections' training setup.
 nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const std::string& dir) {
@@ -264,178 +277,7 @@ Eigen::VectorXd SliceAt(const LabelledPatterns& p, int lo, int hi) {
   return out;
 }
 
-// The task with training_target_region, if set, as its target region.
-dynamics::AutolandTask::Options TrainingTaskOptions(const AutolandConfig& config) {
-  AutolandTaskConfig training = config.task;
-  if (!config.training_target_region.empty()) {
-    training.target_region = config.training_target_region;
-  }
-  return training.ToOptions();
-}
-
 }  // namespace
-
-// Declared beside LandingReward (autoland_evaluation.h); defined here, next to the training
-// task it checks against.
-LandingReward ConfiguredLandingReward(const AutolandConfig& config) {
-  LandingReward landing;
-  if (config.preferred_touchdown_region.empty()) return landing;
-  landing.preferred = AircraftBoxFromPaperString(config.preferred_touchdown_region);
-  landing.edge_reward = config.edge_landing_reward;
-  const Box target = TrainingTaskOptions(config).target_region;
-  for (int i : {dynamics::kDx, dynamics::kAlpha, dynamics::kVx, dynamics::kVh}) {
-    VFA_THROW_UNLESS(landing.preferred.lower[i] >= target.lower[i] &&
-                         landing.preferred.upper[i] <= target.upper[i],
-                     "ConfiguredLandingReward(): the preferred touchdown region '"
-                         << config.preferred_touchdown_region
-                         << "' is not inside the training target region in dimension " << i);
-  }
-  return landing;
-}
-
-bool AutolandConfig::IsValid(std::string* error) const {
-  std::ostringstream out;
-  std::string detail;
-  dynamics::AircraftIntegrator unused{};
-  auto one_of = [](const std::string& v, std::initializer_list<const char*> names) {
-    for (const char* n : names) {
-      if (v == n) return true;
-    }
-    return false;
-  };
-  if (!one_of(method, {"rbf", "q-learning"})) {
-    out << "method is '" << method << "', expected rbf or q-learning";
-  } else if (!qlearning.IsValid(&detail)) {
-    out << "qlearning." << detail;
-  } else if (runs < 1) {
-    out << "runs is " << runs << ", expected >= 1";
-  } else if (!dynamics::FromString(integrator, &unused)) {
-    out << "integrator is '" << integrator << "', expected euler or cvode";
-  } else if (threads < 0) {
-    out << "threads is " << threads << ", expected >= 0";
-  } else if (traces < 0) {
-    out << "traces is " << traces << ", expected >= 0";
-  } else if (!one_of(projection, {"learned", "true"})) {
-    out << "projection is '" << projection << "', expected learned or true";
-  } else if (!one_of(projection_data, {"episodes", "box"})) {
-    out << "projection_data is '" << projection_data << "', expected episodes or box";
-  } else if (!projections.IsValid(&detail)) {
-    out << "projections." << detail;
-  } else if (!one_of(exploration, {"backward", "forward", "combined", "bidirectional"})) {
-    out << "exploration is '" << exploration
-        << "', expected backward, forward, combined or bidirectional";
-  } else if (forward_trajectories < 1 || !(join_radius > 0 && join_radius < 1)) {
-    out << "forward_trajectories must be >= 1 and join_radius in (0, 1)";
-  } else if (forward_episodes < 1 || combined_rounds < 0 || combined_episodes < 1) {
-    out << "forward_episodes and combined_episodes must be >= 1, combined_rounds >= 0";
-  } else if (!(combined_epsilon >= 0 && combined_epsilon <= 1)) {
-    out << "combined_epsilon is " << combined_epsilon << ", expected in [0, 1]";
-  } else if (!one_of(combined_plant, {"learned", "simulator"})) {
-    out << "combined_plant is '" << combined_plant << "', expected learned or simulator";
-  } else if (!one_of(combined_label, {"landed", "visited"})) {
-    out << "combined_label is '" << combined_label << "', expected landed or visited";
-  } else if (combined_label == "visited" && (epochs != 0 || value_iteration < 1)) {
-    out << "combined_label=visited needs epochs=0 and value_iteration >= 1 (value iteration "
-           "gives the failed episodes' states their values)";
-  } else if (trajectories < 1) {
-    out << "trajectories is " << trajectories << ", expected >= 1";
-  } else if (max_steps_back < 1) {
-    out << "max_steps_back is " << max_steps_back << ", expected >= 1";
-  } else if (!(gamma > 0 && gamma <= 1)) {
-    out << "gamma is " << gamma << ", expected in (0, 1]";
-  } else if (!one_of(backward_actions, {"continuous", "grid"})) {
-    out << "backward_actions is '" << backward_actions << "', expected continuous or grid";
-  } else if (backward_actions == "grid" && action_policy == "ou") {
-    out << "backward_actions=grid does not go with action_policy=ou";
-  } else if (!one_of(action_policy, {"random", "persistent", "ou"})) {
-    out << "action_policy is '" << action_policy << "', expected random, persistent or ou";
-  } else if (!(ou_theta >= 0 && ou_theta <= 1) || !(ou_sigma >= 0)) {
-    out << "ou_theta must lie in [0, 1] and ou_sigma be >= 0";
-  } else if (!(persistence >= 0 && persistence <= 1)) {
-    out << "persistence is " << persistence << ", expected in [0, 1]";
-  } else if (!one_of(backward_box, {"task", "near", "hull", "domain"})) {
-    out << "backward_box is '" << backward_box << "', expected task, near, hull or domain";
-  } else if (!(backward_vh_margin >= 0.0 && backward_vh_margin < 1080.0)) {
-    out << "backward_vh_margin is " << backward_vh_margin << ", expected in [0, 1080) km/h";
-  } else if (!one_of(keep, {"all", "start-region"})) {
-    out << "keep is '" << keep << "', expected all or start-region";
-  } else if (retries < 0 || backtrack_steps < 0 || max_backtracks < 0) {
-    out << "retries, backtrack_steps and max_backtracks must be >= 0";
-  } else if (!(restart_probability >= 0 && restart_probability <= 1) ||
-             !(bias_probability >= 0 && bias_probability <= 1)) {
-    out << "restart_probability and bias_probability must lie in [0, 1]";
-  } else if (local_neurons < 0) {
-    out << "local_neurons is " << local_neurons << ", expected >= 0";
-  } else if (!one_of(bias_aim, {"region", "point"})) {
-    out << "bias_aim is '" << bias_aim << "', expected region or point";
-  } else if (bias_horizon < 0) {
-    out << "bias_horizon is " << bias_horizon << ", expected >= 0";
-  } else if (restart_tournament < 1 || bias_candidates < 1) {
-    out << "restart_tournament and bias_candidates must be >= 1";
-  } else if (restart_islands < 1 || restart_islands > trajectories) {
-    out << "restart_islands is " << restart_islands << ", expected in [1, trajectories]";
-  } else if (failure_patterns < 0) {
-    out << "failure_patterns is " << failure_patterns << ", expected >= 0";
-  } else if (record_every < 1) {
-    out << "record_every is " << record_every << ", expected >= 1";
-  } else if (record_high_every < 1 || !(record_high_above >= 0.0)) {
-    out << "record_high_every is " << record_high_every << " and record_high_above "
-        << record_high_above << ", expected >= 1 and >= 0";
-  } else if (max_patterns < 1 || neurons < 1 || epochs < 0 || rounds < 1 || max_neurons < 1) {
-    out << "max_patterns, neurons, rounds and max_neurons must be >= 1, epochs >= 0";
-  } else if (!one_of(value_weights, {"label", "density"})) {
-    out << "value_weights is '" << value_weights << "', expected label or density";
-  } else if (!one_of(value_average, {"sum", "normalized"}) || !(value_floor > 0)) {
-    out << "value_average is '" << value_average << "', expected sum or normalized, and "
-        << "value_floor must be > 0";
-  } else if (value_average == "normalized" && (epochs != 0 || value_weights != "label")) {
-    out << "value_average=normalized needs epochs=0 and value_weights=label";
-  } else if (greedy_hold < 1) {
-    out << "greedy_hold is " << greedy_hold << ", expected >= 1";
-  } else if (!one_of(greedy_backup, {"value", "bellman", "veto"})) {
-    out << "greedy_backup is '" << greedy_backup << "', expected value, bellman or veto";
-  } else if (greedy_backup != "value" && value_average != "sum") {
-    out << "greedy_backup=" << greedy_backup << " needs value_average=sum";
-  } else if (!(value_iteration_clip >= 0) || value_iteration_clip > value_iteration_cutoff) {
-    out << "value_iteration_clip is " << value_iteration_clip << ", expected in [0, "
-        << "value_iteration_cutoff]";
-  } else if (value_iteration < 0 || value_iteration_actions < 1 || !(value_iteration_cutoff > 0)) {
-    out << "value_iteration must be >= 0, value_iteration_actions >= 1 and "
-           "value_iteration_cutoff > 0";
-  } else if (!(height_width_floor > 0 && height_width_floor <= 1)) {
-    out << "height_width_floor is " << height_width_floor << ", expected in (0, 1]";
-  } else if (!(height_width_scale > 0 && std::isfinite(height_width_scale))) {
-    out << "height_width_scale is " << height_width_scale << ", expected > 0 km";
-  } else if (!(height_width_offset >= 0 && std::isfinite(height_width_offset))) {
-    out << "height_width_offset is " << height_width_offset << ", expected >= 0 km";
-  } else if (shape != "isotropic" && shape != "diagonal") {
-    out << "shape is '" << shape << "', expected isotropic or diagonal";
-  } else if (!(sigma > 0) || !(insert_sigma > 0)) {
-    out << "sigma and insert_sigma must be > 0";
-  } else if (!task.IsValid(&detail)) {
-    out << "task." << detail;
-  } else if (!Validates([this] { TrainingTaskOptions(*this); }, &detail)) {
-    out << "training_target_region: " << detail;
-  } else if (!(edge_landing_reward >= 0 && edge_landing_reward <= 1)) {
-    out << "edge_landing_reward is " << edge_landing_reward << ", expected in [0, 1]";
-  } else if (!Validates([this] { ConfiguredLandingReward(*this); }, &detail)) {
-    out << "preferred_touchdown_region: " << detail;
-  } else {
-    try {
-      solvers::MakeTrainer(fitter, {});
-    } catch (const std::exception& e) {
-      out << "fitter: " << e.what();
-    }
-    try {
-      solvers::MakeActionMaximizer(argmax);
-    } catch (const std::exception& e) {
-      out << (out.tellp() > 0 ? "; " : "") << "argmax: " << e.what();
-    }
-    if (out.tellp() == 0) return true;
-  }
-  if (error != nullptr) *error = out.str();
-  return false;
-}
 
 nlohmann::json SavedAutolandConfig(const std::string& dir) {
   const nlohmann::json saved = ReadJsonFile(dir + "/config.json");
@@ -467,7 +309,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   seconds["projections"] = Seconds(t0);
 
   nlohmann::json backward_info = nlohmann::json::object(), fit_info = nlohmann::json::object();
-  nlohmann::json results_combined;
+  nlohmann::json results_combined, draw_info;
   LabelledPatterns patterns;
   std::shared_ptr<RbfNetwork> value_function;
   if (!load_dir.empty()) {
@@ -475,39 +317,54 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     value_function = std::make_shared<RbfNetwork>(RbfNetwork::Load(load_dir + "/value_function.txt"));
     fit_info = {{"source", load_dir}, {"neurons", value_function->num_neurons()}};
   } else {
-    t0 = Clock::now();
-    if (config.exploration == "forward") {
-      patterns = ExploreForwards(config, task, *projections.forward, &backward_info);
-    } else {
-      patterns = ExploreBackwards(config, training_task, projections, &backward_info);
-    }
-    if (config.exploration == "bidirectional") {
-      nlohmann::json info;
-      const LabelledPatterns joined = ExploreBidirectional(
-          config, task, projections.forward, BackwardBox(config, task, projections), patterns, &info);
-      AppendPatterns(joined, &patterns);
-      backward_info["bidirectional"] = info;
-    }
-    AddFailurePatterns(config, task, &patterns, &backward_info);
-    seconds["backward_exploration"] = Seconds(t0);
-    t0 = Clock::now();
-    value_function = std::make_shared<RbfNetwork>(
-        FitValueFunction(config, training_task, projections.forward.get(), patterns, &fit_info));
-    seconds["value_fit"] = Seconds(t0);
-    if (config.exploration == "combined") {
-      t0 = Clock::now();
-      auto refit = [&](const LabelledPatterns& all, nlohmann::json* info) {
-        return FitValueFunction(config, training_task, projections.forward.get(), all, info);
-      };
-      const std::unique_ptr<dynamics::AircraftDynamics> simulator =
-          config.combined_plant == "simulator" ? dynamics::MakeAircraftDynamics(config.integrator)
-                                               : nullptr;
-      const Dynamics& plant = simulator ? static_cast<const Dynamics&>(*simulator)
-                                        : *projections.forward;
-      results_combined = CombineExploration(config, task, projections.forward, plant, refit,
-                                            &patterns, &value_function, &fit_info);
-      seconds["combined_exploration"] = Seconds(t0);
-    }
+    // Stages 2 and 3 with one seed: a training draw (option draws trains several).
+    const TrainDraw train = [&](std::uint64_t seed) {
+      AutolandConfig c = config;
+      c.seed = seed;
+      TrainingDraw draw;
+      Clock::time_point t = Clock::now();
+      if (c.exploration == "forward") {
+        draw.patterns = ExploreForwards(c, task, *projections.forward, &draw.backward_info);
+      } else {
+        draw.patterns = ExploreBackwards(c, training_task, projections, &draw.backward_info);
+      }
+      if (c.exploration == "bidirectional") {
+        nlohmann::json info;
+        const LabelledPatterns joined =
+            ExploreBidirectional(c, task, projections.forward, BackwardBox(c, task, projections),
+                                 draw.patterns, &info);
+        AppendPatterns(joined, &draw.patterns);
+        draw.backward_info["bidirectional"] = info;
+      }
+      AddFailurePatterns(c, task, &draw.patterns, &draw.backward_info);
+      AddSeconds(&seconds, "backward_exploration", t);
+      t = Clock::now();
+      draw.value_function = std::make_shared<RbfNetwork>(FitValueFunction(
+          c, training_task, projections.forward.get(), draw.patterns, &draw.fit_info));
+      AddSeconds(&seconds, "value_fit", t);
+      if (c.exploration == "combined") {
+        t = Clock::now();
+        auto refit = [&](const LabelledPatterns& all, nlohmann::json* info) {
+          return FitValueFunction(c, training_task, projections.forward.get(), all, info);
+        };
+        const std::shared_ptr<const Dynamics> plant =
+            FlightPlant(c.combined_plant, c, projections);
+        draw.combined_info = CombineExploration(c, task, projections.forward, *plant, refit,
+                                                &draw.patterns, &draw.value_function,
+                                                &draw.fit_info);
+        AddSeconds(&seconds, "combined_exploration", t);
+      }
+      return draw;
+    };
+    TrainingDraw chosen =
+        SelectDraw(config, task, projections.forward,
+                   *FlightPlant(config.draw_plant, config, projections), train, &draw_info);
+    if (!draw_info.is_null()) seconds["draw_selection"] = draw_info["flight_seconds"];
+    patterns = std::move(chosen.patterns);
+    value_function = std::move(chosen.value_function);
+    backward_info = std::move(chosen.backward_info);
+    fit_info = std::move(chosen.fit_info);
+    results_combined = std::move(chosen.combined_info);
     WriteFileAtomically(out_dir + "/patterns.csv", PatternsCsv(patterns));
   }
   value_function->Save(out_dir + "/value_function.txt");
@@ -541,6 +398,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   results["exploration"] = config.exploration;
   results["backward_exploration"] = backward_info;
   if (!results_combined.is_null()) results["combined_exploration"] = results_combined;
+  if (!draw_info.is_null()) results["draw_selection"] = draw_info;
   results["value_function"] = fit_info;
   results["neurons"] = value_function->num_neurons();
   results["patterns"] = fit_info.value("patterns", 0);
@@ -552,7 +410,8 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   // The ablation table's columns (docs/ablation.md): training = everything before the
   // evaluation except the projections; decision time = evaluation time per greedy step.
   double training = 0.0;
-  for (const char* stage : {"backward_exploration", "value_fit", "combined_exploration"}) {
+  for (const char* stage :
+       {"backward_exploration", "value_fit", "combined_exploration", "draw_selection"}) {
     if (seconds.contains(stage)) training += seconds[stage].get<double>();
   }
   results["training_seconds"] = training;

@@ -10,6 +10,7 @@
 #include "autoland/autoland_qlearning_config.h"
 #include "common/aircraft_config.h"
 #include "common/prefixed_archive.h"
+#include "vfa/dynamics/autoland.h"
 #include "projections/learn_projections.h"
 
 namespace vfa::experiments {
@@ -95,6 +96,16 @@ struct AutolandConfig {
   /// where the widths are widest (docs/autoland.md, session 7).
   int record_high_every = 1;
   double record_high_above = 1.0;
+
+  /// Independent training draws (stages 2 and 3 with seeds DrawSeed(seed, k), draw 0 with
+  /// `seed` itself); the draw whose greedy lands most of draw_runs training starts flown on
+  /// draw_plant is kept (SelectDraw, docs/autoland.md). 1 = train once and fly nothing.
+  int draws = 1;
+  int draw_runs = 200;            ///< Training starts each draw is judged on (draws > 1).
+  /// Where the judging flights fly: learned (the learned P+: no more contact with the plant than
+  /// forward exploration's) or simulator (the true simulator, `integrator`, from training
+  /// starts: plant contact beyond the paper's, reported as such).
+  std::string draw_plant = "learned";
 
   // Stage 3: the value function.
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
@@ -267,6 +278,14 @@ struct AutolandConfig {
              "with k % record_high_every == 0 (1 = all recorded ones)");
     a->Visit("record_high_above", &record_high_above,
              "height [km] above which record_high_every thins the backward patterns");
+    a->Visit("draws", &draws,
+             "independent training draws (backward exploration and value function, seeds "
+             "derived from seed); the one whose greedy lands most training starts is kept "
+             "(1 = train once)");
+    a->Visit("draw_runs", &draw_runs, "draws > 1: training starts each draw is judged on");
+    a->Visit("draw_plant", &draw_plant,
+             "draws > 1: the judging flights fly on the learned P+ (learned) or on the true "
+             "simulator (simulator: plant contact)");
     a->Visit("training_target_region", &training_target_region,
              "target region of backward exploration and value iteration's reward, as "
              "task.target_region (\"\" = task.target_region; evaluation always uses the task's)");
@@ -333,5 +352,9 @@ struct AutolandConfig {
   }
   bool IsValid(std::string* error) const;
 };
+
+/// The task with training_target_region, if set, as its target region: what backward
+/// exploration starts in and value iteration rewards (evaluation always uses config.task).
+dynamics::AutolandTask::Options TrainingTaskOptions(const AutolandConfig& config);
 
 }  // namespace vfa::experiments

@@ -4,6 +4,7 @@
 // documented on the same starts.
 
 #include "autoland/autoland.h"
+#include "autoland/autoland_draws.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "autoland/autoland_evaluation.h"
 #include "vfa/rbf_network.h"
 
 namespace vfa::experiments {
@@ -91,6 +93,67 @@ TEST(AutolandExperimentTest, RunsEndToEndAndLoadReproducesTheResults) {
   std::filesystem::remove_all(dir2);
 }
 
+TEST(AutolandExperimentTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
+  // The default pipeline (one neuron per pattern, value iteration) on the true projections with
+  // 600 backward trajectories in 3 islands: few landings, but not the same for every draw.
+  // Measured: 0, 0 and 1 of 20 training starts landed, so draw 2 is chosen.
+  AutolandConfig config;
+  config.projection = "true";
+  config.trajectories = 600;
+  config.restart_islands = 3;
+  config.runs = 6;
+  config.eval_seed = 5;
+  config.threads = 2;
+  config.baselines = false;
+  config.traces = 0;
+  config.draws = 3;
+  config.draw_runs = 20;
+  const std::string dir = TempDir("draws");
+  const nlohmann::json r = RunAutoland(config, dir, "");
+  const nlohmann::json& selection = r["draw_selection"];
+  ASSERT_EQ(selection["draws"].size(), 3u) << selection.dump();
+  EXPECT_EQ(selection["plant"], "learned");
+  int best = 0;
+  for (int k = 0; k < 3; ++k) {
+    const nlohmann::json& draw = selection["draws"][k];
+    EXPECT_EQ(draw["seed"].get<std::uint64_t>(), DrawSeed(config.seed, k)) << k;
+    int total = 0;
+    for (const auto& [name, count] : draw["outcomes"].items()) total += count.get<int>();
+    EXPECT_EQ(total, 20) << k;
+    if (draw["landed"].get<int>() > selection["draws"][best]["landed"].get<int>()) best = k;
+  }
+  ASSERT_EQ(selection["chosen"].get<int>(), best);
+  EXPECT_GT(r["seconds"]["draw_selection"].get<double>(), 0.0);
+  // The chosen draw is the training of its seed alone: same patterns, same value function, same
+  // evaluation; and one draw flies nothing.
+  AutolandConfig alone = config;
+  alone.draws = 1;
+  alone.seed = selection["draws"][best]["seed"].get<std::uint64_t>();
+  const std::string dir2 = TempDir("draw_alone");
+  const nlohmann::json single = RunAutoland(alone, dir2, "");
+  EXPECT_FALSE(single.contains("draw_selection"));
+  EXPECT_EQ(single["backward_exploration"], r["backward_exploration"]);
+  EXPECT_EQ(RbfNetwork::Load(dir2 + "/value_function.txt").parameters(),
+            RbfNetwork::Load(dir + "/value_function.txt").parameters());
+  EXPECT_EQ(single["outcomes"], r["outcomes"]);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(dir2);
+}
+
+TEST(AutolandExperimentTest, DrawSeedsAreTheSeedFirstThenDistinctAndReproducible) {
+  EXPECT_EQ(DrawSeed(7, 0), 7u);
+  EXPECT_EQ(DrawSeed(7, 1), DrawSeed(7, 1));
+  EXPECT_NE(DrawSeed(7, 1), DrawSeed(7, 2));
+  EXPECT_NE(DrawSeed(7, 1), DrawSeed(8, 1));
+  EXPECT_NE(DrawSeed(7, 1), 7u);
+  EXPECT_THROW(DrawSeed(7, -1), std::invalid_argument);
+  // The judging starts are their own stream, not the evaluation's.
+  const dynamics::AutolandTask task;
+  const std::vector<Eigen::VectorXd> judged = DrawSelectionStarts(task, 3, 1);
+  const std::vector<Eigen::VectorXd> evaluated = EvaluationStarts(task, 3, 1);
+  for (int k = 0; k < 3; ++k) EXPECT_FALSE(judged[k].isApprox(evaluated[k])) << k;
+}
+
 TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   AutolandConfig c = SmallConfig();
   std::string error;
@@ -113,6 +176,14 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   c.restart_islands = c.trajectories + 1;  // an island without a trajectory
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("restart_islands is 301"), std::string::npos) << error;
+  c = SmallConfig();
+  c.draws = 0;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("draws is 0"), std::string::npos) << error;
+  c = SmallConfig();
+  c.draw_plant = "moon";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("draw_plant is 'moon'"), std::string::npos) << error;
   c = SmallConfig();
   c.greedy_backup = "q";
   EXPECT_FALSE(c.IsValid(&error));

@@ -1,0 +1,78 @@
+#include "autoland/autoland_draws.h"
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <utility>
+
+#include "autoland/autoland_evaluation.h"
+#include "vfa/assert.h"
+#include "vfa/random.h"
+
+namespace vfa::experiments {
+namespace {
+constexpr std::uint32_t kDrawStream = 0xd4a5u;
+}  // namespace
+
+std::uint64_t DrawSeed(std::uint64_t seed, int k) {
+  VFA_THROW_UNLESS(k >= 0, "DrawSeed(): draw index is " + std::to_string(k) + ", expected >= 0");
+  if (k == 0) return seed;
+  Rng rng = TrialRng(seed, static_cast<std::uint64_t>(k), kDrawStream);
+  return rng();
+}
+
+std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& task, int runs,
+                                                 std::uint64_t seed) {
+  return SeededStarts(task, runs, seed, kDrawStream);
+}
+
+TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                        const std::shared_ptr<const Dynamics>& forward, const Dynamics& plant,
+                        const TrainDraw& train, nlohmann::json* info) {
+  VFA_THROW_UNLESS(forward != nullptr && train && info != nullptr, "SelectDraw(): null argument");
+  if (config.draws == 1) {
+    TrainingDraw only = train(config.seed);
+    only.seed = config.seed;
+    VFA_THROW_UNLESS(only.value_function != nullptr, "SelectDraw(): draw 0 has no value function");
+    *info = nlohmann::json();
+    return only;
+  }
+  const std::vector<Eigen::VectorXd> starts =
+      DrawSelectionStarts(task, config.draw_runs, config.seed);
+  nlohmann::json draws = nlohmann::json::array();
+  TrainingDraw best;
+  int best_index = -1, best_landed = -1;
+  double flight_seconds = 0.0;
+  for (int k = 0; k < config.draws; ++k) {
+    TrainingDraw draw = train(DrawSeed(config.seed, k));
+    draw.seed = DrawSeed(config.seed, k);
+    VFA_THROW_UNLESS(draw.value_function != nullptr,
+                     "SelectDraw(): draw " + std::to_string(k) + " has no value function");
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::unique_ptr<GreedyController> greedy =
+        MakeGreedy(config, task, forward, draw.value_function);
+    const nlohmann::json stats = EpisodeStatistics(FlyEpisodes(
+        plant, task, *greedy, starts, config.seed, config.threads, 0,
+        "draw " + std::to_string(k + 1) + " of " + std::to_string(config.draws)));
+    flight_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const int landed = stats["successes"].get<int>();
+    std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu): %d of %d training starts landed on the %s\n",
+                 k + 1, config.draws, static_cast<unsigned long long>(draw.seed), landed,
+                 config.draw_runs, config.draw_plant == "simulator" ? "simulator" : "learned P+");
+    draws.push_back({{"seed", draw.seed}, {"patterns", draw.patterns.size()},
+                     {"neurons", draw.value_function->num_neurons()}, {"landed", landed},
+                     {"outcomes", stats["outcomes"]}});
+    if (landed > best_landed) {
+      best_landed = landed;
+      best_index = k;
+      best = std::move(draw);
+    }
+  }
+  *info = {{"draws", draws},       {"chosen", best_index},
+           {"runs", config.draw_runs}, {"plant", config.draw_plant},
+           {"flight_seconds", flight_seconds}};
+  return best;
+}
+
+}  // namespace vfa::experiments

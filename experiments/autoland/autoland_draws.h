@@ -1,0 +1,61 @@
+#pragma once
+
+// Option `draws` of `vfa autoland`: train backward exploration and the value function several
+// times with independent seeds and keep the draw whose greedy policy lands most training starts
+// (docs/autoland.md, "Choosing among training draws"). Why: a single draw's greedy either has a
+// failure mode (bulk overshoots) or it does not, and which it is depends on the seed, not on
+// anything the patterns alone reveal.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "autoland/autoland_config.h"
+#include "vfa/backward_exploration.h"
+#include "vfa/dynamics.h"
+#include "vfa/dynamics/autoland.h"
+#include "vfa/rbf_network.h"
+
+namespace vfa::experiments {
+
+/// What one training draw produces (stages 2 and 3 with one seed).
+struct TrainingDraw {
+  std::uint64_t seed = 0;
+  LabelledPatterns patterns;
+  std::shared_ptr<RbfNetwork> value_function;
+  nlohmann::json backward_info = nlohmann::json::object();
+  nlohmann::json fit_info = nlohmann::json::object();
+  nlohmann::json combined_info;  ///< Null unless exploration=combined.
+};
+
+/// Trains one draw: the whole of stages 2 and 3 as `config` describes them, with `seed` in place
+/// of config.seed.
+using TrainDraw = std::function<TrainingDraw(std::uint64_t seed)>;
+
+/// The training seed of draw k: `seed` itself for k = 0 (so draws = 1 is the single training of
+/// before), else the first 64-bit draw of TrialRng(seed, k, 0xd4a5). `vfa autoland --set
+/// seed=DrawSeed(s, k)` trains draw k of seed s alone.
+/// @throws std::invalid_argument if k < 0.
+std::uint64_t DrawSeed(std::uint64_t seed, int k);
+
+/// The training starts the draws are judged on: SeededStarts(task, runs, seed, 0xd4a5), a stream
+/// of their own (neither the evaluation's nor forward or combined exploration's).
+std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& task, int runs,
+                                                 std::uint64_t seed);
+
+/// Trains config.draws draws, draw k with DrawSeed(config.seed, k), and returns the one whose
+/// greedy policy (MakeGreedy over `forward`, P+) lands most of the config.draw_runs
+/// DrawSelectionStarts(config.seed) flown on `plant` (the learned P+ or the simulator:
+/// draw_plant); ties go to the earlier draw. With draws = 1 it trains draw 0 and flies nothing.
+/// Only the best draw so far is kept in memory. *info gets, per draw, its seed, patterns, neurons,
+/// landings and outcomes, the chosen index, and the flights' time in "flight_seconds".
+/// @throws std::invalid_argument on a null model, callback or info, or if a draw has no value
+/// function.
+TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                        const std::shared_ptr<const Dynamics>& forward, const Dynamics& plant,
+                        const TrainDraw& train, nlohmann::json* info);
+
+}  // namespace vfa::experiments
