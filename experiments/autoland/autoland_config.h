@@ -99,8 +99,9 @@ struct AutolandConfig {
 
   /// Independent training draws (stages 2 and 3 with seeds DrawSeed(seed, k), draw 0 with
   /// `seed` itself); the draw whose greedy lands most of draw_runs training starts flown on
-  /// draw_plant is kept (SelectDraw, docs/autoland.md). 1 = train once and fly nothing.
-  int draws = 1;
+  /// draw_plant is kept (SelectDraw, docs/autoland.md). 1 = train once and fly nothing (before
+  /// session 11). 3 since session 11: chosen on validation seed 98 over training seeds 1-10.
+  int draws = 3;
   int draw_runs = 200;            ///< Training starts each draw is judged on (draws > 1).
   /// Where the judging flights fly: learned (the learned P+: no more contact with the plant than
   /// forward exploration's) or simulator (the true simulator, `integrator`, from training

@@ -158,7 +158,7 @@ add_test(NAME cli_autoland_smoke
          COMMAND vfa_cli autoland --runs 6 --set projections.samples=400 --set projections.test_samples=100
                  --set projections.epochs=20 --set projections.rollout_episodes=2 --set trajectories=100
                  --set max_patterns=300 --set neurons=30 --set epochs=20 --set rounds=1 --set threads=2
-                 --set combined_rounds=1 --set combined_episodes=8
+                 --set combined_rounds=1 --set combined_episodes=8 --set draw_runs=8
                  --out ${CMAKE_CURRENT_BINARY_DIR}/autoland)
 set_tests_properties(cli_autoland_smoke PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "greedy .*paper: .*reference .*wrote .*results.json")

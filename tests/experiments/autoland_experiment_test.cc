@@ -33,6 +33,7 @@ AutolandConfig SmallConfig() {
   c.rounds = 2;
   c.max_neurons = 120;
   c.traces = 2;
+  c.draws = 1;  // One training; the draws test below covers the selection.
   return c;
 }
 

@@ -233,6 +233,7 @@ AutolandConfig Reduced() {
   c.max_neurons = 60;
   c.traces = 0;
   c.baselines = false;
+  c.draws = 1;  // These tests compare one exploration's patterns; draws has its own test.
   return c;
 }
 
@@ -475,6 +476,7 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   c.threads = 2;
   c.baselines = false;
   c.traces = 0;
+  c.draw_runs = 30;  // The default 3 draws, each judged on 30 training starts instead of 200.
   const std::string dir = TempDir("default_pipeline");
   const nlohmann::json r = RunAutoland(c, dir, "");
   std::fprintf(stderr, "default pipeline: %d of 30 landed\n", r["successes"].get<int>());
