@@ -100,6 +100,12 @@ def main():
       f"{b.get('patterns_in_start_region', '-')} inside the start region; value function "
       f"{a.get('neurons', '-')} neurons; stage times [s]: "
       + ", ".join(f"{k} {v:.1f}" for k, v in a.get("seconds", {}).items()) + ".\n")
+    d = a.get("draw_selection")
+    if d:
+        landed = ", ".join(str(x["landed"]) for x in d["draws"])
+        w(f"Training draws (`draws={len(d['draws'])}`): the draws' greedy policies landed {landed} "
+          f"of {d['runs']} training starts on the {'learned P+' if d['plant'] == 'learned' else 'simulator'}; "
+          f"draw {d['chosen']} (seed {d['draws'][d['chosen']]['seed']}) was kept.\n")
     if a["success_rate"] < 0.99:
         w(f"**Not reproduced**: {pct(a['success_rate'])} against the paper's \"always\" (the "
           "issue's target: 99%). Where the failures start and what was tried: "

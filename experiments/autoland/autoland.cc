@@ -18,7 +18,6 @@
 #include "common/config_archive.h"
 #include "common/output.h"
 #include "common/patterns_csv.h"
-#include "common/validates.h"
 #include "vfa/assert.h"
 #include "vfa/atomic_file.h"
 #include "vfa/backward_exploration.h"
@@ -27,8 +26,6 @@
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/forward_exploration.h"
 #include "vfa/learned_projection.h"
-#include "vfa/solvers/make_action_maximizer.h"
-#include "vfa/solvers/make_trainer.h"
 #include "vfa/version.h"
 
 namespace vfa::experiments {
