@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "autoland/autoland_evaluation.h"
+#include "autoland_reduced_defaults.h"
 #include "vfa/rbf_network.h"
 
 namespace vfa::experiments {
@@ -98,15 +99,7 @@ TEST(AutolandExperimentTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
   // The default pipeline (one neuron per pattern, value iteration) on the true projections with
   // 600 backward trajectories in 3 islands: few landings, but not the same for every draw.
   // Measured: 0, 0 and 1 of 20 training starts landed, so draw 2 is chosen.
-  AutolandConfig config;
-  config.projection = "true";
-  config.trajectories = 600;
-  config.restart_islands = 3;
-  config.runs = 6;
-  config.eval_seed = 5;
-  config.threads = 2;
-  config.baselines = false;
-  config.traces = 0;
+  AutolandConfig config = ReducedDefaults(600, 6);
   config.draws = 3;
   config.draw_runs = 20;
   const std::string dir = TempDir("draws");

@@ -13,6 +13,7 @@
 
 #include "autoland/autoland.h"
 #include "autoland/autoland_evaluation.h"
+#include "autoland_reduced_defaults.h"
 #include "common/patterns_csv.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/rbf_network.h"
@@ -467,15 +468,7 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   // patterns for the clipped backups; random and constant policies: 0 of 500,
   // docs/autoland.md). A regression in any stage (exploration, labels, the backups, the greedy
   // policy) shows as fewer landings than the bound below.
-  AutolandConfig c;
-  c.projection = "true";
-  c.trajectories = 1200;
-  c.restart_islands = 3;
-  c.runs = 30;
-  c.eval_seed = 5;
-  c.threads = 2;
-  c.baselines = false;
-  c.traces = 0;
+  AutolandConfig c = ReducedDefaults(1200, 30);
   c.draw_runs = 30;  // The default 3 draws, each judged on 30 training starts instead of 200.
   const std::string dir = TempDir("default_pipeline");
   const nlohmann::json r = RunAutoland(c, dir, "");
