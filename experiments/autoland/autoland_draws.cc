@@ -30,24 +30,26 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
                         const std::shared_ptr<const Dynamics>& forward, const Dynamics& plant,
                         const TrainDraw& train, nlohmann::json* info) {
   VFA_THROW_UNLESS(forward != nullptr && train && info != nullptr, "SelectDraw(): null argument");
-  if (config.draws == 1) {
-    TrainingDraw only = train(config.seed);
-    only.seed = config.seed;
-    VFA_THROW_UNLESS(only.value_function != nullptr, "SelectDraw(): draw 0 has no value function");
-    *info = nlohmann::json();
-    return only;
-  }
+  VFA_THROW_UNLESS(config.draws >= 1 && config.draw_runs >= 1,
+                   "SelectDraw(): draws is " << config.draws << " and draw_runs "
+                                             << config.draw_runs << ", expected >= 1");
   const std::vector<Eigen::VectorXd> starts =
-      DrawSelectionStarts(task, config.draw_runs, config.seed);
+      config.draws > 1 ? DrawSelectionStarts(task, config.draw_runs, config.seed)
+                       : std::vector<Eigen::VectorXd>();
   nlohmann::json draws = nlohmann::json::array();
   TrainingDraw best;
   int best_index = -1, best_landed = -1;
   double flight_seconds = 0.0;
   for (int k = 0; k < config.draws; ++k) {
-    TrainingDraw draw = train(DrawSeed(config.seed, k));
-    draw.seed = DrawSeed(config.seed, k);
+    const std::uint64_t seed = DrawSeed(config.seed, k);
+    TrainingDraw draw = train(seed);
+    draw.seed = seed;
     VFA_THROW_UNLESS(draw.value_function != nullptr,
-                     "SelectDraw(): draw " + std::to_string(k) + " has no value function");
+                     "SelectDraw(): draw " << k << " has no value function");
+    if (config.draws == 1) {  // Nothing to choose between: no flights, no report.
+      *info = nlohmann::json();
+      return draw;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const std::unique_ptr<GreedyController> greedy =
         MakeGreedy(config, task, forward, draw.value_function);

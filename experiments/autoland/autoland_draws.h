@@ -52,8 +52,8 @@ std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& t
 /// draw_plant); ties go to the earlier draw. With draws = 1 it trains draw 0 and flies nothing.
 /// Only the best draw so far is kept in memory. *info gets, per draw, its seed, patterns, neurons,
 /// landings and outcomes, the chosen index, and the flights' time in "flight_seconds".
-/// @throws std::invalid_argument on a null model, callback or info, or if a draw has no value
-/// function.
+/// @throws std::invalid_argument on a null model, callback or info, draws or draw_runs < 1, or
+/// a draw without a value function.
 TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTask& task,
                         const std::shared_ptr<const Dynamics>& forward, const Dynamics& plant,
                         const TrainDraw& train, nlohmann::json* info);
