@@ -353,10 +353,11 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
       }
       return draw;
     };
-    TrainingDraw chosen =
-        SelectDraw(config, task, projections.forward,
-                   *FlightPlant(config.draw_plant, config, projections), train, &draw_info);
-    if (!draw_info.is_null()) seconds["draw_selection"] = draw_info["flight_seconds"];
+    double flight_seconds = 0.0;
+    TrainingDraw chosen = SelectDraw(config, task, projections.forward,
+                                     *FlightPlant(config.draw_plant, config, projections), train,
+                                     &draw_info, &flight_seconds);
+    if (!draw_info.is_null()) seconds["draw_selection"] = flight_seconds;
     patterns = std::move(chosen.patterns);
     value_function = std::move(chosen.value_function);
     backward_info = std::move(chosen.backward_info);

@@ -10,8 +10,8 @@
 #include "autoland/autoland_qlearning_config.h"
 #include "common/aircraft_config.h"
 #include "common/prefixed_archive.h"
-#include "vfa/dynamics/autoland.h"
 #include "projections/learn_projections.h"
+#include "vfa/dynamics/autoland.h"
 
 namespace vfa::experiments {
 

@@ -28,8 +28,9 @@ std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& t
 
 TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTask& task,
                         const std::shared_ptr<const Dynamics>& forward, const Dynamics& plant,
-                        const TrainDraw& train, nlohmann::json* info) {
-  VFA_THROW_UNLESS(forward != nullptr && train && info != nullptr, "SelectDraw(): null argument");
+                        const TrainDraw& train, nlohmann::json* info, double* flight_seconds) {
+  VFA_THROW_UNLESS(forward != nullptr && train && info != nullptr && flight_seconds != nullptr,
+                   "SelectDraw(): null argument");
   VFA_THROW_UNLESS(config.draws >= 1 && config.draw_runs >= 1,
                    "SelectDraw(): draws is " << config.draws << " and draw_runs "
                                              << config.draw_runs << ", expected >= 1");
@@ -39,7 +40,7 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   nlohmann::json draws = nlohmann::json::array();
   TrainingDraw best;
   int best_index = -1, best_landed = -1;
-  double flight_seconds = 0.0;
+  *flight_seconds = 0.0;
   for (int k = 0; k < config.draws; ++k) {
     const std::uint64_t seed = DrawSeed(config.seed, k);
     TrainingDraw draw = train(seed);
@@ -56,7 +57,7 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
     const nlohmann::json stats = EpisodeStatistics(FlyEpisodes(
         plant, task, *greedy, starts, config.seed, config.threads, 0,
         "draw " + std::to_string(k + 1) + " of " + std::to_string(config.draws)));
-    flight_seconds +=
+    *flight_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const int landed = stats["successes"].get<int>();
     std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu): %d of %d training starts landed on the %s\n",
@@ -71,9 +72,10 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
       best = std::move(draw);
     }
   }
-  *info = {{"draws", draws},       {"chosen", best_index},
-           {"runs", config.draw_runs}, {"plant", config.draw_plant},
-           {"flight_seconds", flight_seconds}};
+  *info = {{"draws", draws},
+           {"chosen", best_index},
+           {"runs", config.draw_runs},
+           {"plant", config.draw_plant}};
   return best;
 }
 

@@ -51,11 +51,12 @@ std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& t
 /// DrawSelectionStarts(config.seed) flown on `plant` (the learned P+ or the simulator:
 /// draw_plant); ties go to the earlier draw. With draws = 1 it trains draw 0 and flies nothing.
 /// Only the best draw so far is kept in memory. *info gets, per draw, its seed, patterns, neurons,
-/// landings and outcomes, the chosen index, and the flights' time in "flight_seconds".
-/// @throws std::invalid_argument on a null model, callback or info, draws or draw_runs < 1, or
+/// landings and outcomes, and the chosen index (null with draws = 1); *flight_seconds the
+/// judging flights' wall time, kept out of *info so that it stays the same for the same seed.
+/// @throws std::invalid_argument on a null model, callback or output, draws or draw_runs < 1, or
 /// a draw without a value function.
 TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTask& task,
                         const std::shared_ptr<const Dynamics>& forward, const Dynamics& plant,
-                        const TrainDraw& train, nlohmann::json* info);
+                        const TrainDraw& train, nlohmann::json* info, double* flight_seconds);
 
 }  // namespace vfa::experiments

@@ -4,7 +4,6 @@
 // documented on the same starts.
 
 #include "autoland/autoland.h"
-#include "autoland/autoland_draws.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "autoland/autoland_draws.h"
 #include "autoland/autoland_evaluation.h"
 #include "autoland_reduced_defaults.h"
 #include "vfa/rbf_network.h"
@@ -117,7 +117,9 @@ TEST(AutolandExperimentTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
     if (draw["landed"].get<int>() > selection["draws"][best]["landed"].get<int>()) best = k;
   }
   ASSERT_EQ(selection["chosen"].get<int>(), best);
+  // The judging flights' wall time is a stage time; draw_selection holds only what the seed fixes.
   EXPECT_GT(r["seconds"]["draw_selection"].get<double>(), 0.0);
+  EXPECT_EQ(selection.size(), 4u) << selection.dump();
   // The chosen draw is the training of its seed alone: same patterns, same value function, same
   // evaluation; and one draw flies nothing.
   AutolandConfig alone = config;
