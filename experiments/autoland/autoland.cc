@@ -382,6 +382,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   seconds["evaluation"] = Seconds(t0);
 
   nlohmann::json results = EpisodeStatistics(episodes);
+  results["crash_limits"] = CrashLimits(episodes, task);
   results["paper_claim"] = "in more than 500 runs it always attracted the aircraft and led it "
                            "towards the target (section 4.2)";
   std::vector<std::string> baseline_names;
@@ -470,6 +471,7 @@ std::string AutolandSummaryText(const nlohmann::json& r) {
     }
     out << "\n";
   }
+  if (r.contains("crash_limits")) out << CrashLimitsLine(r["crash_limits"]);
   std::snprintf(line, sizeof(line), "mean steps %.1f, neurons %d, patterns %d\n",
                 r["mean_steps"].get<double>(), r["neurons"].get<int>(), r["patterns"].get<int>());
   out << line;

@@ -157,6 +157,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
            "value_iteration_cutoff > 0";
   } else if (!(height_width_floor > 0 && height_width_floor <= 1)) {
     out << "height_width_floor is " << height_width_floor << ", expected in (0, 1]";
+  } else if (!(distance_width_floor > 0 && distance_width_floor <= 1)) {
+    out << "distance_width_floor is " << distance_width_floor << ", expected in (0, 1]";
   } else if (!(height_width_scale > 0 && std::isfinite(height_width_scale))) {
     out << "height_width_scale is " << height_width_scale << ", expected > 0 km";
   } else if (!(height_width_offset >= 0 && std::isfinite(height_width_offset))) {

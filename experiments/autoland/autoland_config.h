@@ -137,6 +137,13 @@ struct AutolandConfig {
   double height_width_floor = 0.05;
   double height_width_scale = 1.0;   ///< [km]
   double height_width_offset = 0.05; ///< [km]
+  /// With epochs=0: neuron i's width along d_x shrinks near the ground with the same profile,
+  /// sigma * clamp((h_i + height_width_offset) / height_width_scale, distance_width_floor, 1),
+  /// meant to let V tell a touchdown just inside the target region's far d_x edge from one just
+  /// beyond it (the d_x width is about 1 km, a third of the region's 3 km). 1 = off, the
+  /// default: 0.25 landed fewer on every training seed tried, with harder touchdowns
+  /// (docs/autoland.md, "Why it fails").
+  double distance_width_floor = 1.0;
   /// Trainer iterations per round; 0 (default) = no training: one neuron per pattern with
   /// w = its label is V, a sum of narrow Gaussian attractors (docs/autoland.md: the fitted
   /// 300-neuron network, epochs=100 neurons=300 sigma=0.08 max_patterns=5000, lands none).
@@ -315,6 +322,9 @@ struct AutolandConfig {
              "epochs=0: height [km] above which the d_h width is sigma");
     a->Visit("height_width_offset", &height_width_offset,
              "epochs=0: d_h width = sigma * (h + offset) / scale, clamped [km]");
+    a->Visit("distance_width_floor", &distance_width_floor,
+             "epochs=0: smallest fraction of sigma for the width along d_x near the ground, "
+             "same height profile as d_h's (1 = off)");
     a->Visit("epochs", &epochs,
              "trainer iterations per structure-adaptation round (0 = no training: the neurons "
              "placed on the patterns are V)");

@@ -354,4 +354,66 @@ nlohmann::json EpisodeStatistics(const std::vector<dynamics::AutolandEpisode>& e
           {"touchdown", touchdown}};
 }
 
+namespace {
+struct RegionLimit {
+  int component;     // index of the state (paper units: km, km, deg, km/h, km/h)
+  const char* name;  // the results.json key's stem
+  const char* shown; // in the summary line
+  const char* unit;
+};
+// d_h is not a limit of the target region (a touchdown is d_h <= 0 by definition).
+constexpr RegionLimit kRegionLimits[] = {{0, "d_x", "d_x", "km"},
+                                         {2, "alpha", "alpha", "deg"},
+                                         {3, "v_x", "V_x", "km/h"},
+                                         {4, "v_h", "V_h", "km/h"}};
+}  // namespace
+
+nlohmann::json CrashLimits(const std::vector<dynamics::AutolandEpisode>& episodes,
+                           const dynamics::AutolandTask& task) {
+  const Box& region = task.options().target_region;
+  const Eigen::VectorXd low = dynamics::AircraftStateToPaperUnits(region.lower);
+  const Eigen::VectorXd high = dynamics::AircraftStateToPaperUnits(region.upper);
+  nlohmann::json counts = nlohmann::json::object(), limits = nlohmann::json::object();
+  for (const RegionLimit& l : kRegionLimits) {
+    counts[std::string(l.name) + "_low"] = 0;
+    counts[std::string(l.name) + "_high"] = 0;
+    limits[l.name] = {low(l.component), high(l.component)};
+  }
+  int crashed = 0;
+  for (const dynamics::AutolandEpisode& e : episodes) {
+    if (e.outcome != dynamics::AutolandOutcome::kCrashed) continue;
+    ++crashed;
+    const Eigen::VectorXd paper = dynamics::AircraftStateToPaperUnits(e.final_state);
+    for (const RegionLimit& l : kRegionLimits) {
+      const int k = l.component;
+      for (const bool below : {true, false}) {
+        if (below ? !(paper(k) < low(k)) : !(paper(k) > high(k))) continue;
+        nlohmann::json& n = counts[std::string(l.name) + (below ? "_low" : "_high")];
+        n = n.get<int>() + 1;
+      }
+    }
+  }
+  counts["crashed"] = crashed;
+  counts["limits"] = limits;
+  return counts;
+}
+
+std::string CrashLimitsLine(const nlohmann::json& c) {
+  if (c.value("crashed", 0) == 0) return "";
+  std::string text = "crashes (" + std::to_string(c["crashed"].get<int>()) +
+                     ") miss the target region's limits:";
+  char item[128];
+  for (const RegionLimit& l : kRegionLimits) {
+    const nlohmann::json& range = c["limits"][l.name];
+    for (int side = 0; side < 2; ++side) {
+      const int n = c[std::string(l.name) + (side == 0 ? "_low" : "_high")].get<int>();
+      if (n == 0) continue;
+      std::snprintf(item, sizeof(item), " %s %s %g %s %d", l.shown, side == 0 ? "<" : ">",
+                    range[side].get<double>(), l.unit, n);
+      text += item;
+    }
+  }
+  return text + "\n";
+}
+
 }  // namespace vfa::experiments

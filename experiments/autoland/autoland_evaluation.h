@@ -143,4 +143,16 @@ std::string StageTimesLine(const nlohmann::json& seconds);
 /// landed episodes, and touchdown statistics (mean/min/max per state component, paper units).
 nlohmann::json EpisodeStatistics(const std::vector<dynamics::AutolandEpisode>& episodes);
 
+/// Which of the target region's limits the crashed episodes' touchdowns miss: for d_x, alpha,
+/// V_x and V_h (the region ignores d_h), the keys "<name>_low" and "<name>_high" count the
+/// crashes below and above that limit (a crash can miss several), with "crashed" their number
+/// and "limits" the region in paper units. Why: a crash is a touchdown outside the region, and
+/// which edge it misses tells a too-early or too-hard touchdown from a too-fast one.
+nlohmann::json CrashLimits(const std::vector<dynamics::AutolandEpisode>& episodes,
+                           const dynamics::AutolandTask& task);
+
+/// "crashes miss the target region's limits: d_x > 3 km N ..." for a CrashLimits block with
+/// at least one crash, with a newline; "" otherwise.
+std::string CrashLimitsLine(const nlohmann::json& crash_limits);
+
 }  // namespace vfa::experiments

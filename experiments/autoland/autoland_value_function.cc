@@ -27,7 +27,7 @@ void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network) {
   VFA_THROW_UNLESS(network != nullptr && network->shape() == RbfNetwork::Shape::kDiagonal &&
                        network->dim() == 5,
                    "SetHeightWidths(): expected a diagonal 5-D network over the aircraft state");
-  constexpr int kHeight = 1;  // d_h, the state's second component
+  constexpr int kDistance = 0, kHeight = 1;  // d_x and d_h, the state's first two components
   Eigen::VectorXd parameters = network->parameters();
   const int per_neuron = network->parameters_per_neuron();
   const double offset = 1000.0 * config.height_width_offset;  // km -> m
@@ -37,8 +37,10 @@ void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network) {
     const Eigen::Index at = static_cast<Eigen::Index>(i) * per_neuron;  // [mu, sigma, w, theta]
     const double height = parameters(at + kHeight) / network->input_scale()(kHeight) +
                           network->input_offset()(kHeight);
-    const double f = std::clamp((height + offset) / scale, config.height_width_floor, 1.0);
-    parameters(at + network->dim() + kHeight) *= f;
+    const double ratio = (height + offset) / scale;
+    parameters(at + network->dim() + kHeight) *= std::clamp(ratio, config.height_width_floor, 1.0);
+    parameters(at + network->dim() + kDistance) *=
+        std::clamp(ratio, config.distance_width_floor, 1.0);
   }
   network->set_parameters(parameters);
 }
@@ -103,8 +105,9 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     points.col(j) = all.states.col(index[j]);
     targets(j) = all.values(index[j]);
   }
-  // The untrained network is diagonal when its widths along d_h vary (height_width_floor < 1).
-  const bool height_widths = config.epochs == 0 && config.height_width_floor < 1.0;
+  // The untrained network is diagonal when its widths along d_h or d_x vary (a floor < 1).
+  const bool height_widths =
+      config.epochs == 0 && (config.height_width_floor < 1.0 || config.distance_width_floor < 1.0);
   const bool diagonal = config.shape == "diagonal" || height_widths;
   RbfNetwork network(5, diagonal ? RbfNetwork::Shape::kDiagonal : RbfNetwork::Shape::kIsotropic);
   network.set_input_scaling(PatternScalingBox(points));

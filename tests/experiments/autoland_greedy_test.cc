@@ -1,11 +1,15 @@
 // The greedy policy's options: greedy_backup=bellman (a terminal test in every decision, also in
-// the clones FlyEpisodes flies) and greedy_hold, built by MakeGreedy from a configuration.
+// the clones FlyEpisodes flies) and greedy_hold, built by MakeGreedy from a configuration; and
+// CrashLimits, which sorts the evaluation's crashes by the target region's edge they miss.
 
 #include <atomic>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -185,6 +189,57 @@ TEST(AutolandGreedyTest, TheVetoGreedyNeverStepsIntoAFailureThatPlainVPrefers) {
   std::string error;
   EXPECT_FALSE(config.IsValid(&error));
   EXPECT_THAT(error, HasSubstr("greedy_backup=veto needs value_average=sum"));
+}
+
+// Touchdowns in paper units (km, km, deg, km/h, km/h) as an episode's final SI state.
+dynamics::AutolandEpisode EndingAt(dynamics::AutolandOutcome outcome, double d_x_km,
+                                   double d_h_km, double alpha_deg, double v_x_kmh,
+                                   double v_h_kmh) {
+  dynamics::AutolandEpisode e;
+  e.outcome = outcome;
+  e.steps = 100;
+  e.final_state = (Eigen::VectorXd(5) << 1000.0 * d_x_km, 1000.0 * d_h_km,
+                   alpha_deg * M_PI / 180.0, v_x_kmh / 3.6, v_h_kmh / 3.6)
+                      .finished();
+  e.start_state = e.final_state;
+  return e;
+}
+
+TEST(AutolandGreedyTest, CrashLimitsCountTheTargetRegionEdgesEachCrashMisses) {
+  using dynamics::AutolandOutcome;
+  const dynamics::AutolandTask task;
+  const std::vector<dynamics::AutolandEpisode> episodes = {
+      // A gentle touchdown 0.5 km before the region (d_x above its 3 km).
+      EndingAt(AutolandOutcome::kCrashed, 3.5, -0.001, 12.0, 270.0, -10.0),
+      // Nose down, too fast and too hard: three limits at once.
+      EndingAt(AutolandOutcome::kCrashed, 1.0, -0.002, -2.0, 320.0, -40.0),
+      // Neither a landing nor an overshoot counts, whatever its state.
+      EndingAt(AutolandOutcome::kLanded, 1.5, -0.001, 12.0, 270.0, -10.0),
+      EndingAt(AutolandOutcome::kOvershoot, -0.05, 0.2, 5.0, 350.0, -200.0)};
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_EQ(task.Classify(episodes[i].final_state, 100), AutolandOutcome::kCrashed) << i;
+  }
+  ASSERT_EQ(task.Classify(episodes[2].final_state, 100), AutolandOutcome::kLanded);
+
+  const nlohmann::json c = CrashLimits(episodes, task);
+  EXPECT_EQ(c["crashed"], 2);
+  const std::map<std::string, int> expected = {{"d_x_low", 0},   {"d_x_high", 1},
+                                               {"alpha_low", 1}, {"alpha_high", 0},
+                                               {"v_x_low", 0},   {"v_x_high", 1},
+                                               {"v_h_low", 1},   {"v_h_high", 0}};
+  for (const auto& [key, n] : expected) EXPECT_EQ(c[key], n) << key;
+  EXPECT_EQ(c.size(), expected.size() + 2);  // the counts, "crashed" and "limits"
+  EXPECT_NEAR(c["limits"]["d_x"][1].get<double>(), 3.0, 1e-12);
+  EXPECT_NEAR(c["limits"]["v_h"][0].get<double>(), -25.0, 1e-12);
+
+  const std::string line = CrashLimitsLine(c);
+  EXPECT_THAT(line, HasSubstr("crashes (2)"));
+  EXPECT_THAT(line, HasSubstr("d_x > 3 km 1"));
+  EXPECT_THAT(line, HasSubstr("alpha < 0 deg 1"));
+  EXPECT_THAT(line, HasSubstr("V_x > 300 km/h 1"));
+  EXPECT_THAT(line, HasSubstr("V_h < -25 km/h 1"));
+  EXPECT_THAT(line, ::testing::Not(HasSubstr("d_x < 0")));
+  EXPECT_EQ(CrashLimitsLine(CrashLimits({episodes[2], episodes[3]}, task)), "");
 }
 
 }  // namespace
