@@ -127,6 +127,10 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "restart_tournament and bias_candidates must be >= 1";
   } else if (restart_islands < 1 || restart_islands > trajectories) {
     out << "restart_islands is " << restart_islands << ", expected in [1, trajectories]";
+  } else if (edge_neurons < 0) {
+    out << "edge_neurons is " << edge_neurons << ", expected >= 0";
+  } else if (edge_neurons > 0 && (epochs != 0 || value_average != "sum")) {
+    out << "edge_neurons needs epochs=0 and value_average=sum (the untrained sum of Gaussians)";
   } else if (failure_patterns < 0) {
     out << "failure_patterns is " << failure_patterns << ", expected >= 0";
   } else if (record_every < 1) {

@@ -110,6 +110,12 @@ struct AutolandConfig {
 
   // Stage 3: the value function.
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
+  /// With epochs=0 and value_average=sum: up to this many negative neurons on the touchdown
+  /// patterns of the target region's far half mirrored beyond its far d_x edge (d_x' = 2 X - d_x),
+  /// weighted -V / D so that V there is about 0, as a crash is worth (AddEdgeCorrection). Why: a
+  /// d_x width is about 1 km, so the touchdown patterns' V = 1 reaches past the edge, and the
+  /// greedy touches down there (docs/autoland.md, "Why it fails"). 0 = off (the default).
+  int edge_neurons = 0;
   /// The target region training aims at: backward exploration starts in it and value iteration
   /// rewards touchdowns in it; "" (default) = task.target_region. Same format as the task's
   /// regions. Evaluation always judges landings by task.target_region, so a region inside it
@@ -304,6 +310,9 @@ struct AutolandConfig {
     a->Visit("edge_landing_reward", &edge_landing_reward,
              "with preferred_touchdown_region: the reward of a landing on the target region's "
              "edge, in [0, 1]");
+    a->Visit("edge_neurons", &edge_neurons,
+             "epochs=0, value_average=sum: negative neurons on touchdowns mirrored beyond the "
+             "target region's far d_x edge, cancelling V there (0 = off)");
     a->Visit("failure_patterns", &failure_patterns,
              "touchdown states outside the target region added with V = 0 (0 = none, the paper)");
     a->Visit("fitter", &fitter, "value function trainer: rprop+, rprop-, irprop+, irprop-, "

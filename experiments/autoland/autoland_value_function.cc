@@ -45,6 +45,54 @@ void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network) {
   network->set_parameters(parameters);
 }
 
+void AddEdgeCorrection(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                       const Eigen::MatrixXd& points, const std::vector<int>& levels,
+                       RbfNetwork* network, nlohmann::json* info) {
+  VFA_THROW_UNLESS(network != nullptr && info != nullptr && network->dim() == 5 &&
+                       static_cast<Eigen::Index>(levels.size()) == points.cols(),
+                   "AddEdgeCorrection(): expected a 5-D network and one level per point");
+  if (config.edge_neurons == 0) return;
+  const double edge = task.options().target_region.upper(dynamics::kDx);
+  const double near = task.options().target_region.lower(dynamics::kDx);
+  std::vector<int> touchdowns;
+  for (Eigen::Index j = 0; j < points.cols(); ++j) {
+    if (levels[j] == 0 && points(dynamics::kDx, j) > 0.5 * (near + edge)) touchdowns.push_back(j);
+  }
+  Rng rng(config.seed ^ 0xed9eULL);  // a seeded subset, as for max_patterns
+  const int count = std::min(config.edge_neurons, static_cast<int>(touchdowns.size()));
+  for (int j = 0; j < count; ++j) {
+    const int pick = j + static_cast<int>(Uniform01(&rng) * (touchdowns.size() - j));
+    std::swap(touchdowns[j], touchdowns[std::min<std::size_t>(pick, touchdowns.size() - 1)]);
+  }
+  Eigen::MatrixXd mirrored(5, count);
+  for (int j = 0; j < count; ++j) {
+    mirrored.col(j) = points.col(touchdowns[j]);
+    mirrored(dynamics::kDx, j) = 2.0 * edge - mirrored(dynamics::kDx, j);
+  }
+  // The correction's neurons, shaped as pattern neurons there would be.
+  RbfNetwork correction(5, network->shape());
+  correction.set_input_scaling(network->input_offset(), network->input_scale());
+  NeuronPlacement placement;
+  placement.count = count;
+  placement.sigma = config.sigma;
+  PlaceNeuronsOnPatterns(placement, mirrored, Eigen::VectorXd::Zero(count), &correction);
+  if (network->shape() == RbfNetwork::Shape::kDiagonal) SetHeightWidths(config, &correction);
+  Eigen::VectorXd before;
+  network->EvaluateBatch(mirrored, &before);
+  const Eigen::VectorXd weights = -before.cwiseQuotient(NeuronDensity(correction, mirrored));
+  for (int j = 0; j < count; ++j) {
+    network->AddNeuron(correction.center(j), correction.sigma(j), weights(j), 0.0);
+  }
+  Eigen::VectorXd after;
+  network->EvaluateBatch(mirrored, &after);
+  *info = {{"neurons", count},
+           {"far_edge_km", edge / 1000.0},
+           {"mean_value_before", count > 0 ? before.mean() : 0.0},
+           {"mean_value_after", count > 0 ? after.mean() : 0.0}};
+  std::fprintf(stderr, "[3/5] edge correction: %d neurons beyond d_x = %g km, mean V there %g -> %g\n",
+               count, edge / 1000.0, count > 0 ? before.mean() : 0.0, count > 0 ? after.mean() : 0.0);
+}
+
 // Terminal failures labelled V = 0 (option failure_patterns): touchdowns (d_h in [-100 m, 0])
 // outside table 1's target region, with the other components uniform in the backward patterns'
 // bounding box (d_x from 0). By the task's definition such a state ends the episode without
@@ -155,6 +203,12 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
   if (config.epochs == 0) {
     // No training: the neurons on the patterns are the value function (theta_i = 0, w_i = the
     // label or the density-weighted label), a sum of Gaussian attractors.
+    nlohmann::json edge_info;
+    if (config.edge_neurons > 0) {
+      std::vector<int> levels(count);
+      for (int j = 0; j < count; ++j) levels[j] = all.steps(index[j]);
+      AddEdgeCorrection(config, task, points, levels, &network, &edge_info);
+    }
     Eigen::VectorXd values;
     network.EvaluateBatch(points, &values);
     if (config.greedy_density_floor() > 0.0) {
@@ -172,6 +226,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
              {"value_weights", config.value_weights},
              {"report", "neurons on patterns, no training"}};
     if (!iteration_info.is_null()) (*info)["value_iteration"] = iteration_info;
+    if (!edge_info.is_null()) (*info)["edge_correction"] = edge_info;
     return network;
   }
   solvers::TrainerSettings settings;

@@ -3,6 +3,8 @@
 // Stage 3 of the autoland pipeline: the value function over the explored patterns (one neuron
 // per pattern with value iteration, or the paper's fitted network), docs/autoland.md.
 
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "autoland/autoland_config.h"
@@ -30,6 +32,16 @@ void AddFailurePatterns(const AutolandConfig& config, const dynamics::AutolandTa
 /// Option distance_width_floor < 1 shrinks the width along d_x the same way, floored at it.
 /// @throws std::invalid_argument unless `network` is a diagonal 5-D network.
 void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network);
+
+/// Option edge_neurons = N > 0: the touchdown patterns (level 0) among `points` whose d_x lies in
+/// the far half of the task's target region, up to N of them (a seeded subset), mirrored beyond
+/// the region's far d_x edge X (d_x' = 2 X - d_x), become neurons with the widths a pattern there
+/// would have and weights -V(z') / D(z'), D their own density, so that V is about 0 at those
+/// touchdowns, which are crashes. `network` is the untrained value function over `points`;
+/// *info gets the count and V's mean there before and after.
+void AddEdgeCorrection(const AutolandConfig& config, const dynamics::AutolandTask& task,
+                       const Eigen::MatrixXd& points, const std::vector<int>& levels,
+                       RbfNetwork* network, nlohmann::json* info);
 
 /// The value function of the keys epochs, neurons, sigma, value_iteration*, value_average ...:
 /// neurons on a seeded subset of `all`, backed up with `forward` (P+) and the task's endings, or

@@ -1,12 +1,16 @@
 // Stage 3 of the autoland pipeline: the widths along d_h and d_x near the ground
-// (height_width_*, distance_width_floor).
+// (height_width_*, distance_width_floor), and the correction beyond the target region's far d_x
+// edge (edge_neurons).
 
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "autoland/autoland_config.h"
 #include "autoland/autoland_value_function.h"
+#include "vfa/dynamics/autoland.h"
 #include "vfa/structure_adaptation.h"
 
 namespace vfa::experiments {
@@ -96,6 +100,74 @@ TEST(HeightWidthsTest, BadKeysAreRejectedNamingThem) {
   config.height_width_offset = -0.1;
   EXPECT_FALSE(config.IsValid(&error));
   EXPECT_NE(error.find("height_width_offset"), std::string::npos) << error;
+}
+
+TEST(EdgeCorrectionTest, CancelsVAtTouchdownsMirroredBeyondTheFarEdge) {
+  // Touchdowns (level 0) at d_x 1.0 km (near half of [0, 3] km: not mirrored) and 2.6 km (far
+  // half: mirrored to 3.4 km), and a flying pattern over the far half (level 4: not mirrored).
+  Eigen::MatrixXd points(5, 3);
+  points << 1000.0, 2600.0, 2800.0,  //
+      -1.0, -0.5, 30.0,              //
+      0.2, 0.25, 0.2,                //
+      75.0, 72.0, 78.0,              //
+      -3.0, -4.0, -5.0;
+  const std::vector<int> levels = {0, 0, 4};
+  const dynamics::AutolandTask task;
+  AutolandConfig config;
+  config.sigma = 0.3;  // wide enough that V at 3.4 km is far from 0 before the correction
+  config.edge_neurons = 10;
+  RbfNetwork network(5, RbfNetwork::Shape::kDiagonal);
+  network.set_input_scaling(Box(points.rowwise().minCoeff(), points.rowwise().maxCoeff()));
+  NeuronPlacement placement;
+  placement.count = 3;
+  placement.sigma = config.sigma;
+  PlaceNeuronsOnPatterns(placement, points, Eigen::VectorXd::Ones(3), &network);
+  SetHeightWidths(config, &network);
+  const RbfNetwork original = network;
+  Eigen::VectorXd mirrored = points.col(1);
+  mirrored(0) = 3400.0;
+  const double before = original.Evaluate(mirrored);
+  ASSERT_GT(before, 0.1);
+
+  nlohmann::json info;
+  AddEdgeCorrection(config, task, points, levels, &network, &info);
+  ASSERT_EQ(network.num_neurons(), 4);
+  EXPECT_EQ(info["neurons"], 1);
+  EXPECT_NEAR(info["mean_value_before"].get<double>(), before, 1e-12);
+  // One correction neuron on the mirrored touchdown, shaped like a pattern neuron there (the
+  // same height widths), weighted so that V there is 0: its own density there is 1.
+  EXPECT_LT((network.center(3) - network.ToFeatureSpace(mirrored)).norm(), 1e-12);
+  EXPECT_EQ(network.sigma(3), network.sigma(1));
+  EXPECT_NEAR(network.weight(3), -before, 1e-12);
+  EXPECT_NEAR(network.Evaluate(mirrored), 0.0, 1e-12);
+  EXPECT_NEAR(info["mean_value_after"].get<double>(), 0.0, 1e-12);
+  // Inside the region V falls too, less the further the touchdown is from the edge.
+  EXPECT_LT(network.Evaluate(points.col(1)), original.Evaluate(points.col(1)));
+  EXPECT_GT(network.Evaluate(points.col(0)) / original.Evaluate(points.col(0)),
+            network.Evaluate(points.col(1)) / original.Evaluate(points.col(1)));
+
+  RbfNetwork unchanged = original;  // edge_neurons = 0: nothing added, no report
+  nlohmann::json none;
+  config.edge_neurons = 0;
+  AddEdgeCorrection(config, task, points, levels, &unchanged, &none);
+  EXPECT_EQ(unchanged.num_neurons(), 3);
+  EXPECT_TRUE(none.is_null());
+  EXPECT_THROW(AddEdgeCorrection(config, task, points, {0, 0}, &unchanged, &none),
+               std::invalid_argument);
+}
+
+TEST(EdgeCorrectionTest, NeedsTheUntrainedSum) {
+  std::string error;
+  AutolandConfig config;
+  config.edge_neurons = 100;
+  EXPECT_TRUE(config.IsValid(&error)) << error;
+  config.value_average = "normalized";
+  EXPECT_FALSE(config.IsValid(&error));
+  EXPECT_NE(error.find("edge_neurons"), std::string::npos) << error;
+  config = AutolandConfig();
+  config.edge_neurons = -1;
+  EXPECT_FALSE(config.IsValid(&error));
+  EXPECT_NE(error.find("edge_neurons"), std::string::npos) << error;
 }
 
 }  // namespace
