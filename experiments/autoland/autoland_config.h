@@ -31,7 +31,11 @@ struct AutolandConfig {
 
   // Stage 1: the projections.
   std::string projection = "learned";      ///< learned | true (the true P+/P-: an ablation).
-  std::string projection_data = "episodes";///< episodes (reference-controller runs) | box.
+  /// box (the default since session 12): states uniform in the start and target regions' hull,
+  /// uniform random actions, no policy | episodes (states along the reference controller's
+  /// landings, learn-projections' data; the default before session 12). The issue allows no
+  /// reference controller anywhere in the default pipeline (docs/autoland.md, "Session 12").
+  std::string projection_data = "box";
   std::string projection_dir;     ///< Load p_plus.txt / p_minus.txt from here instead of training.
   LearnProjectionsConfig projections = DefaultProjections();
 
