@@ -100,6 +100,14 @@ def main():
       f"{b.get('patterns_in_start_region', '-')} inside the start region; value function "
       f"{a.get('neurons', '-')} neurons; stage times [s]: "
       + ", ".join(f"{k} {v:.1f}" for k, v in a.get("seconds", {}).items()) + ".\n")
+    data = a.get("projections", {}).get("data")
+    if data:
+        w("Projection data: " + ("uniform random exploration of the task's regions, no controller "
+                                 "(`projection_data=box`)" if data == "box" else data) + ".\n")
+    cl = a.get("crash_limits", {})
+    missed = [f"{k} {v}" for k, v in cl.items() if k not in ("crashed", "limits") and v]
+    if missed:
+        w(f"Crashes by the target-region limit they miss (`crash_limits`): {', '.join(missed)}.\n")
     d = a.get("draw_selection")
     if d:
         landed = ", ".join(str(x["landed"]) for x in d["draws"])

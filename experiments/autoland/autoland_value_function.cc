@@ -64,6 +64,10 @@ void AddEdgeCorrection(const AutolandConfig& config, const dynamics::AutolandTas
     const int pick = j + static_cast<int>(Uniform01(&rng) * (touchdowns.size() - j));
     std::swap(touchdowns[j], touchdowns[std::min<std::size_t>(pick, touchdowns.size() - 1)]);
   }
+  if (count == 0) {  // no touchdown in the far half: nothing to mirror
+    *info = {{"neurons", 0}, {"far_edge_km", edge / 1000.0}};
+    return;
+  }
   Eigen::MatrixXd mirrored(5, count);
   for (int j = 0; j < count; ++j) {
     mirrored.col(j) = points.col(touchdowns[j]);
@@ -87,10 +91,10 @@ void AddEdgeCorrection(const AutolandConfig& config, const dynamics::AutolandTas
   network->EvaluateBatch(mirrored, &after);
   *info = {{"neurons", count},
            {"far_edge_km", edge / 1000.0},
-           {"mean_value_before", count > 0 ? before.mean() : 0.0},
-           {"mean_value_after", count > 0 ? after.mean() : 0.0}};
+           {"mean_value_before", before.mean()},
+           {"mean_value_after", after.mean()}};
   std::fprintf(stderr, "[3/5] edge correction: %d neurons beyond d_x = %g km, mean V there %g -> %g\n",
-               count, edge / 1000.0, count > 0 ? before.mean() : 0.0, count > 0 ? after.mean() : 0.0);
+               count, edge / 1000.0, before.mean(), after.mean());
 }
 
 // Terminal failures labelled V = 0 (option failure_patterns): touchdowns (d_h in [-100 m, 0])

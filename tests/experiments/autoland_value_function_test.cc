@@ -154,6 +154,10 @@ TEST(EdgeCorrectionTest, CancelsVAtTouchdownsMirroredBeyondTheFarEdge) {
   EXPECT_TRUE(none.is_null());
   EXPECT_THROW(AddEdgeCorrection(config, task, points, {0, 0}, &unchanged, &none),
                std::invalid_argument);
+  config.edge_neurons = 10;  // no touchdown in the far half: nothing added, counted as 0
+  AddEdgeCorrection(config, task, points, {0, 4, 4}, &unchanged, &none);
+  EXPECT_EQ(unchanged.num_neurons(), 3);
+  EXPECT_EQ(none["neurons"], 0);
 }
 
 TEST(EdgeCorrectionTest, NeedsTheUntrainedSum) {
