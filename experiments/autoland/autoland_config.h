@@ -34,7 +34,8 @@ struct AutolandConfig {
   /// box (the default since session 12): states uniform in the start and target regions' hull,
   /// uniform random actions, no policy | episodes (states along the reference controller's
   /// landings, learn-projections' data; the default before session 12). The issue allows no
-  /// reference controller anywhere in the default pipeline (docs/autoland.md, "Session 12").
+  /// reference controller anywhere in the default pipeline (docs/autoland.md, "Projections
+  /// without the reference controller, and where the failures start").
   std::string projection_data = "box";
   std::string projection_dir;     ///< Load p_plus.txt / p_minus.txt from here instead of training.
   LearnProjectionsConfig projections = DefaultProjections();
@@ -118,7 +119,8 @@ struct AutolandConfig {
   /// patterns of the target region's far half mirrored beyond its far d_x edge (d_x' = 2 X - d_x),
   /// weighted -V / D so that V there is about 0, as a crash is worth (AddEdgeCorrection). Why: a
   /// d_x width is about 1 km, so the touchdown patterns' V = 1 reaches past the edge, and the
-  /// greedy touches down there (docs/autoland.md, "Why it fails"). 0 = off (the default).
+  /// greedy touches down there. 0 = off, the default: 1000 landed as many as without it, the far
+  /// touchdowns stayed (docs/autoland.md, "Projections without the reference controller...").
   int edge_neurons = 0;
   /// The target region training aims at: backward exploration starts in it and value iteration
   /// rewards touchdowns in it; "" (default) = task.target_region. Same format as the task's
@@ -152,7 +154,7 @@ struct AutolandConfig {
   /// meant to let V tell a touchdown just inside the target region's far d_x edge from one just
   /// beyond it (the d_x width is about 1 km, a third of the region's 3 km). 1 = off, the
   /// default: 0.25 landed fewer on every training seed tried, with harder touchdowns
-  /// (docs/autoland.md, "Why it fails").
+  /// (docs/autoland.md, "Projections without the reference controller...").
   double distance_width_floor = 1.0;
   /// Trainer iterations per round; 0 (default) = no training: one neuron per pattern with
   /// w = its label is V, a sum of narrow Gaussian attractors (docs/autoland.md: the fitted
