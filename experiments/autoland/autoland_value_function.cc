@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/patterns_csv.h"
+#include "common/seeded_subset.h"
 #include "vfa/assert.h"
 #include "vfa/pattern_value_iteration.h"
 #include "vfa/random.h"
@@ -60,17 +61,15 @@ void AddEdgeCorrection(const AutolandConfig& config, const dynamics::AutolandTas
   }
   Rng rng(config.seed ^ 0xed9eULL);  // a seeded subset, as for max_patterns
   const int count = std::min(config.edge_neurons, static_cast<int>(touchdowns.size()));
-  for (int j = 0; j < count; ++j) {
-    const int pick = j + static_cast<int>(Uniform01(&rng) * (touchdowns.size() - j));
-    std::swap(touchdowns[j], touchdowns[std::min<std::size_t>(pick, touchdowns.size() - 1)]);
-  }
+  const std::vector<int> order =
+      PartialShuffle(static_cast<int>(touchdowns.size()), count, &rng);
   if (count == 0) {  // no touchdown in the far half: nothing to mirror
     *info = {{"neurons", 0}, {"far_edge_km", edge / 1000.0}};
     return;
   }
   Eigen::MatrixXd mirrored(5, count);
   for (int j = 0; j < count; ++j) {
-    mirrored.col(j) = points.col(touchdowns[j]);
+    mirrored.col(j) = points.col(touchdowns[order[j]]);
     mirrored(dynamics::kDx, j) = 2.0 * edge - mirrored(dynamics::kDx, j);
   }
   // The correction's neurons, shaped as pattern neurons there would be.
@@ -139,17 +138,12 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
              {"report", "no patterns: V = 0"}};
     return RbfNetwork(5);
   }
-  // A seeded random subset of max_patterns patterns (partial Fisher-Yates).
-  std::vector<int> index(all.size());
-  for (int j = 0; j < all.size(); ++j) index[j] = j;
+  // A seeded random subset of max_patterns patterns, in pattern order.
   // Untrained (epochs=0), every neuron sits on a pattern of the subset, so it has `neurons`.
   const int count = std::min({all.size(), config.max_patterns,
                               config.epochs == 0 ? config.neurons : all.size()});
   Rng rng(config.seed ^ 0xf17ULL);
-  for (int j = 0; j < count; ++j) {
-    const int pick = j + static_cast<int>(Uniform01(&rng) * (all.size() - j));
-    std::swap(index[j], index[std::min(pick, all.size() - 1)]);
-  }
+  std::vector<int> index = PartialShuffle(all.size(), count, &rng);
   std::sort(index.begin(), index.begin() + count);
   Eigen::MatrixXd points(5, count);
   Eigen::VectorXd targets(count);

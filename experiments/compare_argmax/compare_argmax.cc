@@ -16,6 +16,7 @@
 #include "common/config_archive.h"
 #include "common/output.h"
 #include "common/patterns_csv.h"
+#include "common/seeded_subset.h"
 #include "common/split.h"
 #include "vfa/assert.h"
 #include "vfa/atomic_file.h"
@@ -36,14 +37,8 @@ namespace fs = std::filesystem;
 
 // A seeded uniform subset of `count` of the indices [0, n) (partial Fisher-Yates), in order.
 std::vector<int> SampleIndices(int n, int count, Rng* rng) {
-  std::vector<int> index(n);
-  for (int j = 0; j < n; ++j) index[j] = j;
-  count = std::min(count, n);
-  for (int j = 0; j < count; ++j) {
-    const int pick = j + static_cast<int>(Uniform01(rng) * (n - j));
-    std::swap(index[j], index[std::min(pick, n - 1)]);
-  }
-  index.resize(count);
+  std::vector<int> index = PartialShuffle(n, count, rng);
+  index.resize(std::min(count, n));
   std::sort(index.begin(), index.end());
   return index;
 }

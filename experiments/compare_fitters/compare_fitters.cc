@@ -9,6 +9,7 @@
 #include "common/config_archive.h"
 #include "common/output.h"
 #include "common/patterns_csv.h"
+#include "common/seeded_subset.h"
 #include "common/split.h"
 #include "common/svg_plot.h"
 #include "common/targets.h"
@@ -98,12 +99,7 @@ FitterProblem MakeFitterProblem(const CompareFittersConfig& config) {
                                              << needed);
     // A seeded partial Fisher-Yates shuffle: the first `needed` indices are a uniform random
     // subset in random order; training and held-out patterns are disjoint.
-    std::vector<int> index(all.size());
-    for (int j = 0; j < all.size(); ++j) index[j] = j;
-    for (int j = 0; j < needed; ++j) {
-      const int pick = j + static_cast<int>(Uniform01(&rng) * (all.size() - j));
-      std::swap(index[j], index[std::min(pick, all.size() - 1)]);
-    }
+    std::vector<int> index = PartialShuffle(all.size(), needed, &rng);
     // Each part in file order, so evenly spaced placement spreads over the trajectories as it
     // does in autoland (which sorts its subset).
     std::sort(index.begin(), index.begin() + config.train_points);
