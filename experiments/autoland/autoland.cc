@@ -64,8 +64,8 @@ std::shared_ptr<const Dynamics> FlightPlant(const std::string& which, const Auto
 }
 
 // Trains P+ and P- on box data (projection_data=box) into dir, learn-projections' training setup.
-nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c,
-                                       const dynamics::AutolandTask& task, const std::string& dir) {
+nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const Box& box,
+                                       const std::string& dir) {
   EnsureDirectory(dir);
   const auto model = dynamics::MakeAircraftDynamics(c.integrator);
   TransitionDataset train(5, 2, model->time_step(), model->action_bounds());
@@ -74,8 +74,7 @@ nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c,
   options.num_transitions = c.samples;
   options.seed = c.seed;
   options.actions_per_state = c.actions_per_state;
-  // projection_data=box: states uniform in the start/target hull, uniform actions, no policy.
-  const Box box = StartTargetHull(task);
+  // projection_data=box: states uniform in the box, uniform actions, no policy.
   const ForwardExplorationSummary train_summary = ExploreBox(*model, box, options, &train);
   options.num_transitions = c.test_samples;
   options.seed = c.seed ^ 0x9e3779b97f4a7c15ULL;
@@ -123,7 +122,10 @@ Projections MakeProjections(const AutolandConfig& config, const std::string& out
     nlohmann::json key = {{"projection_data", config.projection_data},
                           {"projections", ConfigToJson(config.projections)}};
     // Box data are drawn from the task's regions, so they are part of what the cache was made of.
-    if (config.projection_data == "box") key["task"] = ConfigToJson(config.task);
+    if (config.projection_data == "box") {
+      key["task"] = ConfigToJson(config.task);
+      if (!config.projection_box.empty()) key["projection_box"] = config.projection_box;
+    }
     const std::string key_path = dir + "/autoland_cache_key.json";
     const bool cached = Exists(dir + "/p_plus.txt") && Exists(dir + "/p_minus.txt") &&
                         Exists(key_path) && ReadJsonFile(key_path) == key;
@@ -134,8 +136,11 @@ Projections MakeProjections(const AutolandConfig& config, const std::string& out
       std::fprintf(stderr, "[1/5] projections: forward exploration (%s) and training P+, P-\n",
                    config.projection_data.c_str());
       if (config.projection_data == "box") {
-        p.info = TrainProjectionsFromBox(config.projections,
-                                         dynamics::AutolandTask(config.task.ToOptions()), dir);
+        const Box box = config.projection_box.empty()
+                            ? StartTargetHull(dynamics::AutolandTask(config.task.ToOptions()))
+                            : AircraftBoxFromPaperString(config.projection_box);
+        p.info = TrainProjectionsFromBox(config.projections, box, dir);
+        p.info["box"] = AircraftBoxToPaperString(box);
       } else {
         const nlohmann::json r = RunLearnProjections(config.projections, dir);
         p.info = {{"data", "episodes of the reference controller (learn-projections)"},

@@ -37,6 +37,10 @@ struct AutolandConfig {
   /// reference controller anywhere in the default pipeline (docs/autoland.md, "Projections
   /// without the reference controller, and where the failures start").
   std::string projection_data = "box";
+  /// projection_data=box: the box the states are drawn from, lo:hi per state in paper units
+  /// like the task's regions. Empty (the default): the hull of table 1's start and target
+  /// regions, widened by 10% (StartTargetHull).
+  std::string projection_box;
   std::string projection_dir;     ///< Load p_plus.txt / p_minus.txt from here instead of training.
   LearnProjectionsConfig projections = DefaultProjections();
 
@@ -226,6 +230,9 @@ struct AutolandConfig {
     a->Visit("projection_data", &projection_data,
              "forward exploration for the learned projections: episodes (along reference-"
              "controller landings, learn-projections) or box (uniform states, random actions)");
+    a->Visit("projection_box", &projection_box,
+             "projection_data=box: the states' box, lo:hi per state in paper units (empty: the "
+             "start/target hull widened by 10%)");
     a->Visit("projection_dir", &projection_dir,
              "load p_plus.txt and p_minus.txt from this directory instead of training");
     SerializeNested(a, "projections", &projections);

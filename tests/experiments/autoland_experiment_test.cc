@@ -157,6 +157,13 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("projection is 'magic'"), std::string::npos) << error;
   c = SmallConfig();
+  c.projection_box = "0:30,0:8";  // two of five entries
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("projection_box: "), std::string::npos) << error;
+  EXPECT_NE(error.find("has 2 entries, expected 5"), std::string::npos) << error;
+  c.projection_box = "-3:33,0:8.8,-14:34,0:880,-390:130";
+  EXPECT_TRUE(c.IsValid(&error)) << error;
+  c = SmallConfig();
   c.fitter = "adam";
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("fitter"), std::string::npos) << error;
