@@ -64,9 +64,10 @@ struct AutolandConfig {
   /// (`integrator`), from training starts: more interaction with the plant, as the paper's
   /// forward exploration has (docs/autoland.md).
   std::string combined_plant = "learned";
-  /// Backward trajectories (restarts from target states). 4000 since session 7 (2000 before):
-  /// the middle of the approach is covered by the fresh ones only (docs/autoland.md).
-  int trajectories = 4000;
+  /// Backward trajectories (restarts from target states). 8000 since session 13 (4000 since
+  /// session 7, 2000 before): with the box projection data the start region's corners near and
+  /// fast starts fly from are covered only by the larger populations (docs/autoland.md).
+  int trajectories = 8000;
   int max_steps_back = 400;       ///< K.
   double gamma = 0.985;           ///< Discount of eq. 2 (0.985^300 = 0.011).
   std::string action_policy = "persistent";  ///< random | persistent | ou.
@@ -108,9 +109,10 @@ struct AutolandConfig {
 
   /// Independent training draws (stages 2 and 3 with seeds DrawSeed(seed, k), draw 0 with
   /// `seed` itself); the draw whose greedy lands most of draw_runs training starts flown on
-  /// draw_plant is kept (SelectDraw, docs/autoland.md). 1 = train once and fly nothing (before
-  /// session 11). 3 since session 11: chosen on validation seed 98 over training seeds 1-10.
-  int draws = 3;
+  /// draw_plant is kept (SelectDraw, docs/autoland.md). 1 = train once and fly nothing (the
+  /// default again since session 13, when 8000 trajectories made one draw cost what three did;
+  /// 3 in sessions 11-12, chosen on validation seed 98 over training seeds 1-10).
+  int draws = 1;
   int draw_runs = 200;            ///< Training starts each draw is judged on (draws > 1).
   /// Where the judging flights fly: learned (the learned P+: no more contact with the plant than
   /// forward exploration's) or simulator (the true simulator, `integrator`, from training

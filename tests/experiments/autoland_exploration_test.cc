@@ -468,8 +468,8 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   // patterns for the clipped backups; random and constant policies: 0 of 500,
   // docs/autoland.md). A regression in any stage (exploration, labels, the backups, the greedy
   // policy) shows as fewer landings than the bound below.
+  // One draw, the default since session 13 (measured again then: 28 and 15 of 30).
   AutolandConfig c = ReducedDefaults(1200, 30);
-  c.draw_runs = 30;  // The default 3 draws, each judged on 30 training starts instead of 200.
   const std::string dir = TempDir("default_pipeline");
   const nlohmann::json r = RunAutoland(c, dir, "");
   std::fprintf(stderr, "default pipeline: %d of 30 landed\n", r["successes"].get<int>());
