@@ -68,6 +68,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "projection is '" << projection << "', expected learned or true";
   } else if (!one_of(projection_data, {"episodes", "box"})) {
     out << "projection_data is '" << projection_data << "', expected episodes or box";
+  } else if (!projection_box.empty() && projection_data != "box") {
+    out << "projection_box needs projection_data=box (the box is where those data are drawn)";
   } else if (!projection_box.empty() &&
              !Validates([this] { AircraftBoxFromPaperString(projection_box); }, &detail)) {
     out << "projection_box: " << detail;

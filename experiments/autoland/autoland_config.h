@@ -39,7 +39,8 @@ struct AutolandConfig {
   std::string projection_data = "box";
   /// projection_data=box: the box the states are drawn from, lo:hi per state in paper units
   /// like the task's regions. Empty (the default): the hull of table 1's start and target
-  /// regions, widened by 10% (StartTargetHull).
+  /// regions, widened by 10% (StartTargetHull). Session 13 measured a box with steeper dives
+  /// (V_h from -390 km/h): fewer landings, harder touchdowns (docs/autoland.md).
   std::string projection_box;
   std::string projection_dir;     ///< Load p_plus.txt / p_minus.txt from here instead of training.
   LearnProjectionsConfig projections = DefaultProjections();
@@ -109,9 +110,9 @@ struct AutolandConfig {
 
   /// Independent training draws (stages 2 and 3 with seeds DrawSeed(seed, k), draw 0 with
   /// `seed` itself); the draw whose greedy lands most of draw_runs training starts flown on
-  /// draw_plant is kept (SelectDraw, docs/autoland.md). 1 = train once and fly nothing (the
-  /// default again since session 13, when 8000 trajectories made one draw cost what three did;
-  /// 3 in sessions 11-12, chosen on validation seed 98 over training seeds 1-10).
+  /// draw_plant is kept (SelectDraw, docs/autoland.md). 1 = train once and fly nothing: the
+  /// default again since session 13, because three draws of 8000 trajectories would take the
+  /// default run past 10 minutes (3 in sessions 11-12, with 4000 trajectories).
   int draws = 1;
   int draw_runs = 200;            ///< Training starts each draw is judged on (draws > 1).
   /// Where the judging flights fly: learned (the learned P+: no more contact with the plant than

@@ -163,6 +163,9 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   EXPECT_NE(error.find("has 2 entries, expected 5"), std::string::npos) << error;
   c.projection_box = "-3:33,0:8.8,-14:34,0:880,-390:130";
   EXPECT_TRUE(c.IsValid(&error)) << error;
+  c.projection_data = "episodes";  // a box those data are not drawn from
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("projection_box needs projection_data=box"), std::string::npos) << error;
   c = SmallConfig();
   c.fitter = "adam";
   EXPECT_FALSE(c.IsValid(&error));
