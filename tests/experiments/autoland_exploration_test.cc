@@ -456,7 +456,7 @@ TEST(AutolandExplorationTest, TheSinkRateMarginKeepsBackwardStatesOffTheBoxLimit
 }
 
 TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
-  // The defaults (backward exploration inside the near box, in restart islands of 400
+  // The defaults (backward exploration inside the near box, in restart islands of 800
   // trajectories, one neuron per pattern with narrower d_h widths near the ground, 12 clipped
   // sweeps of value iteration over the patterns) with the true projections and smaller budgets:
   // 1200 backward trajectories in 3 islands, 30 evaluation runs from eval seed 5. Measured: 28
