@@ -121,7 +121,8 @@ Projections MakeProjections(const AutolandConfig& config, const std::string& out
     dir = out_dir + "/projections";
     nlohmann::json key = {{"projection_data", config.projection_data},
                           {"projections", ConfigToJson(config.projections)}};
-    // Box data are drawn from the task's regions, so they are part of what the cache was made of.
+    // Box data are drawn from the task's regions (or projection_box), so they are part of what
+    // the cache was made of; projection_box only when set, so caches of the hull stay valid.
     if (config.projection_data == "box") {
       key["task"] = ConfigToJson(config.task);
       if (!config.projection_box.empty()) key["projection_box"] = config.projection_box;

@@ -59,14 +59,14 @@ void AddEdgeCorrection(const AutolandConfig& config, const dynamics::AutolandTas
   for (Eigen::Index j = 0; j < points.cols(); ++j) {
     if (levels[j] == 0 && points(dynamics::kDx, j) > 0.5 * (near + edge)) touchdowns.push_back(j);
   }
-  Rng rng(config.seed ^ 0xed9eULL);  // a seeded subset, as for max_patterns
   const int count = std::min(config.edge_neurons, static_cast<int>(touchdowns.size()));
-  const std::vector<int> order =
-      PartialShuffle(static_cast<int>(touchdowns.size()), count, &rng);
   if (count == 0) {  // no touchdown in the far half: nothing to mirror
     *info = {{"neurons", 0}, {"far_edge_km", edge / 1000.0}};
     return;
   }
+  Rng rng(config.seed ^ 0xed9eULL);  // a seeded subset, as for max_patterns
+  const std::vector<int> order =
+      PartialShuffle(static_cast<int>(touchdowns.size()), count, &rng);
   Eigen::MatrixXd mirrored(5, count);
   for (int j = 0; j < count; ++j) {
     mirrored.col(j) = points.col(touchdowns[order[j]]);
