@@ -168,6 +168,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "height_width_floor is " << height_width_floor << ", expected in (0, 1]";
   } else if (!(distance_width_floor > 0 && distance_width_floor <= 1)) {
     out << "distance_width_floor is " << distance_width_floor << ", expected in (0, 1]";
+  } else if (!(sink_width_floor > 0 && sink_width_floor <= 1)) {
+    out << "sink_width_floor is " << sink_width_floor << ", expected in (0, 1]";
   } else if (!(height_width_scale > 0 && std::isfinite(height_width_scale))) {
     out << "height_width_scale is " << height_width_scale << ", expected > 0 km";
   } else if (!(height_width_offset >= 0 && std::isfinite(height_width_offset))) {

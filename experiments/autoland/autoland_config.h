@@ -163,6 +163,12 @@ struct AutolandConfig {
   /// default: 0.25 landed fewer on every training seed tried, with harder touchdowns
   /// (docs/autoland.md, "Projections without the reference controller...").
   double distance_width_floor = 1.0;
+  /// With epochs=0: neuron i's width along V_h shrinks near the ground with the same profile,
+  /// sigma * clamp((h_i + height_width_offset) / height_width_scale, sink_width_floor, 1),
+  /// meant to let V tell a touchdown at -20 km/h from one at -30 km/h (the V_h width is about
+  /// 28 km/h, wider than the target region's 25 km/h). 1 = off, the default
+  /// (docs/autoland.md, "Sink-rate resolution near the ground").
+  double sink_width_floor = 1.0;
   /// Trainer iterations per round; 0 (default) = no training: one neuron per pattern with
   /// w = its label is V, a sum of narrow Gaussian attractors (docs/autoland.md: the fitted
   /// 300-neuron network, epochs=100 neurons=300 sigma=0.08 max_patterns=5000, lands none).
@@ -349,6 +355,9 @@ struct AutolandConfig {
              "epochs=0: d_h width = sigma * (h + offset) / scale, clamped [km]");
     a->Visit("distance_width_floor", &distance_width_floor,
              "epochs=0: smallest fraction of sigma for the width along d_x near the ground, "
+             "same height profile as d_h's (1 = off)");
+    a->Visit("sink_width_floor", &sink_width_floor,
+             "epochs=0: smallest fraction of sigma for the width along V_h near the ground, "
              "same height profile as d_h's (1 = off)");
     a->Visit("epochs", &epochs,
              "trainer iterations per structure-adaptation round (0 = no training: the neurons "

@@ -28,7 +28,7 @@ void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network) {
   VFA_THROW_UNLESS(network != nullptr && network->shape() == RbfNetwork::Shape::kDiagonal &&
                        network->dim() == 5,
                    "SetHeightWidths(): expected a diagonal 5-D network over the aircraft state");
-  constexpr int kDistance = 0, kHeight = 1;  // d_x and d_h, the state's first two components
+  constexpr int kDistance = 0, kHeight = 1, kSinkRate = 4;  // d_x, d_h and V_h in the state
   Eigen::VectorXd parameters = network->parameters();
   const int per_neuron = network->parameters_per_neuron();
   const double offset = 1000.0 * config.height_width_offset;  // km -> m
@@ -42,6 +42,7 @@ void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network) {
     parameters(at + network->dim() + kHeight) *= std::clamp(ratio, config.height_width_floor, 1.0);
     parameters(at + network->dim() + kDistance) *=
         std::clamp(ratio, config.distance_width_floor, 1.0);
+    parameters(at + network->dim() + kSinkRate) *= std::clamp(ratio, config.sink_width_floor, 1.0);
   }
   network->set_parameters(parameters);
 }
@@ -151,9 +152,10 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     points.col(j) = all.states.col(index[j]);
     targets(j) = all.values(index[j]);
   }
-  // The untrained network is diagonal when its widths along d_h or d_x vary (a floor < 1).
+  // The untrained network is diagonal when its widths along d_h, d_x or V_h vary (a floor < 1).
   const bool height_widths =
-      config.epochs == 0 && (config.height_width_floor < 1.0 || config.distance_width_floor < 1.0);
+      config.epochs == 0 && (config.height_width_floor < 1.0 || config.distance_width_floor < 1.0 ||
+                             config.sink_width_floor < 1.0);
   const bool diagonal = config.shape == "diagonal" || height_widths;
   RbfNetwork network(5, diagonal ? RbfNetwork::Shape::kDiagonal : RbfNetwork::Shape::kIsotropic);
   network.set_input_scaling(PatternScalingBox(points));

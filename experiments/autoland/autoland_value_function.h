@@ -29,7 +29,8 @@ void AddFailurePatterns(const AutolandConfig& config, const dynamics::AutolandTa
 /// h_i the height of its centre (d_h in m; the keys in km). The other widths stay sigma. Why: in the pattern box d_h spans 8 km, so sigma
 /// 0.03 is 240 m of altitude, and near the ground, where the flare takes the last ~100 m, V
 /// cannot tell 100 m from touchdown (docs/autoland.md, "Altitude resolution near the ground").
-/// Option distance_width_floor < 1 shrinks the width along d_x the same way, floored at it.
+/// Options distance_width_floor < 1 and sink_width_floor < 1 shrink the widths along d_x and
+/// V_h the same way, each floored at its own key.
 /// @throws std::invalid_argument unless `network` is a diagonal 5-D network.
 void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network);
 

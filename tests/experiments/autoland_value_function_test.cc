@@ -1,5 +1,5 @@
-// Stage 3 of the autoland pipeline: the widths along d_h and d_x near the ground
-// (height_width_*, distance_width_floor), and the correction beyond the target region's far d_x
+// Stage 3 of the autoland pipeline: the widths along d_h, d_x and V_h near the ground
+// (height_width_*, distance_width_floor, sink_width_floor), and the correction beyond the target region's far d_x
 // edge (edge_neurons).
 
 #include <stdexcept>
@@ -51,16 +51,20 @@ TEST(HeightWidthsTest, NarrowTheHeightWidthNearTheGroundOnly) {
     for (int k : {0, 2, 3, 4}) EXPECT_EQ(sigma(k), 0.03) << "neuron " << i << ", dim " << k;
     EXPECT_EQ(network.center(i), OnPatterns(points, RbfNetwork::Shape::kDiagonal).center(i));
   }
-  // The d_x width follows the same profile with its own floor: clamp((h + 0.05) / 1, 0.3, 1).
+  // The d_x and V_h widths follow the same profile, each with its own floor:
+  // clamp((h + 0.05) / 1, 0.3, 1) for d_x and clamp((h + 0.05) / 1, 0.6, 1) for V_h.
   RbfNetwork both = OnPatterns(points, RbfNetwork::Shape::kDiagonal);
   config.distance_width_floor = 0.3;
+  config.sink_width_floor = 0.6;
   SetHeightWidths(config, &both);
   const double expected_distance[] = {0.3 * 0.03, 0.55 * 0.03, 0.03, 0.03};
+  const double expected_sink[] = {0.6 * 0.03, 0.6 * 0.03, 0.03, 0.03};
   for (int i = 0; i < 4; ++i) {
     const Eigen::VectorXd sigma = both.sigma(i);
     EXPECT_NEAR(sigma(0), expected_distance[i], 1e-15) << "neuron " << i;
     EXPECT_NEAR(sigma(1), expected[i], 1e-15) << "neuron " << i;
-    for (int k : {2, 3, 4}) EXPECT_EQ(sigma(k), 0.03) << "neuron " << i << ", dim " << k;
+    EXPECT_NEAR(sigma(4), expected_sink[i], 1e-15) << "neuron " << i;
+    for (int k : {2, 3}) EXPECT_EQ(sigma(k), 0.03) << "neuron " << i << ", dim " << k;
     EXPECT_EQ(both.center(i), OnPatterns(points, RbfNetwork::Shape::kDiagonal).center(i));
   }
   // The defaults (floor 0.05, scale 1 km, offset 0.05 km): 0 km -> 0.05.
@@ -69,12 +73,15 @@ TEST(HeightWidthsTest, NarrowTheHeightWidthNearTheGroundOnly) {
   EXPECT_NEAR(defaults.sigma(0)(1), 0.05 * 0.03, 1e-15);
   EXPECT_NEAR(defaults.sigma(1)(1), 0.55 * 0.03, 1e-15);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(defaults.sigma(i)(0), 0.03);  // distance_width_floor 1
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(defaults.sigma(i)(4), 0.03);  // sink_width_floor 1
   config.height_width_floor = 1.0;  // off: every width stays sigma
   config.distance_width_floor = 1.0;
+  config.sink_width_floor = 1.0;
   RbfNetwork unchanged = OnPatterns(points, RbfNetwork::Shape::kDiagonal);
   SetHeightWidths(config, &unchanged);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(unchanged.sigma(i)(1), 0.03);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(unchanged.sigma(i)(0), 0.03);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(unchanged.sigma(i)(4), 0.03);
 
   RbfNetwork isotropic = OnPatterns(points, RbfNetwork::Shape::kIsotropic);
   EXPECT_THROW(SetHeightWidths(config, &isotropic), std::invalid_argument);
@@ -96,6 +103,10 @@ TEST(HeightWidthsTest, BadKeysAreRejectedNamingThem) {
   config.distance_width_floor = 1.5;
   EXPECT_FALSE(config.IsValid(&error));
   EXPECT_NE(error.find("distance_width_floor"), std::string::npos) << error;
+  config = AutolandConfig();
+  config.sink_width_floor = 0.0;
+  EXPECT_FALSE(config.IsValid(&error));
+  EXPECT_NE(error.find("sink_width_floor is 0, expected in (0, 1]"), std::string::npos) << error;
   config = AutolandConfig();
   config.height_width_offset = -0.1;
   EXPECT_FALSE(config.IsValid(&error));
