@@ -181,6 +181,8 @@ Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task
   // Keeps the backward trajectories off the box's sink-rate limit, where a state P- calls
   // admissible can lie beyond the limit on the true simulator.
   box.lower(dynamics::kVh) += config.backward_vh_margin / 3.6;
+  // The same at the climb-rate limit: zooms that P- finds admissible leave the box forwards.
+  box.upper(dynamics::kVh) -= config.backward_climb_margin / 3.6;
   return box;
 }
 

@@ -85,6 +85,9 @@ struct AutolandConfig {
   /// Backward predecessors must sink slower than the box's limit by this many km/h (0 = the
   /// box itself, the default before session 7; docs/autoland.md).
   double backward_vh_margin = 150.0;
+  /// Backward predecessors must climb slower than the box's V_h limit by this many km/h (0 =
+  /// the box itself, the default; docs/autoland.md, "Zooms").
+  double backward_climb_margin = 0.0;
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
   int backtrack_steps = 1;        ///< On a dead end, back up this many states and explore anew.
@@ -285,6 +288,9 @@ struct AutolandConfig {
              "domain (also P-'s data box)");
     a->Visit("backward_vh_margin", &backward_vh_margin,
              "backward predecessors sink at least this much [km/h] slower than the state box's "
+             "V_h limit (0 = the box)");
+    a->Visit("backward_climb_margin", &backward_climb_margin,
+             "backward predecessors climb at least this much [km/h] slower than the state box's "
              "V_h limit (0 = the box)");
     a->Visit("keep", &keep, "backward trajectories kept: all or start-region (those entering it)");
     a->Visit("retries", &retries,

@@ -455,6 +455,28 @@ TEST(AutolandExplorationTest, TheSinkRateMarginKeepsBackwardStatesOffTheBoxLimit
   EXPECT_NE(error.find("backward_vh_margin is -1"), std::string::npos) << error;
 }
 
+TEST(AutolandExplorationTest, TheClimbRateMarginKeepsBackwardStatesOffTheBoxLimit) {
+  AutolandConfig c = Reduced();
+  c.runs = 1;
+  const double limit = dynamics::AutolandTask().options().state_box.upper(dynamics::kVh);
+  double fastest[2] = {0.0, 0.0};
+  int i = 0;
+  for (double margin : {0.0, 300.0}) {
+    c.backward_climb_margin = margin;
+    fastest[i++] = TrainedPatterns(c, "climb_margin").states.row(dynamics::kVh).maxCoeff();
+  }
+  // Without the margin the trajectories climb within 300 km/h of the limit; with it, not.
+  EXPECT_GT(fastest[0], limit - 300.0 / 3.6);
+  EXPECT_LE(fastest[1], limit - 300.0 / 3.6);
+  std::string error;
+  c.backward_climb_margin = -1.0;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("backward_climb_margin is -1"), std::string::npos) << error;
+  c.backward_climb_margin = 1000.0;  // with the sink-rate margin's 150, no V_h is left
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("backward_climb_margin is 1000"), std::string::npos) << error;
+}
+
 TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   // The defaults (backward exploration inside the near box, in restart islands of 800
   // trajectories, one neuron per pattern with narrower d_h widths near the ground, 12 clipped
