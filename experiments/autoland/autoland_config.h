@@ -168,10 +168,11 @@ struct AutolandConfig {
   double distance_width_floor = 1.0;
   /// With epochs=0: neuron i's width along V_h shrinks near the ground with the same profile,
   /// sigma * clamp((h_i + height_width_offset) / height_width_scale, sink_width_floor, 1),
-  /// meant to let V tell a touchdown at -20 km/h from one at -30 km/h (the V_h width is about
-  /// 28 km/h, wider than the target region's 25 km/h). 1 = off, the default
-  /// (docs/autoland.md, "Sink-rate resolution near the ground").
-  double sink_width_floor = 1.0;
+  /// so V tells a touchdown at -20 km/h from one at -30 km/h (the V_h width is about 28 km/h,
+  /// wider than the target region's 25 km/h). 0.3 (session 14; 1 = off, before) was set before
+  /// it was measured, and kept on validation seed 98 (docs/autoland.md, "Sink-rate resolution
+  /// near the ground").
+  double sink_width_floor = 0.3;
   /// Trainer iterations per round; 0 (default) = no training: one neuron per pattern with
   /// w = its label is V, a sum of narrow Gaussian attractors (docs/autoland.md: the fitted
   /// 300-neuron network, epochs=100 neurons=300 sigma=0.08 max_patterns=5000, lands none).

@@ -490,7 +490,9 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   // patterns for the clipped backups; random and constant policies: 0 of 500,
   // docs/autoland.md). A regression in any stage (exploration, labels, the backups, the greedy
   // policy) shows as fewer landings than the bound below.
-  // One draw, the default since session 13 (measured again then: 28 and 15 of 30).
+  // One draw, the default since session 13 (measured again then: 28 and 15 of 30). With
+  // sink_width_floor=0.3, the default since session 14: 24 and 4 of 30 (narrower V_h widths
+  // leave gaps between this test's few patterns; on validation seed 98 they land more).
   AutolandConfig c = ReducedDefaults(1200, 30);
   const std::string dir = TempDir("default_pipeline");
   const nlohmann::json r = RunAutoland(c, dir, "");

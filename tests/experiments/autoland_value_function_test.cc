@@ -42,6 +42,7 @@ TEST(HeightWidthsTest, NarrowTheHeightWidthNearTheGroundOnly) {
   RbfNetwork network = OnPatterns(points, RbfNetwork::Shape::kDiagonal);
   AutolandConfig config;
   config.height_width_floor = 0.2;  // binding at the ground (the default 0.05 is not)
+  config.sink_width_floor = 1.0;    // only d_h's width varies here
   SetHeightWidths(config, &network);
   // sigma * clamp((h + 0.05) / 1, 0.2, 1): 0 km -> 0.2, 0.5 km -> 0.55, 2 and 8 km -> 1.
   const double expected[] = {0.2 * 0.03, 0.55 * 0.03, 0.03, 0.03};
@@ -67,13 +68,15 @@ TEST(HeightWidthsTest, NarrowTheHeightWidthNearTheGroundOnly) {
     for (int k : {2, 3}) EXPECT_EQ(sigma(k), 0.03) << "neuron " << i << ", dim " << k;
     EXPECT_EQ(both.center(i), OnPatterns(points, RbfNetwork::Shape::kDiagonal).center(i));
   }
-  // The defaults (floor 0.05, scale 1 km, offset 0.05 km): 0 km -> 0.05.
+  // The defaults (floor 0.05, scale 1 km, offset 0.05 km): 0 km -> 0.05 along d_h.
   RbfNetwork defaults = OnPatterns(points, RbfNetwork::Shape::kDiagonal);
   SetHeightWidths(AutolandConfig(), &defaults);
   EXPECT_NEAR(defaults.sigma(0)(1), 0.05 * 0.03, 1e-15);
   EXPECT_NEAR(defaults.sigma(1)(1), 0.55 * 0.03, 1e-15);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(defaults.sigma(i)(0), 0.03);  // distance_width_floor 1
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(defaults.sigma(i)(4), 0.03);  // sink_width_floor 1
+  // sink_width_floor 0.3: 0 km -> 0.3, 0.5 km -> 0.55, 2 and 8 km -> 1.
+  const double expected_default_sink[] = {0.3 * 0.03, 0.55 * 0.03, 0.03, 0.03};
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(defaults.sigma(i)(4), expected_default_sink[i], 1e-15);
   config.height_width_floor = 1.0;  // off: every width stays sigma
   config.distance_width_floor = 1.0;
   config.sink_width_floor = 1.0;
