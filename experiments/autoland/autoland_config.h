@@ -153,8 +153,8 @@ struct AutolandConfig {
   double sigma = 0.03;            ///< Initial width, feature space (the pattern box scaled to [0, 1]^5).
   /// With epochs=0: neuron i's width along d_h is sigma * clamp((h_i + height_width_offset) /
   /// height_width_scale, height_width_floor, 1) for its pattern's height h_i [km], so V resolves
-  /// altitude near the ground (SetHeightWidths; the network is then diagonal). 1 = off, every
-  /// width sigma (isotropic, the paper). 0.05, 1 km and 0.05 km were chosen on the validation
+  /// altitude near the ground (SetHeightWidths; the network is then diagonal). 1 = off; with
+  /// sink_width_floor=1 too, every width is sigma (isotropic, the paper). 0.05, 1 km and 0.05 km were chosen on the validation
   /// seed (docs/autoland.md, "Altitude resolution near the ground").
   double height_width_floor = 0.05;
   double height_width_scale = 1.0;   ///< [km]
@@ -355,7 +355,7 @@ struct AutolandConfig {
     a->Visit("sigma", &sigma, "initial RBF width (feature space, pattern box = [0, 1]^5)");
     a->Visit("height_width_floor", &height_width_floor,
              "epochs=0: smallest fraction of sigma for the width along d_h near the ground "
-             "(1 = off, isotropic)");
+             "(1 = off; isotropic with sink_width_floor=1)");
     a->Visit("height_width_scale", &height_width_scale,
              "epochs=0: height [km] above which the d_h width is sigma");
     a->Visit("height_width_offset", &height_width_offset,
