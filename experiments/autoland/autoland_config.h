@@ -154,8 +154,9 @@ struct AutolandConfig {
   /// With epochs=0: neuron i's width along d_h is sigma * clamp((h_i + height_width_offset) /
   /// height_width_scale, height_width_floor, 1) for its pattern's height h_i [km], so V resolves
   /// altitude near the ground (SetHeightWidths; the network is then diagonal). 1 = off; with
-  /// sink_width_floor=1 too, every width is sigma (isotropic, the paper). 0.05, 1 km and 0.05 km were chosen on the validation
-  /// seed (docs/autoland.md, "Altitude resolution near the ground").
+  /// sink_width_floor=1 too, every width is sigma (isotropic, the paper). 0.05, 1 km and
+  /// 0.05 km were chosen on the validation seed (docs/autoland.md, "Altitude resolution near
+  /// the ground").
   double height_width_floor = 0.05;
   double height_width_scale = 1.0;   ///< [km]
   double height_width_offset = 0.05; ///< [km]
