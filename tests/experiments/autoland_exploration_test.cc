@@ -436,39 +436,28 @@ TEST(AutolandExplorationTest, TheTrainingTargetRegionIsWhereBackwardTrajectories
   EXPECT_NE(error.find("training_target_region"), std::string::npos) << error;
 }
 
-TEST(AutolandExplorationTest, TheSinkRateMarginKeepsBackwardStatesOffTheBoxLimit) {
+TEST(AutolandExplorationTest, TheMarginsKeepBackwardStatesOffBothVhLimits) {
   AutolandConfig c = Reduced();
   c.runs = 1;
-  const double limit = dynamics::AutolandTask().options().state_box.lower(dynamics::kVh);
-  double slowest[2] = {0.0, 0.0};
+  const Box box = dynamics::AutolandTask().options().state_box;
+  const double sink = 150.0 / 3.6, climb = 300.0 / 3.6;  // backward_vh_margin, _climb_margin
+  Eigen::VectorXd vh[2];
   int i = 0;
-  for (double margin : {0.0, 150.0}) {
-    c.backward_vh_margin = margin;
-    slowest[i++] = TrainedPatterns(c, "vh_margin").states.row(dynamics::kVh).minCoeff();
+  for (double scale : {0.0, 1.0}) {
+    c.backward_vh_margin = scale * 150.0;
+    c.backward_climb_margin = scale * 300.0;
+    vh[i++] = TrainedPatterns(c, "vh_margins").states.row(dynamics::kVh).transpose();
   }
-  // Without the margin the trajectories reach within 150 km/h of the limit; with it, not.
-  EXPECT_LT(slowest[0], limit + 150.0 / 3.6);
-  EXPECT_GE(slowest[1], limit + 150.0 / 3.6);
+  // Without the margins the trajectories reach within them of both limits; with them, not.
+  EXPECT_LT(vh[0].minCoeff(), box.lower(dynamics::kVh) + sink);
+  EXPECT_GT(vh[0].maxCoeff(), box.upper(dynamics::kVh) - climb);
+  EXPECT_GE(vh[1].minCoeff(), box.lower(dynamics::kVh) + sink);
+  EXPECT_LE(vh[1].maxCoeff(), box.upper(dynamics::kVh) - climb);
   std::string error;
   c.backward_vh_margin = -1.0;
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("backward_vh_margin is -1"), std::string::npos) << error;
-}
-
-TEST(AutolandExplorationTest, TheClimbRateMarginKeepsBackwardStatesOffTheBoxLimit) {
-  AutolandConfig c = Reduced();
-  c.runs = 1;
-  const double limit = dynamics::AutolandTask().options().state_box.upper(dynamics::kVh);
-  double fastest[2] = {0.0, 0.0};
-  int i = 0;
-  for (double margin : {0.0, 300.0}) {
-    c.backward_climb_margin = margin;
-    fastest[i++] = TrainedPatterns(c, "climb_margin").states.row(dynamics::kVh).maxCoeff();
-  }
-  // Without the margin the trajectories climb within 300 km/h of the limit; with it, not.
-  EXPECT_GT(fastest[0], limit - 300.0 / 3.6);
-  EXPECT_LE(fastest[1], limit - 300.0 / 3.6);
-  std::string error;
+  c.backward_vh_margin = 150.0;
   c.backward_climb_margin = -1.0;
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("backward_climb_margin is -1"), std::string::npos) << error;
