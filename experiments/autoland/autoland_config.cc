@@ -115,7 +115,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "backward_box is '" << backward_box << "', expected task, near, hull or domain";
   } else if (!(backward_vh_margin >= 0.0 && backward_vh_margin < 1080.0)) {
     out << "backward_vh_margin is " << backward_vh_margin << ", expected in [0, 1080) km/h";
-  } else if (!(backward_climb_margin >= 0.0 && backward_vh_margin + backward_climb_margin < 1080.0)) {
+  } else if (!(backward_climb_margin >= 0.0 &&
+               backward_vh_margin + backward_climb_margin < 1080.0)) {
     out << "backward_climb_margin is " << backward_climb_margin
         << ", expected >= 0 km/h with backward_vh_margin + backward_climb_margin < 1080 km/h";
   } else if (!one_of(keep, {"all", "start-region"})) {

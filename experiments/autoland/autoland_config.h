@@ -86,7 +86,8 @@ struct AutolandConfig {
   /// box itself, the default before session 7; docs/autoland.md).
   double backward_vh_margin = 150.0;
   /// Backward predecessors must climb slower than the box's V_h limit by this many km/h (0 =
-  /// the box itself, the default; docs/autoland.md, "Zooms").
+  /// the box itself, the default; docs/autoland.md, "Sink-rate resolution near the ground, and
+  /// zooms": measured worse).
   double backward_climb_margin = 0.0;
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
@@ -172,7 +173,7 @@ struct AutolandConfig {
   /// so V tells a touchdown at -20 km/h from one at -30 km/h (the V_h width is about 28 km/h,
   /// wider than the target region's 25 km/h). 0.3 (session 14; 1 = off, before) was set before
   /// it was measured, and kept on validation seed 98 (docs/autoland.md, "Sink-rate resolution
-  /// near the ground").
+  /// near the ground, and zooms").
   double sink_width_floor = 0.3;
   /// Trainer iterations per round; 0 (default) = no training: one neuron per pattern with
   /// w = its label is V, a sum of narrow Gaussian attractors (docs/autoland.md: the fitted
