@@ -1,6 +1,6 @@
 // Stage 3 of the autoland pipeline: the widths along d_h, d_x and V_h near the ground
-// (height_width_*, distance_width_floor, sink_width_floor), and the correction beyond the target region's far d_x
-// edge (edge_neurons).
+// (height_width_*, distance_width_floor, sink_width_floor), and the correction beyond the target
+// region's far d_x edge (edge_neurons).
 
 #include <stdexcept>
 #include <string>
