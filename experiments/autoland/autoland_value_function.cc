@@ -3,8 +3,10 @@
 #include "autoland/autoland_evaluation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "common/patterns_csv.h"
@@ -24,11 +26,22 @@ Eigen::MatrixXd GridActions(const Box& bounds, int count) {
       .Candidates(bounds, nullptr);
 }
 
+namespace {
+
+// The widths that follow the height profile, each with its own floor (1: it stays sigma). One
+// list, so that SetHeightWidths and the choice of a diagonal network cannot disagree.
+std::array<std::pair<int, double>, 3> HeightProfileFloors(const AutolandConfig& config) {
+  return {{{dynamics::kDh, config.height_width_floor},
+           {dynamics::kDx, config.distance_width_floor},
+           {dynamics::kVh, config.sink_width_floor}}};
+}
+
+}  // namespace
+
 void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network) {
   VFA_THROW_UNLESS(network != nullptr && network->shape() == RbfNetwork::Shape::kDiagonal &&
                        network->dim() == 5,
                    "SetHeightWidths(): expected a diagonal 5-D network over the aircraft state");
-  constexpr int kDistance = 0, kHeight = 1, kSinkRate = 4;  // d_x, d_h and V_h in the state
   Eigen::VectorXd parameters = network->parameters();
   const int per_neuron = network->parameters_per_neuron();
   const double offset = 1000.0 * config.height_width_offset;  // km -> m
@@ -36,13 +49,12 @@ void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network) {
   for (int i = 0; i < network->num_neurons(); ++i) {
     // The neuron's height, back from feature space (u = (z - offset) .* scale).
     const Eigen::Index at = static_cast<Eigen::Index>(i) * per_neuron;  // [mu, sigma, w, theta]
-    const double height = parameters(at + kHeight) / network->input_scale()(kHeight) +
-                          network->input_offset()(kHeight);
+    const double height = parameters(at + dynamics::kDh) / network->input_scale()(dynamics::kDh) +
+                          network->input_offset()(dynamics::kDh);
     const double ratio = (height + offset) / scale;
-    parameters(at + network->dim() + kHeight) *= std::clamp(ratio, config.height_width_floor, 1.0);
-    parameters(at + network->dim() + kDistance) *=
-        std::clamp(ratio, config.distance_width_floor, 1.0);
-    parameters(at + network->dim() + kSinkRate) *= std::clamp(ratio, config.sink_width_floor, 1.0);
+    for (const auto& [dim, floor] : HeightProfileFloors(config)) {
+      parameters(at + network->dim() + dim) *= std::clamp(ratio, floor, 1.0);
+    }
   }
   network->set_parameters(parameters);
 }
@@ -152,10 +164,11 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     points.col(j) = all.states.col(index[j]);
     targets(j) = all.values(index[j]);
   }
-  // The untrained network is diagonal when its widths along d_h, d_x or V_h vary (a floor < 1).
+  // The untrained network is diagonal when a width follows the height profile (a floor < 1).
+  const auto floors = HeightProfileFloors(config);
   const bool height_widths =
-      config.epochs == 0 && (config.height_width_floor < 1.0 || config.distance_width_floor < 1.0 ||
-                             config.sink_width_floor < 1.0);
+      config.epochs == 0 &&
+      std::any_of(floors.begin(), floors.end(), [](const auto& f) { return f.second < 1.0; });
   const bool diagonal = config.shape == "diagonal" || height_widths;
   RbfNetwork network(5, diagonal ? RbfNetwork::Shape::kDiagonal : RbfNetwork::Shape::kIsotropic);
   network.set_input_scaling(PatternScalingBox(points));

@@ -440,12 +440,13 @@ TEST(AutolandExplorationTest, TheMarginsKeepBackwardStatesOffBothVhLimits) {
   AutolandConfig c = Reduced();
   c.runs = 1;
   const Box box = dynamics::AutolandTask().options().state_box;
-  const double sink = 150.0 / 3.6, climb = 300.0 / 3.6;  // backward_vh_margin, _climb_margin
+  const double sink_kmh = 150.0, climb_kmh = 300.0;  // backward_vh_margin, _climb_margin
+  const double sink = sink_kmh / 3.6, climb = climb_kmh / 3.6;
   Eigen::VectorXd vh[2];
   int i = 0;
   for (double scale : {0.0, 1.0}) {
-    c.backward_vh_margin = scale * 150.0;
-    c.backward_climb_margin = scale * 300.0;
+    c.backward_vh_margin = scale * sink_kmh;
+    c.backward_climb_margin = scale * climb_kmh;
     vh[i++] = TrainedPatterns(c, "vh_margins").states.row(dynamics::kVh).transpose();
   }
   // Without the margins the trajectories reach within them of both limits; with them, not.
