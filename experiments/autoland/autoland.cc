@@ -203,8 +203,12 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
   o.bias_horizon = config.bias_horizon;
   // The guide of restarts and biased steps: table 1's start region (the task's definition).
   o.bias_region = task.options().start_region;
-  o.bias_aim = config.bias_aim == "point" ? BackwardExploration::BiasAim::kSampledPoint
-                                          : BackwardExploration::BiasAim::kRegion;
+  o.bias_aim = config.bias_aim == "point"    ? BackwardExploration::BiasAim::kSampledPoint
+               : config.bias_aim == "sparse" ? BackwardExploration::BiasAim::kSparsestCell
+                                             : BackwardExploration::BiasAim::kRegion;
+  o.aim_share = config.aim_share;
+  o.aim_candidates = config.aim_candidates;
+  o.aim_bins = config.aim_bins;
   o.seed = config.seed;
   o.state_box = BackwardBox(config, task, p);
   if (config.keep == "start-region") {

@@ -128,8 +128,13 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "restart_probability and bias_probability must lie in [0, 1]";
   } else if (local_neurons < 0) {
     out << "local_neurons is " << local_neurons << ", expected >= 0";
-  } else if (!one_of(bias_aim, {"region", "point"})) {
-    out << "bias_aim is '" << bias_aim << "', expected region or point";
+  } else if (!one_of(bias_aim, {"region", "point", "sparse"})) {
+    out << "bias_aim is '" << bias_aim << "', expected region, point or sparse";
+  } else if (!(aim_share >= 0 && aim_share <= 1)) {
+    out << "aim_share is " << aim_share << ", expected in [0, 1]";
+  } else if (aim_candidates < 1 || aim_bins < 1 || aim_bins > 16) {
+    out << "aim_candidates is " << aim_candidates << " and aim_bins " << aim_bins
+        << ", expected aim_candidates >= 1 and aim_bins in [1, 16]";
   } else if (bias_horizon < 0) {
     out << "bias_horizon is " << bias_horizon << ", expected >= 0";
   } else if (restart_tournament < 1 || bias_candidates < 1) {

@@ -102,9 +102,15 @@ struct AutolandConfig {
   double bias_probability = 0.4;  ///< Steps that take the predecessor closest to the start region.
   int bias_candidates = 10;
   int bias_horizon = 30;          ///< Biased steps look this many held-action steps further back.
-  /// What biased steps and restarts head for: `region` (table 1's start region as a whole) or
-  /// `point` (a point drawn uniformly in it per trajectory, BackwardExploration::BiasAim).
+  /// What biased steps and restarts head for: `region` (table 1's start region as a whole),
+  /// `point` (a point drawn uniformly in it per trajectory) or `sparse` (of aim_candidates such
+  /// points, the one in the cell of an aim_bins grid over the region with the fewest patterns so
+  /// far); BackwardExploration::BiasAim. With point or sparse, only a share aim_share of the
+  /// trajectories aims at a point, the others at the region (docs/autoland.md, session 15).
   std::string bias_aim = "region";
+  double aim_share = 1.0;
+  int aim_candidates = 16;
+  int aim_bins = 3;
   int record_every = 2;           ///< Keep every k-th backward state as a pattern.
   /// Above record_high_above km of d_h, keep only the states with k % record_high_every == 0
   /// (1 = as record_every): more trajectories for the same number of patterns, thinned only
@@ -316,7 +322,14 @@ struct AutolandConfig {
              "this many further steps back holding the action (0 = the predecessor only)");
     a->Visit("bias_aim", &bias_aim,
              "biased steps and restarts head for the start region (region) or a point drawn in "
-             "it per trajectory (point)");
+             "it per trajectory (point), or of aim_candidates such points the one in the least "
+             "covered cell of an aim_bins grid over it (sparse)");
+    a->Visit("aim_share", &aim_share,
+             "with bias_aim point or sparse, the share of trajectories that aim at a point (the "
+             "others aim at the region)");
+    a->Visit("aim_candidates", &aim_candidates, "bias_aim=sparse: points compared per trajectory");
+    a->Visit("aim_bins", &aim_bins,
+             "bias_aim=sparse: cells per dimension of the grid over the start region");
     a->Visit("record_every", &record_every, "keep every k-th backward state as a pattern");
     a->Visit("record_high_every", &record_high_every,
              "above record_high_above, keep only the backward states k steps from the target "

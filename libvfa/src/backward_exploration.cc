@@ -29,6 +29,42 @@ void DrawUniformAction(const Box& bounds, const Eigen::MatrixXd& set, Rng* rng,
   *action = bounds.Clamp(*action);
 }
 
+constexpr long long kMaxAimCells = 1 << 20;
+
+// The cells of a grid over a box, bins per dimension, numbered in mixed radix; states outside
+// the box fall in the nearest edge cell.
+class RegionGrid {
+ public:
+  RegionGrid(const Box& box, int bins) : box_(box), bins_(bins) {
+    cells_ = box.dim() > 0 ? 1 : 0;
+    for (int i = 0; i < box.dim() && cells_ <= kMaxAimCells; ++i) cells_ *= bins;
+  }
+  long long cells() const { return cells_; }
+  std::size_t Cell(CRef z) const {
+    std::size_t cell = 0;
+    for (int i = 0; i < box_.dim(); ++i) {
+      const double width = std::max(box_.upper(i) - box_.lower(i), 1e-12);
+      const double u = (z(i) - box_.lower(i)) / width * bins_;
+      const int bin = std::clamp(static_cast<int>(std::floor(u)), 0, bins_ - 1);
+      cell = cell * static_cast<std::size_t>(bins_) + static_cast<std::size_t>(bin);
+    }
+    return cell;
+  }
+
+ private:
+  const Box& box_;
+  int bins_;
+  long long cells_ = 0;
+};
+
+// Whether trajectory t aims at a point (kSampledPoint, kSparsestCell) or at the whole region:
+// a draw of its own stream, so aim_share < 1 leaves the aimed trajectories' points unchanged.
+bool AimsAtPoint(const BackwardExploration::Options& o, int t) {
+  if (o.aim_share >= 1.0) return true;
+  Rng share_rng = TrialRng(o.seed, static_cast<std::uint64_t>(t), 0xa1bu);
+  return Uniform01(&share_rng) < o.aim_share;
+}
+
 // Squared distance from z to `aim`, per dimension in units of the box's width.
 double ScaledDistanceSquared(const Box& box, CRef aim, CRef z) {
   double sum = 0.0;
@@ -92,6 +128,11 @@ bool BackwardExploration::Options::IsValid(std::string* error) const {
     out << "bias_horizon is " << bias_horizon << ", expected >= 0";
   } else if (bias_candidates < 1) {
     out << "bias_candidates is " << bias_candidates << ", expected >= 1";
+  } else if (!(aim_share >= 0.0 && aim_share <= 1.0)) {
+    out << "aim_share is " << aim_share << ", expected in [0, 1]";
+  } else if (aim_candidates < 1 || aim_bins < 1) {
+    out << "aim_candidates is " << aim_candidates << " and aim_bins " << aim_bins
+        << ", expected both >= 1";
   } else if (record_every < 1) {
     out << "record_every is " << record_every << ", expected >= 1";
   } else {
@@ -169,15 +210,36 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
   // Patterns inside bias_region per root: how many fresh trajectories the region's coverage
   // descends from (restarts from the states nearest the region let a few founders dominate).
   std::vector<int> bias_patterns_of_root(static_cast<std::size_t>(o.num_trajectories), 0);
+  // kSparsestCell: patterns per grid cell of bias_region, of the trajectories kept so far.
+  const RegionGrid grid(o.bias_region, o.aim_bins);
+  std::vector<int> cell_patterns;
+  if (o.bias_aim == BiasAim::kSparsestCell && o.bias_region.dim() > 0) {
+    VFA_THROW_UNLESS(grid.cells() > 0 && grid.cells() <= kMaxAimCells,
+                     "BackwardExploration::Run(): aim_bins " << o.aim_bins << " over "
+                         << o.bias_region.dim() << " dimensions gives more than " << kMaxAimCells
+                         << " cells");
+    cell_patterns.assign(static_cast<std::size_t>(grid.cells()), 0);
+  }
   Eigen::VectorXd action(dynamics.action_size()), previous(n);
   for (int t = 0; t < o.num_trajectories; ++t) {
     std::seed_seq seeds{static_cast<std::uint32_t>(o.seed), static_cast<std::uint32_t>(o.seed >> 32),
                         static_cast<std::uint32_t>(t)};
     Rng rng(seeds);
     Eigen::VectorXd aim;
-    if (o.bias_aim == BiasAim::kSampledPoint && o.bias_region.dim() > 0) {
+    if (o.bias_aim != BiasAim::kRegion && o.bias_region.dim() > 0 && AimsAtPoint(o, t)) {
       Rng aim_rng = TrialRng(o.seed, static_cast<std::uint64_t>(t), 0xa1au);
-      aim = UniformPoints(o.bias_region, 1, &aim_rng).col(0);
+      if (o.bias_aim == BiasAim::kSampledPoint) {
+        aim = UniformPoints(o.bias_region, 1, &aim_rng).col(0);
+      } else {
+        const Eigen::MatrixXd points = UniformPoints(o.bias_region, o.aim_candidates, &aim_rng);
+        Eigen::Index sparsest = 0;
+        for (Eigen::Index c = 1; c < points.cols(); ++c) {
+          if (cell_patterns[grid.Cell(points.col(c))] < cell_patterns[grid.Cell(points.col(sparsest))]) {
+            sparsest = c;
+          }
+        }
+        aim = points.col(sparsest);
+      }
     }
     auto guide_distance = [&](const Eigen::VectorXd& z) {
       return aim.size() > 0 ? ScaledDistanceSquared(o.bias_region, aim, z)
@@ -317,6 +379,7 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
       if (k % o.record_every != 0) continue;
       if (o.bias_region.dim() > 0 && o.bias_region.Contains(path[i])) {
         ++bias_patterns_of_root[static_cast<std::size_t>(root)];
+        if (!cell_patterns.empty()) ++cell_patterns[grid.Cell(path[i])];
       }
       states.push_back(path[i]);
       values.push_back(std::pow(o.gamma, static_cast<double>(k)));

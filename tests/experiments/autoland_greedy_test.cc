@@ -78,6 +78,15 @@ TEST(AutolandGreedyTest, MakeGreedyChecksTheConfigurationAndHoldsTheAction) {
   config.bias_aim = "centre";
   EXPECT_THAT([&] { MakeGreedy(config, task, model, OneNeuronValue(start)); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("bias_aim is 'centre'")));
+  config.bias_aim = "sparse";
+  config.aim_share = 1.5;
+  EXPECT_THAT([&] { MakeGreedy(config, task, model, OneNeuronValue(start)); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("aim_share is 1.5")));
+  config.aim_share = 0.5;
+  config.aim_bins = 17;
+  EXPECT_THAT([&] { MakeGreedy(config, task, model, OneNeuronValue(start)); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("aim_bins 17")));
+  config.aim_bins = 3;
   // With greedy_hold=3 the greedy decides on V three held steps ahead: the same action as a
   // one-step greedy over HeldActionDynamics(P+, 3), and not always the one-step choice.
   config.bias_aim = "region";

@@ -9,10 +9,14 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace vfa {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 // x+ = x + a (any dimension): P- is x = x+ - a, so labels and geometry are known by hand.
 // Predecessors beyond `no_predecessor_beyond` (first coordinate) do not exist.
@@ -325,6 +329,64 @@ TEST(BackwardExplorationTest, SampledPointAimsSpreadTrajectoriesOverTheBiasRegio
   EXPECT_GT(share, 0.35);
   EXPECT_LT(share, 0.65);
   EXPECT_GT(lowest, 8.5);
+}
+
+TEST(BackwardExplorationTest, SparsestCellAimsEvenOutTheBiasRegionsCoverage) {
+  // The walk of the test above, 30 steps, bias region [10, 20] in 5 cells. Aiming at the region,
+  // the patterns pile up in the first cell; aiming at uniform points, the near cells still get
+  // more (every trajectory crosses them); aiming at the sparsest of 16 points, later trajectories
+  // head for the cells the earlier ones left thin, and the five cells end up nearly even (shares
+  // of the least covered cell, measured: 0.0002, 0.09, 0.20, and 0.13 with aim_share 0.5).
+  ShiftDynamics dynamics(1, -1.0, 1.0);
+  BackwardExploration::Options options;
+  options.num_trajectories = 300;
+  options.max_steps = 30;
+  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
+  options.bias_region = Box(Eigen::VectorXd::Constant(1, 10.0), Eigen::VectorXd::Constant(1, 20.0));
+  options.bias_probability = 1.0;
+  options.aim_bins = 5;
+  auto cells = [&](BackwardExploration::BiasAim aim, double share) {
+    options.bias_aim = aim;
+    options.aim_share = share;
+    LabelledPatterns p;
+    BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
+    Eigen::VectorXd count = Eigen::VectorXd::Zero(5);
+    for (int j = 0; j < p.size(); ++j) {
+      const double x = p.states(0, j);
+      if (x >= 10.0 && x <= 20.0) count(std::min(4, static_cast<int>((x - 10.0) / 2.0))) += 1.0;
+    }
+    return Eigen::VectorXd(count / count.sum());
+  };
+  const Eigen::VectorXd region = cells(BackwardExploration::BiasAim::kRegion, 1.0);
+  const Eigen::VectorXd point = cells(BackwardExploration::BiasAim::kSampledPoint, 1.0);
+  const Eigen::VectorXd sparse = cells(BackwardExploration::BiasAim::kSparsestCell, 1.0);
+  const Eigen::VectorXd half = cells(BackwardExploration::BiasAim::kSparsestCell, 0.5);
+  EXPECT_LT(region.minCoeff(), 0.02);
+  EXPECT_GT(point.minCoeff(), region.minCoeff());
+  EXPECT_GT(sparse.minCoeff(), 1.5 * point.minCoeff());
+  EXPECT_GT(half.minCoeff(), region.minCoeff());
+  EXPECT_LT(half.minCoeff(), sparse.minCoeff());
+  // aim_share = 0: every trajectory aims at the region, the same patterns as kRegion.
+  EXPECT_TRUE(cells(BackwardExploration::BiasAim::kSparsestCell, 0.0).isApprox(region));
+}
+
+TEST(BackwardExplorationTest, SparsestCellRefusesAGridTooLargeAndBadAimOptions) {
+  BackwardExploration::Options options;
+  options.aim_share = 1.5;
+  EXPECT_THAT([&] { BackwardExploration b(options); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("aim_share is 1.5")));
+  options.aim_share = 1.0;
+  options.aim_bins = 0;
+  EXPECT_THAT([&] { BackwardExploration b(options); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("aim_bins 0")));
+  options.aim_bins = 64;  // 64^4 = 2^24 cells
+  options.bias_aim = BackwardExploration::BiasAim::kSparsestCell;
+  options.bias_probability = 1.0;
+  options.bias_region = Box(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Ones(4));
+  ShiftDynamics dynamics(4, -1.0, 1.0);
+  LabelledPatterns p;
+  EXPECT_THAT([&] { BackwardExploration(options).Run(dynamics, AtOrigin(4), nullptr, &p); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("more than 1048576 cells")));
 }
 
 // Fall with |v| <= 1.5, heights >= 0 and the bias region h >= 60: random actions, no retries.

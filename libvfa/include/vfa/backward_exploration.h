@@ -51,8 +51,11 @@ class BackwardExploration {
   enum class ActionPolicy { kRandom, kPersistent, kOrnsteinUhlenbeck };
   /// What the bias and the restarts measure the distance to: the whole bias_region (a state
   /// anywhere inside it is at distance 0), or a point drawn uniformly in it for each trajectory,
-  /// so the trajectories spread over the region instead of entering it where it is nearest.
-  enum class BiasAim { kRegion, kSampledPoint };
+  /// so the trajectories spread over the region instead of entering it where it is nearest, or
+  /// (kSparsestCell) the point, of aim_candidates drawn uniformly in it, whose cell of a grid
+  /// over the region (aim_bins per dimension) holds the fewest patterns so far, so the
+  /// trajectories head for the region's least covered parts (a count-based novelty bonus).
+  enum class BiasAim { kRegion, kSampledPoint, kSparsestCell };
 
   struct Options {
     int num_trajectories = 200;  ///< Restarts: trajectories started from target states.
@@ -102,6 +105,11 @@ class BackwardExploration {
     /// width, to trajectory t's point, drawn from its own random stream). Without a bias_region
     /// there is nothing to aim at and the option has no effect.
     BiasAim bias_aim = BiasAim::kRegion;
+    /// With kSampledPoint or kSparsestCell, the share of trajectories that aim at a point; the
+    /// others aim at the region as a whole (kRegion), so a dense tube and spread coverage mix.
+    double aim_share = 1.0;
+    int aim_candidates = 16;  ///< kSparsestCell: points compared per trajectory, >= 1.
+    int aim_bins = 3;         ///< kSparsestCell: grid cells per dimension of bias_region, >= 1.
     /// Restarts from labelled states (eq. 2: "or to states from which the value is already
     /// known"; off by default): with this probability a trajectory starts from a state z of an
     /// earlier kept trajectory, labelled gamma^k, instead of a target, and continues with
