@@ -160,9 +160,11 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
   std::sort(index.begin(), index.begin() + count);
   Eigen::MatrixXd points(5, count);
   Eigen::VectorXd targets(count);
+  std::vector<int> levels(count);  // Steps to the target, for the backups and the edge neurons.
   for (int j = 0; j < count; ++j) {
     points.col(j) = all.states.col(index[j]);
     targets(j) = all.values(index[j]);
+    levels[j] = all.steps(index[j]);
   }
   // The untrained network is diagonal when a width follows the height profile (a floor < 1).
   const auto floors = HeightProfileFloors(config);
@@ -189,8 +191,6 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     vi.density_floor = config.value_floor;
     const Eigen::MatrixXd actions =
         GridActions(forward->action_bounds(), config.value_iteration_actions);
-    std::vector<int> levels(count);
-    for (int j = 0; j < count; ++j) levels[j] = all.steps(index[j]);
     const TerminalTest terminal = TaskEndings(task, ConfiguredLandingReward(config));
     Eigen::VectorXd values = targets;
     const PatternValueIteration::Summary s =
@@ -218,8 +218,6 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     // label or the density-weighted label), a sum of Gaussian attractors.
     nlohmann::json edge_info;
     if (config.edge_neurons > 0) {
-      std::vector<int> levels(count);
-      for (int j = 0; j < count; ++j) levels[j] = all.steps(index[j]);
       AddEdgeCorrection(config, task, points, levels, &network, &edge_info);
     }
     Eigen::VectorXd values;
