@@ -113,12 +113,10 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "persistence is " << persistence << ", expected in [0, 1]";
   } else if (!one_of(backward_box, {"task", "near", "hull", "domain"})) {
     out << "backward_box is '" << backward_box << "', expected task, near, hull or domain";
-  } else if (!(backward_vh_margin >= 0.0 && backward_vh_margin < 1080.0)) {
-    out << "backward_vh_margin is " << backward_vh_margin << ", expected in [0, 1080) km/h";
-  } else if (!(backward_climb_margin >= 0.0 &&
-               backward_vh_margin + backward_climb_margin < 1080.0)) {
-    out << "backward_climb_margin is " << backward_climb_margin
-        << ", expected >= 0 km/h with backward_vh_margin + backward_climb_margin < 1080 km/h";
+  } else if (!(backward_vh_margin >= 0.0 && std::isfinite(backward_vh_margin))) {
+    out << "backward_vh_margin is " << backward_vh_margin << ", expected >= 0 km/h";
+  } else if (!(backward_climb_margin >= 0.0 && std::isfinite(backward_climb_margin))) {
+    out << "backward_climb_margin is " << backward_climb_margin << ", expected >= 0 km/h";
   } else if (!one_of(keep, {"all", "start-region"})) {
     out << "keep is '" << keep << "', expected all or start-region";
   } else if (retries < 0 || backtrack_steps < 0 || max_backtracks < 0) {
@@ -189,6 +187,13 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "sigma and insert_sigma must be > 0";
   } else if (!task.IsValid(&detail)) {
     out << "task." << detail;
+  } else if (const double vh_range = 3.6 * (task.ToOptions().state_box.upper(dynamics::kVh) -
+                                            task.ToOptions().state_box.lower(dynamics::kVh));
+             !(backward_vh_margin + backward_climb_margin < vh_range)) {
+    // The margins narrow the backward box's V_h range from both ends; none may be left.
+    out << "backward_vh_margin " << backward_vh_margin << " + backward_climb_margin "
+        << backward_climb_margin << " km/h leaves no V_h in task.state_box's " << vh_range
+        << " km/h";
   } else if (!Validates([this] { TrainingTaskOptions(*this); }, &detail)) {
     out << "training_target_region: " << detail;
   } else if (!(edge_landing_reward >= 0 && edge_landing_reward <= 1)) {

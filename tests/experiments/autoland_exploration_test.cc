@@ -464,7 +464,17 @@ TEST(AutolandExplorationTest, TheMarginsKeepBackwardStatesOffBothVhLimits) {
   EXPECT_NE(error.find("backward_climb_margin is -1"), std::string::npos) << error;
   c.backward_climb_margin = 1000.0;  // with the sink-rate margin's 150, no V_h is left
   EXPECT_FALSE(c.IsValid(&error));
-  EXPECT_NE(error.find("backward_climb_margin is 1000"), std::string::npos) << error;
+  EXPECT_NE(error.find("backward_vh_margin 150 + backward_climb_margin 1000 km/h leaves no V_h "
+                       "in task.state_box's 1080 km/h"),
+            std::string::npos)
+      << error;
+  // The bound is the configured box's range: a box of -250:250 km/h leaves none for 150 + 450,
+  // which the default box (-540:540) allows.
+  c.backward_climb_margin = 450.0;
+  EXPECT_TRUE(c.IsValid(&error)) << error;
+  c.task.state_box = "0:40,-1000:12,-45:45,0:1260,-250:250";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("leaves no V_h in task.state_box's 500 km/h"), std::string::npos) << error;
 }
 
 TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
