@@ -293,6 +293,17 @@ TEST(BackwardExplorationTest, BiasSteersTrajectoriesToTheBiasRegion) {
   }
 }
 
+// Random actions, every step biased towards the bias region [10, 20] (for ShiftDynamics(1)).
+BackwardExploration::Options WalkIntoTenToTwenty(int trajectories, int max_steps) {
+  BackwardExploration::Options options;
+  options.num_trajectories = trajectories;
+  options.max_steps = max_steps;
+  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
+  options.bias_region = Box(Eigen::VectorXd::Constant(1, 10.0), Eigen::VectorXd::Constant(1, 20.0));
+  options.bias_probability = 1.0;
+  return options;
+}
+
 TEST(BackwardExplorationTest, SampledPointAimsSpreadTrajectoriesOverTheBiasRegion) {
   // 1-D, a in [-1, 1], x = -sum a, bias towards [10, 20] at every step for 25 steps. Aiming at
   // the region, a trajectory enters at 10 (after ~12 steps: the best of 10 uniform candidates
@@ -301,12 +312,7 @@ TEST(BackwardExplorationTest, SampledPointAimsSpreadTrajectoriesOverTheBiasRegio
   // point drawn uniformly in [10, 20] (reachable in 25 steps), it ends near its point:
   // about half above 15.
   ShiftDynamics dynamics(1, -1.0, 1.0);
-  BackwardExploration::Options options;
-  options.num_trajectories = 200;
-  options.max_steps = 25;
-  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
-  options.bias_region = Box(Eigen::VectorXd::Constant(1, 10.0), Eigen::VectorXd::Constant(1, 20.0));
-  options.bias_probability = 1.0;
+  BackwardExploration::Options options = WalkIntoTenToTwenty(200, 25);
   auto share_above_15 = [&](BackwardExploration::BiasAim aim, double* lowest) {
     options.bias_aim = aim;
     LabelledPatterns p;
@@ -338,12 +344,7 @@ TEST(BackwardExplorationTest, SparsestCellAimsEvenOutTheBiasRegionsCoverage) {
   // head for the cells the earlier ones left thin, and the five cells end up nearly even (shares
   // of the least covered cell, measured: 0.0002, 0.09, 0.20, and 0.13 with aim_share 0.5).
   ShiftDynamics dynamics(1, -1.0, 1.0);
-  BackwardExploration::Options options;
-  options.num_trajectories = 300;
-  options.max_steps = 30;
-  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
-  options.bias_region = Box(Eigen::VectorXd::Constant(1, 10.0), Eigen::VectorXd::Constant(1, 20.0));
-  options.bias_probability = 1.0;
+  BackwardExploration::Options options = WalkIntoTenToTwenty(300, 30);
   options.aim_bins = 5;
   auto cells = [&](BackwardExploration::BiasAim aim, double share) {
     options.bias_aim = aim;
