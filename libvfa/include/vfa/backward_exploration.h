@@ -101,9 +101,11 @@ class BackwardExploration {
     /// early at an inadmissible state; 0 = the predecessor itself). Lets the bias see effects that
     /// take several steps (a vertical speed changes the height only a step later).
     int bias_horizon = 0;
-    /// kRegion (default) or kSampledPoint (distances per dimension in units of the region's
-    /// width, to trajectory t's point, drawn from its own random stream). Without a bias_region
-    /// there is nothing to aim at and the option has no effect.
+    /// kRegion (default), kSampledPoint or kSparsestCell (distances per dimension in units of
+    /// the region's width, to trajectory t's point, drawn from its own random stream; for
+    /// kSparsestCell the cell counts also depend on the earlier trajectories). Without a
+    /// bias_region there is nothing to aim at and the option has no effect. @throws (Run) if
+    /// kSparsestCell's grid has more than 2^20 cells.
     BiasAim bias_aim = BiasAim::kRegion;
     /// With kSampledPoint or kSparsestCell, the share of trajectories that aim at a point; the
     /// others aim at the region as a whole (kRegion), so a dense tube and spread coverage mix.
