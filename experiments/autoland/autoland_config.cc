@@ -187,8 +187,11 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "sigma and insert_sigma must be > 0";
   } else if (!task.IsValid(&detail)) {
     out << "task." << detail;
-  } else if (const double vh_range = 3.6 * (task.ToOptions().state_box.upper(dynamics::kVh) -
-                                            task.ToOptions().state_box.lower(dynamics::kVh));
+  } else if (const double vh_range =
+                 [this] {
+                   const Box box = task.ToOptions().state_box;
+                   return 3.6 * (box.upper(dynamics::kVh) - box.lower(dynamics::kVh));
+                 }();
              !(backward_vh_margin + backward_climb_margin < vh_range)) {
     // The margins narrow the backward box's V_h range from both ends; none may be left.
     out << "backward_vh_margin " << backward_vh_margin << " + backward_climb_margin "

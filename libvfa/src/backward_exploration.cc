@@ -233,8 +233,11 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
       } else {
         const Eigen::MatrixXd points = UniformPoints(o.bias_region, o.aim_candidates, &aim_rng);
         Eigen::Index sparsest = 0;
+        int fewest = cell_patterns[grid.Cell(points.col(0))];
         for (Eigen::Index c = 1; c < points.cols(); ++c) {
-          if (cell_patterns[grid.Cell(points.col(c))] < cell_patterns[grid.Cell(points.col(sparsest))]) {
+          const int count = cell_patterns[grid.Cell(points.col(c))];
+          if (count < fewest) {
+            fewest = count;
             sparsest = c;
           }
         }
