@@ -325,10 +325,18 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   nlohmann::json results_combined, draw_info;
   LabelledPatterns patterns;
   std::shared_ptr<RbfNetwork> value_function;
+  // Every draw's value function under draw_combine=max, else value_function alone.
+  std::vector<std::shared_ptr<const RbfNetwork>> value_functions;
+  const int kept_draws = config.draws > 1 && config.draw_combine == "max" ? config.draws : 1;
   if (!load_dir.empty()) {
     std::fprintf(stderr, "[2/5] [3/5] loading %s/value_function.txt\n", load_dir.c_str());
     value_function = std::make_shared<RbfNetwork>(RbfNetwork::Load(load_dir + "/value_function.txt"));
     fit_info = {{"source", load_dir}, {"neurons", value_function->num_neurons()}};
+    value_functions.push_back(value_function);
+    for (int k = 1; k < kept_draws; ++k) {
+      value_functions.push_back(std::make_shared<RbfNetwork>(
+          RbfNetwork::Load(load_dir + "/" + DrawValueFunctionFile(k))));
+    }
   } else {
     // Stages 2 and 3 with one seed: a training draw (option draws trains several).
     const TrainDraw train = [&](std::uint64_t seed) {
@@ -370,10 +378,16 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
       return draw;
     };
     double flight_seconds = 0.0;
-    TrainingDraw chosen = SelectDraw(config, task, projections.forward,
-                                     *FlightPlant(config.draw_plant, config, projections), train,
-                                     &draw_info, &flight_seconds);
-    if (!draw_info.is_null()) seconds["draw_selection"] = flight_seconds;
+    TrainingDraw chosen;
+    if (kept_draws > 1) {
+      value_functions = TrainAllDraws(config, train, &chosen, &draw_info);
+    } else {
+      chosen = SelectDraw(config, task, projections.forward,
+                          *FlightPlant(config.draw_plant, config, projections), train, &draw_info,
+                          &flight_seconds);
+      value_functions = {chosen.value_function};
+    }
+    if (!draw_info.is_null() && kept_draws == 1) seconds["draw_selection"] = flight_seconds;
     patterns = std::move(chosen.patterns);
     value_function = std::move(chosen.value_function);
     backward_info = std::move(chosen.backward_info);
@@ -381,7 +395,9 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     results_combined = std::move(chosen.combined_info);
     WriteFileAtomically(out_dir + "/patterns.csv", PatternsCsv(patterns));
   }
-  value_function->Save(out_dir + "/value_function.txt");
+  for (int k = 0; k < kept_draws; ++k) {
+    value_functions[k]->Save(out_dir + "/" + DrawValueFunctionFile(k));
+  }
 
   t0 = Clock::now();
   std::fprintf(stderr, "[4/5] [5/5] greedy policy (argmax %s, %s P+) on the true simulator (%s), "
@@ -391,7 +407,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
       dynamics::MakeAircraftDynamics(config.integrator);
   const std::vector<Eigen::VectorXd> starts = EvaluationStarts(task, config.runs, config.eval_seed);
   const std::unique_ptr<GreedyController> greedy =
-      MakeGreedy(config, task, projections.forward, value_function);
+      MakeGreedy(config, task, projections.forward, value_functions);
   const std::vector<dynamics::AutolandEpisode> episodes =
       FlyEpisodes(*truth, task, *greedy, starts, config.eval_seed, config.threads, config.traces,
                   "greedy");
@@ -415,7 +431,11 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   if (!results_combined.is_null()) results["combined_exploration"] = results_combined;
   if (!draw_info.is_null()) results["draw_selection"] = draw_info;
   results["value_function"] = fit_info;
-  results["neurons"] = value_function->num_neurons();
+  int neurons = 0;
+  for (const auto& v : value_functions) neurons += v->num_neurons();
+  results["neurons"] = neurons;  // Of every draw the greedy reads (draw_combine=max).
+  // The figures show draw 0's value function, not the maximum the greedy reads.
+  if (kept_draws > 1) results["figures_value_function"] = "draw 0";
   results["patterns"] = fit_info.value("patterns", 0);
   results["argmax"] = config.argmax;
   results["projection"] = config.projection;

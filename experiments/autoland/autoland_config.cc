@@ -90,6 +90,11 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "draws is " << draws << " and draw_runs " << draw_runs << ", expected >= 1";
   } else if (!one_of(draw_plant, {"learned", "simulator"})) {
     out << "draw_plant is '" << draw_plant << "', expected learned or simulator";
+  } else if (!one_of(draw_combine, {"best", "max"})) {
+    out << "draw_combine is '" << draw_combine << "', expected best or max";
+  } else if (draw_combine == "max" && value_average != "sum") {
+    out << "draw_combine=max needs value_average=sum (the greedy takes the maximum of the draws' "
+           "plain sums)";
   } else if (!one_of(combined_label, {"landed", "visited"})) {
     out << "combined_label is '" << combined_label << "', expected landed or visited";
   } else if (combined_label == "visited" && (epochs != 0 || value_iteration < 1)) {

@@ -129,6 +129,11 @@ struct AutolandConfig {
   /// forward exploration's) or simulator (the true simulator, `integrator`, from training
   /// starts: plant contact beyond the paper's, reported as such).
   std::string draw_plant = "learned";
+  /// What the draws make (draws > 1): best (keep the draw whose greedy lands most judging
+  /// flights, SelectDraw) or max (keep them all, V(z) = max_k V_k(z), and fly no judging
+  /// flights: the greedy switches to whichever draw's value function promises most at each
+  /// step; docs/autoland.md, session 16).
+  std::string draw_combine = "best";
 
   // Stage 3: the value function.
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
@@ -344,6 +349,9 @@ struct AutolandConfig {
     a->Visit("draw_plant", &draw_plant,
              "draws > 1: the judging flights fly on the learned P+ (learned) or on the true "
              "simulator (simulator: plant contact)");
+    a->Visit("draw_combine", &draw_combine,
+             "draws > 1: best (keep the draw that lands most judging flights) or max (keep all, "
+             "V = the maximum of the draws' value functions)");
     a->Visit("training_target_region", &training_target_region,
              "target region of backward exploration and value iteration's reward, as "
              "task.target_region (\"\" = task.target_region; evaluation always uses the task's)");

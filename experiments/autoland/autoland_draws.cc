@@ -79,4 +79,35 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   return best;
 }
 
+std::vector<std::shared_ptr<const RbfNetwork>> TrainAllDraws(const AutolandConfig& config,
+                                                             const TrainDraw& train,
+                                                             TrainingDraw* first,
+                                                             nlohmann::json* info) {
+  VFA_THROW_UNLESS(train && first != nullptr && info != nullptr, "TrainAllDraws(): null argument");
+  VFA_THROW_UNLESS(config.draws >= 2,
+                   "TrainAllDraws(): draws is " << config.draws << ", expected >= 2");
+  std::vector<std::shared_ptr<const RbfNetwork>> value_functions;
+  nlohmann::json draws = nlohmann::json::array();
+  for (int k = 0; k < config.draws; ++k) {
+    TrainingDraw draw = train(DrawSeed(config.seed, k));
+    draw.seed = DrawSeed(config.seed, k);
+    VFA_THROW_UNLESS(draw.value_function != nullptr,
+                     "TrainAllDraws(): draw " << k << " has no value function");
+    std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu): %d patterns, %d neurons\n", k + 1,
+                 config.draws, static_cast<unsigned long long>(draw.seed), draw.patterns.size(),
+                 draw.value_function->num_neurons());
+    draws.push_back({{"seed", draw.seed}, {"patterns", draw.patterns.size()},
+                     {"neurons", draw.value_function->num_neurons()}});
+    value_functions.push_back(draw.value_function);
+    if (k == 0) *first = std::move(draw);
+  }
+  *info = {{"draws", draws}, {"combine", "max"}};
+  return value_functions;
+}
+
+std::string DrawValueFunctionFile(int k) {
+  VFA_THROW_UNLESS(k >= 0, "DrawValueFunctionFile(): draw index is " << k << ", expected >= 0");
+  return k == 0 ? "value_function.txt" : "value_function_draw" + std::to_string(k) + ".txt";
+}
+
 }  // namespace vfa::experiments

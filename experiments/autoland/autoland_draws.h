@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -58,5 +59,20 @@ std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& t
 TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTask& task,
                         const std::shared_ptr<const Dynamics>& forward, const Dynamics& plant,
                         const TrainDraw& train, nlohmann::json* info, double* flight_seconds);
+
+/// draw_combine=max: trains config.draws draws, draw k with DrawSeed(config.seed, k), and flies
+/// nothing. Returns every draw's value function, draw 0's first; draw 0 itself (patterns, infos)
+/// goes to *first, and the others' patterns are dropped once counted. *info gets, per draw, its
+/// seed, patterns and neurons, and "combine": "max".
+/// @throws std::invalid_argument on a null callback or output, draws < 2, or a draw without a
+/// value function.
+std::vector<std::shared_ptr<const RbfNetwork>> TrainAllDraws(const AutolandConfig& config,
+                                                             const TrainDraw& train,
+                                                             TrainingDraw* first,
+                                                             nlohmann::json* info);
+
+/// The file draw k's value function is saved in under draw_combine=max: value_function.txt for
+/// draw 0 (as with one draw), value_function_draw<k>.txt for the others.
+std::string DrawValueFunctionFile(int k);
 
 }  // namespace vfa::experiments

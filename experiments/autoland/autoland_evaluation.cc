@@ -61,6 +61,43 @@ class NormalizedProjectedValue final : public ActionValue {
   double floor_;
 };
 
+// q(a) = max_k q_k(a): the greedy over several value functions (draw_combine=max). The
+// gradient is the largest member's, which is q's wherever the maximum is unique.
+class MaxActionValue final : public ActionValue {
+ public:
+  explicit MaxActionValue(std::vector<const ActionValue*> members) : members_(std::move(members)) {}
+  const Box& action_bounds() const override { return members_.front()->action_bounds(); }
+
+ private:
+  void DoValues(const Eigen::MatrixXd& actions, Eigen::VectorXd* values) const override {
+    members_.front()->Values(actions, values);
+    Eigen::VectorXd other;
+    for (std::size_t k = 1; k < members_.size(); ++k) {
+      members_[k]->Values(actions, &other);
+      *values = values->cwiseMax(other);
+    }
+  }
+  bool DoHasGradient() const override {
+    return std::all_of(members_.begin(), members_.end(),
+                       [](const ActionValue* m) { return m->has_gradient(); });
+  }
+  bool DoValueAndGradient(CRef action, double* value, Eigen::VectorXd* gradient) const override {
+    *value = kUndefined;
+    bool any = false;
+    Eigen::VectorXd g;
+    for (const ActionValue* m : members_) {
+      double v = kUndefined;
+      if (m->ValueAndGradient(action, &v, &g) && (!any || v > *value)) {
+        *value = v;
+        *gradient = g;
+        any = true;
+      }
+    }
+    return any;
+  }
+  std::vector<const ActionValue*> members_;
+};
+
 }  // namespace
 
 GreedyController::GreedyController(std::shared_ptr<const Dynamics> projection,
@@ -93,6 +130,16 @@ void GreedyController::set_terminal(TerminalTest terminal, double gamma) {
   gamma_ = gamma;
 }
 
+void GreedyController::AddValueFunction(std::shared_ptr<const RbfNetwork> value_function) {
+  VFA_THROW_UNLESS(value_function != nullptr, "GreedyController::AddValueFunction(): null network");
+  VFA_THROW_UNLESS(density_floor_ == 0.0, "GreedyController::AddValueFunction(): not available "
+                                          "with a density floor (value_average=normalized)");
+  VFA_THROW_UNLESS(value_function->dim() == projection_->state_size(),
+                   "GreedyController::AddValueFunction(): the value function has dimension "
+                       << value_function->dim() << ", the state has " << projection_->state_size());
+  more_value_functions_.push_back(std::move(value_function));
+}
+
 void GreedyController::Reset() {
   has_previous_ = false;
   failed_decisions_ = 0;
@@ -105,31 +152,58 @@ std::unique_ptr<dynamics::AircraftController> GreedyController::Clone() const {
   copy->density_floor_ = density_floor_;
   copy->terminal_ = terminal_;
   copy->gamma_ = gamma_;
+  copy->more_value_functions_ = more_value_functions_;
   return copy;
 }
 
 void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::VectorXd* action) {
   const Box& bounds = action_bounds();
   if (!has_previous_) previous_ = 0.5 * (bounds.lower + bounds.upper);
+  // Networks this large are evaluated through LocalRbfNetwork over the successors' region.
+  auto large = [&](const RbfNetwork& network) {
+    return local_neurons_ > 0 && network.num_neurons() >= local_neurons_;
+  };
+  Box region;
+  const bool has_region =
+      (large(*value_function_) ||
+       std::any_of(more_value_functions_.begin(), more_value_functions_.end(),
+                   [&](const std::shared_ptr<const RbfNetwork>& v) { return large(*v); })) &&
+      SuccessorRegion(*projection_, state, &region);
+  auto use_local = [&](const RbfNetwork& network) { return has_region && large(network); };
   ProjectedValue q(*projection_, *value_function_, state);
   if (terminal_) q.set_terminal(terminal_, gamma_);
   RbfNetwork local(value_function_->dim()), local_density(value_function_->dim());
   std::unique_ptr<ProjectedValue> mass;
   if (density_ != nullptr) mass = std::make_unique<ProjectedValue>(*projection_, *density_, state);
-  if (local_neurons_ > 0 && value_function_->num_neurons() >= local_neurons_) {
-    Box region;
-    if (SuccessorRegion(*projection_, state, &region)) {
-      local = LocalRbfNetwork(*value_function_, region);
-      q.set_local(&local, region);
-      if (mass != nullptr) {
-        local_density = LocalRbfNetwork(*density_, region);
-        mass->set_local(&local_density, region);
-      }
+  if (use_local(*value_function_)) {
+    local = LocalRbfNetwork(*value_function_, region);
+    q.set_local(&local, region);
+    if (mass != nullptr) {
+      local_density = LocalRbfNetwork(*density_, region);
+      mass->set_local(&local_density, region);
     }
   }
   std::unique_ptr<NormalizedProjectedValue> normalized;
   if (mass != nullptr) normalized = std::make_unique<NormalizedProjectedValue>(q, *mass, density_floor_);
-  const ActionValue& value = normalized ? static_cast<const ActionValue&>(*normalized) : q;
+  // The other value functions (draw_combine=max), each with its own local network.
+  std::vector<std::unique_ptr<ProjectedValue>> more_q;
+  std::vector<RbfNetwork> more_local(more_value_functions_.size(), RbfNetwork(value_function_->dim()));
+  std::vector<const ActionValue*> members = {&q};
+  for (std::size_t k = 0; k < more_value_functions_.size(); ++k) {
+    const RbfNetwork& v = *more_value_functions_[k];
+    more_q.push_back(std::make_unique<ProjectedValue>(*projection_, v, state));
+    if (terminal_) more_q.back()->set_terminal(terminal_, gamma_);
+    if (use_local(v)) {
+      more_local[k] = LocalRbfNetwork(v, region);
+      more_q.back()->set_local(&more_local[k], region);
+    }
+    members.push_back(more_q.back().get());
+  }
+  std::unique_ptr<MaxActionValue> maximum;
+  if (members.size() > 1) maximum = std::make_unique<MaxActionValue>(members);
+  const ActionValue& value = normalized ? static_cast<const ActionValue&>(*normalized)
+                             : maximum  ? static_cast<const ActionValue&>(*maximum)
+                                        : q;
   const ActionChoice choice = argmax_->Maximize(value, has_previous_ ? &previous_ : nullptr);
   if (choice.ok) {
     *action = choice.action;
@@ -196,6 +270,19 @@ std::unique_ptr<GreedyController> MakeGreedy(const AutolandConfig& config,
                          std::pow(config.gamma, config.greedy_hold));
   } else if (config.greedy_backup == "veto") {
     greedy->set_terminal(TaskFailures(task), 1.0);
+  }
+  return greedy;
+}
+
+std::unique_ptr<GreedyController> MakeGreedy(
+    const AutolandConfig& config, const dynamics::AutolandTask& task,
+    std::shared_ptr<const Dynamics> forward,
+    const std::vector<std::shared_ptr<const RbfNetwork>>& value_functions) {
+  VFA_THROW_UNLESS(!value_functions.empty(), "MakeGreedy(): no value function");
+  std::unique_ptr<GreedyController> greedy =
+      MakeGreedy(config, task, std::move(forward), value_functions.front());
+  for (std::size_t k = 1; k < value_functions.size(); ++k) {
+    greedy->AddValueFunction(value_functions[k]);
   }
   return greedy;
 }

@@ -44,6 +44,12 @@ class GreedyController final : public dynamics::AircraftController {
   /// @throws std::invalid_argument with a density floor (the floored average is not backed up
   /// this way) or unless 0 < gamma <= 1.
   void set_terminal(TerminalTest terminal, double gamma);
+  /// Adds a value function: q(a) is then the maximum over all of them of V_k(P+(z, a)) (or of
+  /// their backups with set_terminal), and its gradient that of the largest (draw_combine=max).
+  /// @throws std::invalid_argument on a null network, a dimension that is not the state's, or a
+  /// density floor (the floored average has no maximum of this kind).
+  void AddValueFunction(std::shared_ptr<const RbfNetwork> value_function);
+  int num_value_functions() const { return static_cast<int>(1 + more_value_functions_.size()); }
   void Reset() override;
   std::unique_ptr<dynamics::AircraftController> Clone() const override;
   int failed_decisions() const { return failed_decisions_; }
@@ -53,6 +59,7 @@ class GreedyController final : public dynamics::AircraftController {
 
   std::shared_ptr<const Dynamics> projection_;  // Clone()d per controller (thread safety).
   std::shared_ptr<const RbfNetwork> value_function_;
+  std::vector<std::shared_ptr<const RbfNetwork>> more_value_functions_;  // AddValueFunction
   std::shared_ptr<const RbfNetwork> density_;  // Null unless density_floor_ > 0.
   double density_floor_ = 0.0;
   std::string argmax_name_;
@@ -103,6 +110,12 @@ std::unique_ptr<GreedyController> MakeGreedy(const AutolandConfig& config,
                                              const dynamics::AutolandTask& task,
                                              std::shared_ptr<const Dynamics> forward,
                                              std::shared_ptr<const RbfNetwork> value_function);
+/// The same with several value functions, q(a) the maximum over them (AddValueFunction).
+/// @throws std::invalid_argument if `value_functions` is empty, and as the single-network form.
+std::unique_ptr<GreedyController> MakeGreedy(
+    const AutolandConfig& config, const dynamics::AutolandTask& task,
+    std::shared_ptr<const Dynamics> forward,
+    const std::vector<std::shared_ptr<const RbfNetwork>>& value_functions);
 
 /// Start states of the evaluation: start k is task.SampleStart(Rng(seed_seq{seed, 0x5eed, k})),
 /// so they depend on nothing but the evaluation seed.

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "autoland/autoland_draws.h"
@@ -136,6 +137,40 @@ TEST(AutolandExperimentTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
   std::filesystem::remove_all(dir2);
 }
 
+TEST(AutolandExperimentTest, DrawCombineMaxKeepsEveryDrawAndLoadReadsThemAll) {
+  // draw_combine=max: two draws, no judging flights, both value functions saved; each is the
+  // training of its seed alone, and --load flies the same maximum again.
+  AutolandConfig config = ReducedDefaults(300, 6);
+  config.draws = 2;
+  config.draw_combine = "max";
+  const std::string dir = TempDir("draws_max");
+  const nlohmann::json r = RunAutoland(config, dir, "");
+  const nlohmann::json& draws = r["draw_selection"];
+  ASSERT_EQ(draws["draws"].size(), 2u) << draws.dump();
+  EXPECT_EQ(draws["combine"], "max");
+  EXPECT_FALSE(r["seconds"].contains("draw_selection"));  // nothing was flown to choose
+  const RbfNetwork v0 = RbfNetwork::Load(dir + "/value_function.txt");
+  const RbfNetwork v1 = RbfNetwork::Load(dir + "/" + DrawValueFunctionFile(1));
+  EXPECT_EQ(r["neurons"].get<int>(), v0.num_neurons() + v1.num_neurons());
+  AutolandConfig alone = config;
+  alone.draws = 1;
+  alone.seed = DrawSeed(config.seed, 1);
+  const std::string dir1 = TempDir("draws_max_1");
+  const nlohmann::json single = RunAutoland(alone, dir1, "");
+  EXPECT_EQ(RbfNetwork::Load(dir1 + "/value_function.txt").parameters(), v1.parameters());
+  const std::string dir2 = TempDir("draws_max_load");
+  const nlohmann::json loaded = RunAutoland(config, dir2, dir);
+  for (const char* key : {"success_rate", "outcomes", "mean_steps", "touchdown", "neurons"}) {
+    EXPECT_EQ(loaded[key], r[key]) << key;
+  }
+  // Without draw 1's file, --load says which file is missing.
+  std::filesystem::remove(dir + "/" + DrawValueFunctionFile(1));
+  EXPECT_THAT([&] { RunAutoland(config, TempDir("draws_max_bad"), dir); },
+              ::testing::ThrowsMessage<std::runtime_error>(
+                  ::testing::HasSubstr(DrawValueFunctionFile(1))));
+  for (const std::string& d : {dir, dir1, dir2}) std::filesystem::remove_all(d);
+}
+
 TEST(AutolandExperimentTest, DrawSeedsAreTheSeedFirstThenDistinctAndReproducible) {
   EXPECT_EQ(DrawSeed(7, 0), 7u);
   EXPECT_EQ(DrawSeed(7, 1), DrawSeed(7, 1));
@@ -190,6 +225,14 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   c.draw_plant = "moon";
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("draw_plant is 'moon'"), std::string::npos) << error;
+  c = SmallConfig();
+  c.draw_combine = "mean";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("draw_combine is 'mean'"), std::string::npos) << error;
+  c.draw_combine = "max";
+  c.value_average = "normalized";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("draw_combine=max needs value_average=sum"), std::string::npos) << error;
   c = SmallConfig();
   c.greedy_backup = "q";
   EXPECT_FALSE(c.IsValid(&error));

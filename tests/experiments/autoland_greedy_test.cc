@@ -110,6 +110,44 @@ TEST(AutolandGreedyTest, MakeGreedyChecksTheConfigurationAndHoldsTheAction) {
   EXPECT_GT(differ, 0);
 }
 
+TEST(AutolandGreedyTest, SeveralValueFunctionsDecideByTheirMaximumAlsoInClones) {
+  // max_a max_k V_k(P+(z, a)) = max_k max_a V_k(P+(z, a)): the greedy over two value functions
+  // takes the choice of whichever single greedy reaches the higher value.
+  const dynamics::AutolandTask task;
+  std::mt19937_64 rng(6);
+  std::shared_ptr<const Dynamics> model(dynamics::MakeAircraftDynamics("euler"));
+  int second_wins = 0;
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd z = task.SampleStart(&rng);
+    const auto va = OneNeuronValue(task.SampleStart(&rng));
+    const auto vb = OneNeuronValue(task.SampleStart(&rng));
+    GreedyController a(model, va, "grid-40"), b(model, vb, "grid-40"), both(model, va, "grid-40");
+    both.AddValueFunction(vb);
+    EXPECT_EQ(both.num_value_functions(), 2);
+    Eigen::VectorXd xa, xb, x, xc, za, zb;
+    a.Act(z, &rng, &xa);
+    b.Act(z, &rng, &xb);
+    both.Act(z, &rng, &x);
+    both.Clone()->Act(z, &rng, &xc);
+    model->Step(z, xa, &za);
+    model->Step(z, xb, &zb);
+    const bool second = vb->Evaluate(zb) > va->Evaluate(za);
+    EXPECT_EQ(x, second ? xb : xa) << k;
+    EXPECT_EQ(xc, x) << k;
+    second_wins += second;
+  }
+  EXPECT_GT(second_wins, 0);  // both members decide somewhere
+  EXPECT_LT(second_wins, 20);
+  GreedyController greedy(model, OneNeuronValue(task.SampleStart(&rng)), "grid-40");
+  EXPECT_THAT([&] { greedy.AddValueFunction(nullptr); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("AddValueFunction(): null")));
+  EXPECT_THAT([&] { greedy.AddValueFunction(std::make_shared<RbfNetwork>(4)); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("has dimension 4")));
+  GreedyController floored(model, OneNeuronValue(task.SampleStart(&rng)), "grid-40", 0, 1.0);
+  EXPECT_THAT([&] { floored.AddValueFunction(OneNeuronValue(task.SampleStart(&rng))); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("density floor")));
+}
+
 // A touchdown state (d_h < 0) in SI units from paper units: km, deg, km/h.
 Eigen::VectorXd Touchdown(double dx_km, double alpha_deg, double vx_kmh, double vh_kmh) {
   Eigen::VectorXd z(5);
