@@ -109,7 +109,10 @@ def main():
     if missed:
         w(f"Crashes by the target-region limit they miss (`crash_limits`): {', '.join(missed)}.\n")
     d = a.get("draw_selection")
-    if d:
+    if d and d.get("combine") == "max":
+        w(f"Training draws (`draws={len(d['draws'])} draw_combine=max`): the greedy reads the "
+          "maximum of all the draws' value functions.\n")
+    elif d:
         landed = ", ".join(str(x["landed"]) for x in d["draws"])
         w(f"Training draws (`draws={len(d['draws'])}`): the draws' greedy policies landed {landed} "
           f"of {d['runs']} training starts on the {'learned P+' if d['plant'] == 'learned' else 'simulator'}; "

@@ -120,10 +120,12 @@ struct AutolandConfig {
 
   /// Independent training draws (stages 2 and 3 with seeds DrawSeed(seed, k), draw 0 with
   /// `seed` itself); the draw whose greedy lands most of draw_runs training starts flown on
-  /// draw_plant is kept (SelectDraw, docs/autoland.md). 1 = train once and fly nothing: the
-  /// default again since session 13, because three draws of 8000 trajectories would take the
-  /// default run past 10 minutes (3 in sessions 11-12, with 4000 trajectories).
-  int draws = 1;
+  /// draw_plant is kept (SelectDraw, docs/autoland.md). 2 since session 16: on validation the
+  /// judge replaces the two weakest seeds' draws and keeps draw 0 elsewhere (4830 against 4668
+  /// landings of 5000), and the default run takes 463 s (three draws, not measured, about
+  /// 555 s). 1 = train once and fly nothing (sessions 13-15; 3 in sessions 11-12, with 4000
+  /// trajectories).
+  int draws = 2;
   int draw_runs = 200;            ///< Training starts each draw is judged on (draws > 1).
   /// Where the judging flights fly: learned (the learned P+: no more contact with the plant than
   /// forward exploration's) or simulator (the true simulator, `integrator`, from training

@@ -9,7 +9,7 @@
 namespace vfa::experiments {
 
 /// The defaults with `trajectories` backward trajectories in 3 restart islands and `runs`
-/// evaluation runs from eval seed 5, 2 threads, no baselines, no traces.
+/// evaluation runs from eval seed 5, 2 threads, no baselines, no traces, one training draw.
 inline AutolandConfig ReducedDefaults(int trajectories, int runs) {
   AutolandConfig c;
   c.projection = "true";
@@ -20,6 +20,7 @@ inline AutolandConfig ReducedDefaults(int trajectories, int runs) {
   c.threads = 2;
   c.baselines = false;
   c.traces = 0;
+  c.draws = 1;  // One training: the draws' selection has its own test, and 2 x 200 flights are slow.
   return c;
 }
 
