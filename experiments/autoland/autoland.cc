@@ -324,19 +324,17 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   nlohmann::json backward_info = nlohmann::json::object(), fit_info = nlohmann::json::object();
   nlohmann::json results_combined, draw_info;
   LabelledPatterns patterns;
-  std::shared_ptr<RbfNetwork> value_function;
-  // Every draw's value function under draw_combine=max, else value_function alone.
+  // The greedy's value function: the kept draw's, or every draw's under draw_combine=max (draw
+  // 0 first, the one the figures show).
   std::vector<std::shared_ptr<const RbfNetwork>> value_functions;
   const int kept_draws = config.draws > 1 && config.draw_combine == "max" ? config.draws : 1;
   if (!load_dir.empty()) {
     std::fprintf(stderr, "[2/5] [3/5] loading %s/value_function.txt\n", load_dir.c_str());
-    value_function = std::make_shared<RbfNetwork>(RbfNetwork::Load(load_dir + "/value_function.txt"));
-    fit_info = {{"source", load_dir}, {"neurons", value_function->num_neurons()}};
-    value_functions.push_back(value_function);
-    for (int k = 1; k < kept_draws; ++k) {
+    for (int k = 0; k < kept_draws; ++k) {
       value_functions.push_back(std::make_shared<RbfNetwork>(
           RbfNetwork::Load(load_dir + "/" + DrawValueFunctionFile(k))));
     }
+    fit_info = {{"source", load_dir}, {"neurons", value_functions.front()->num_neurons()}};
   } else {
     // Stages 2 and 3 with one seed: a training draw (option draws trains several).
     const TrainDraw train = [&](std::uint64_t seed) {
@@ -377,26 +375,25 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
       }
       return draw;
     };
-    double flight_seconds = 0.0;
     TrainingDraw chosen;
     if (kept_draws > 1) {
       value_functions = TrainAllDraws(config, train, &chosen, &draw_info);
     } else {
+      double flight_seconds = 0.0;
       chosen = SelectDraw(config, task, projections.forward,
                           *FlightPlant(config.draw_plant, config, projections), train, &draw_info,
                           &flight_seconds);
+      if (!draw_info.is_null()) seconds["draw_selection"] = flight_seconds;
       value_functions = {chosen.value_function};
     }
-    if (!draw_info.is_null() && kept_draws == 1) seconds["draw_selection"] = flight_seconds;
     patterns = std::move(chosen.patterns);
-    value_function = std::move(chosen.value_function);
     backward_info = std::move(chosen.backward_info);
     fit_info = std::move(chosen.fit_info);
     results_combined = std::move(chosen.combined_info);
     WriteFileAtomically(out_dir + "/patterns.csv", PatternsCsv(patterns));
   }
-  for (int k = 0; k < kept_draws; ++k) {
-    value_functions[k]->Save(out_dir + "/" + DrawValueFunctionFile(k));
+  for (std::size_t k = 0; k < value_functions.size(); ++k) {
+    value_functions[k]->Save(out_dir + "/" + DrawValueFunctionFile(static_cast<int>(k)));
   }
 
   t0 = Clock::now();
@@ -472,9 +469,9 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
               (Eigen::VectorXd(3) << 0.0, 600.0, -50.0).finished()};
     titles = {slice_title("slice", slices[0]), slice_title("slice", slices[1])};
   }
-  WriteValueSlices(out_dir + "/value_slices.svg", *value_function, slices, titles);
+  WriteValueSlices(out_dir + "/value_slices.svg", *value_functions.front(), slices, titles);
   WriteTrajectoryPlots(out_dir, episodes, patterns.size() > 0 ? &patterns : nullptr);
-  results["figures"] = WritePngFigures(out_dir, *value_function, slices, titles,
+  results["figures"] = WritePngFigures(out_dir, *value_functions.front(), slices, titles,
                                        config.traces > 0 && !episodes.empty());
   seconds["total"] = Seconds(begin);
   results["seconds"] = seconds;

@@ -12,6 +12,16 @@
 namespace vfa::experiments {
 namespace {
 constexpr std::uint32_t kDrawStream = 0xd4a5u;
+
+// Draw k of `seed`: trained with DrawSeed(seed, k), which it records; `method` names the caller
+// in the error for a draw without a value function.
+TrainingDraw TrainDrawK(const TrainDraw& train, std::uint64_t seed, int k, const char* method) {
+  TrainingDraw draw = train(DrawSeed(seed, k));
+  draw.seed = DrawSeed(seed, k);
+  VFA_THROW_UNLESS(draw.value_function != nullptr,
+                   method << ": draw " << k << " has no value function");
+  return draw;
+}
 }  // namespace
 
 std::uint64_t DrawSeed(std::uint64_t seed, int k) {
@@ -42,11 +52,7 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   int best_index = -1, best_landed = -1;
   *flight_seconds = 0.0;
   for (int k = 0; k < config.draws; ++k) {
-    const std::uint64_t seed = DrawSeed(config.seed, k);
-    TrainingDraw draw = train(seed);
-    draw.seed = seed;
-    VFA_THROW_UNLESS(draw.value_function != nullptr,
-                     "SelectDraw(): draw " << k << " has no value function");
+    TrainingDraw draw = TrainDrawK(train, config.seed, k, "SelectDraw()");
     if (config.draws == 1) {  // Nothing to choose between: no flights, no report.
       *info = nlohmann::json();
       return draw;
@@ -89,10 +95,7 @@ std::vector<std::shared_ptr<const RbfNetwork>> TrainAllDraws(const AutolandConfi
   std::vector<std::shared_ptr<const RbfNetwork>> value_functions;
   nlohmann::json draws = nlohmann::json::array();
   for (int k = 0; k < config.draws; ++k) {
-    TrainingDraw draw = train(DrawSeed(config.seed, k));
-    draw.seed = DrawSeed(config.seed, k);
-    VFA_THROW_UNLESS(draw.value_function != nullptr,
-                     "TrainAllDraws(): draw " << k << " has no value function");
+    TrainingDraw draw = TrainDrawK(train, config.seed, k, "TrainAllDraws()");
     std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu): %d patterns, %d neurons\n", k + 1,
                  config.draws, static_cast<unsigned long long>(draw.seed), draw.patterns.size(),
                  draw.value_function->num_neurons());

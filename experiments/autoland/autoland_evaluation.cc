@@ -98,6 +98,14 @@ class MaxActionValue final : public ActionValue {
   std::vector<const ActionValue*> members_;
 };
 
+// The dimension check of `method` (GreedyController's constructor, AddValueFunction).
+void CheckStateDimension(const char* method, const RbfNetwork& value_function,
+                         const Dynamics& projection) {
+  VFA_THROW_UNLESS(value_function.dim() == projection.state_size(),
+                   method << ": the value function has dimension " << value_function.dim()
+                          << ", the state has " << projection.state_size());
+}
+
 }  // namespace
 
 GreedyController::GreedyController(std::shared_ptr<const Dynamics> projection,
@@ -105,18 +113,17 @@ GreedyController::GreedyController(std::shared_ptr<const Dynamics> projection,
                                    std::string argmax, int local_neurons, double density_floor)
     : AircraftController(projection ? projection->action_bounds() : Box()),
       projection_(std::move(projection)),
-      value_function_(std::move(value_function)),
+      value_functions_{std::move(value_function)},
       density_floor_(density_floor),
       argmax_name_(std::move(argmax)),
       local_neurons_(local_neurons) {
-  VFA_THROW_UNLESS(projection_ != nullptr && value_function_ != nullptr,
+  const RbfNetwork* first = value_functions_.front().get();
+  VFA_THROW_UNLESS(projection_ != nullptr && first != nullptr,
                    "GreedyController(): null projection or value function");
   VFA_THROW_UNLESS(density_floor_ >= 0.0 && std::isfinite(density_floor_),
                    "GreedyController(): density_floor is " << density_floor_ << ", expected >= 0");
-  if (density_floor_ > 0.0) density_ = std::make_shared<RbfNetwork>(DensityNetwork(*value_function_));
-  VFA_THROW_UNLESS(value_function_->dim() == projection_->state_size(),
-                   "GreedyController(): the value function has dimension "
-                       << value_function_->dim() << ", the state has " << projection_->state_size());
+  if (density_floor_ > 0.0) density_ = std::make_shared<RbfNetwork>(DensityNetwork(*first));
+  CheckStateDimension("GreedyController()", *first, *projection_);
   argmax_ = solvers::MakeActionMaximizer(argmax_name_);
 }
 
@@ -134,10 +141,8 @@ void GreedyController::AddValueFunction(std::shared_ptr<const RbfNetwork> value_
   VFA_THROW_UNLESS(value_function != nullptr, "GreedyController::AddValueFunction(): null network");
   VFA_THROW_UNLESS(density_floor_ == 0.0, "GreedyController::AddValueFunction(): not available "
                                           "with a density floor (value_average=normalized)");
-  VFA_THROW_UNLESS(value_function->dim() == projection_->state_size(),
-                   "GreedyController::AddValueFunction(): the value function has dimension "
-                       << value_function->dim() << ", the state has " << projection_->state_size());
-  more_value_functions_.push_back(std::move(value_function));
+  CheckStateDimension("GreedyController::AddValueFunction()", *value_function, *projection_);
+  value_functions_.push_back(std::move(value_function));
 }
 
 void GreedyController::Reset() {
@@ -147,12 +152,13 @@ void GreedyController::Reset() {
 
 std::unique_ptr<dynamics::AircraftController> GreedyController::Clone() const {
   auto copy = std::make_unique<GreedyController>(std::shared_ptr<const Dynamics>(projection_->Clone()),
-                                                 value_function_, argmax_name_, local_neurons_);
+                                                 value_functions_.front(), argmax_name_,
+                                                 local_neurons_);
   copy->density_ = density_;  // shared, not rebuilt per clone
   copy->density_floor_ = density_floor_;
   copy->terminal_ = terminal_;
   copy->gamma_ = gamma_;
-  copy->more_value_functions_ = more_value_functions_;
+  copy->value_functions_ = value_functions_;
   return copy;
 }
 
@@ -160,50 +166,43 @@ void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::Vector
   const Box& bounds = action_bounds();
   if (!has_previous_) previous_ = 0.5 * (bounds.lower + bounds.upper);
   // Networks this large are evaluated through LocalRbfNetwork over the successors' region.
-  auto large = [&](const RbfNetwork& network) {
-    return local_neurons_ > 0 && network.num_neurons() >= local_neurons_;
+  auto large = [&](const std::shared_ptr<const RbfNetwork>& network) {
+    return local_neurons_ > 0 && network->num_neurons() >= local_neurons_;
   };
   Box region;
-  const bool has_region =
-      (large(*value_function_) ||
-       std::any_of(more_value_functions_.begin(), more_value_functions_.end(),
-                   [&](const std::shared_ptr<const RbfNetwork>& v) { return large(*v); })) &&
-      SuccessorRegion(*projection_, state, &region);
-  auto use_local = [&](const RbfNetwork& network) { return has_region && large(network); };
-  ProjectedValue q(*projection_, *value_function_, state);
-  if (terminal_) q.set_terminal(terminal_, gamma_);
-  RbfNetwork local(value_function_->dim()), local_density(value_function_->dim());
+  const bool has_region = std::any_of(value_functions_.begin(), value_functions_.end(), large) &&
+                          SuccessorRegion(*projection_, state, &region);
+  // One q per value function (several under draw_combine=max), each with its local network;
+  // the locals are all built before any q points at one.
+  std::vector<RbfNetwork> locals;
+  for (const auto& v : value_functions_) {
+    locals.push_back(has_region && large(v) ? LocalRbfNetwork(*v, region) : RbfNetwork(v->dim()));
+  }
+  std::vector<std::unique_ptr<ProjectedValue>> qs;
+  std::vector<const ActionValue*> members;
+  for (std::size_t k = 0; k < value_functions_.size(); ++k) {
+    qs.push_back(std::make_unique<ProjectedValue>(*projection_, *value_functions_[k], state));
+    if (terminal_) qs.back()->set_terminal(terminal_, gamma_);
+    if (has_region && large(value_functions_[k])) qs.back()->set_local(&locals[k], region);
+    members.push_back(qs.back().get());
+  }
+  // The floored average (one value function only: AddValueFunction refuses a density floor).
+  RbfNetwork local_density(projection_->state_size());
   std::unique_ptr<ProjectedValue> mass;
-  if (density_ != nullptr) mass = std::make_unique<ProjectedValue>(*projection_, *density_, state);
-  if (use_local(*value_function_)) {
-    local = LocalRbfNetwork(*value_function_, region);
-    q.set_local(&local, region);
-    if (mass != nullptr) {
+  std::unique_ptr<NormalizedProjectedValue> normalized;
+  if (density_ != nullptr) {
+    mass = std::make_unique<ProjectedValue>(*projection_, *density_, state);
+    if (has_region && large(value_functions_.front())) {
       local_density = LocalRbfNetwork(*density_, region);
       mass->set_local(&local_density, region);
     }
-  }
-  std::unique_ptr<NormalizedProjectedValue> normalized;
-  if (mass != nullptr) normalized = std::make_unique<NormalizedProjectedValue>(q, *mass, density_floor_);
-  // The other value functions (draw_combine=max), each with its own local network.
-  std::vector<std::unique_ptr<ProjectedValue>> more_q;
-  std::vector<RbfNetwork> more_local(more_value_functions_.size(), RbfNetwork(value_function_->dim()));
-  std::vector<const ActionValue*> members = {&q};
-  for (std::size_t k = 0; k < more_value_functions_.size(); ++k) {
-    const RbfNetwork& v = *more_value_functions_[k];
-    more_q.push_back(std::make_unique<ProjectedValue>(*projection_, v, state));
-    if (terminal_) more_q.back()->set_terminal(terminal_, gamma_);
-    if (use_local(v)) {
-      more_local[k] = LocalRbfNetwork(v, region);
-      more_q.back()->set_local(&more_local[k], region);
-    }
-    members.push_back(more_q.back().get());
+    normalized = std::make_unique<NormalizedProjectedValue>(*qs.front(), *mass, density_floor_);
   }
   std::unique_ptr<MaxActionValue> maximum;
   if (members.size() > 1) maximum = std::make_unique<MaxActionValue>(members);
   const ActionValue& value = normalized ? static_cast<const ActionValue&>(*normalized)
                              : maximum  ? static_cast<const ActionValue&>(*maximum)
-                                        : q;
+                                        : *qs.front();
   const ActionChoice choice = argmax_->Maximize(value, has_previous_ ? &previous_ : nullptr);
   if (choice.ok) {
     *action = choice.action;

@@ -49,7 +49,7 @@ class GreedyController final : public dynamics::AircraftController {
   /// @throws std::invalid_argument on a null network, a dimension that is not the state's, or a
   /// density floor (the floored average has no maximum of this kind).
   void AddValueFunction(std::shared_ptr<const RbfNetwork> value_function);
-  int num_value_functions() const { return static_cast<int>(1 + more_value_functions_.size()); }
+  int num_value_functions() const { return static_cast<int>(value_functions_.size()); }
   void Reset() override;
   std::unique_ptr<dynamics::AircraftController> Clone() const override;
   int failed_decisions() const { return failed_decisions_; }
@@ -58,8 +58,8 @@ class GreedyController final : public dynamics::AircraftController {
   void DoAct(CRef state, std::mt19937_64* rng, Eigen::VectorXd* action) override;
 
   std::shared_ptr<const Dynamics> projection_;  // Clone()d per controller (thread safety).
-  std::shared_ptr<const RbfNetwork> value_function_;
-  std::vector<std::shared_ptr<const RbfNetwork>> more_value_functions_;  // AddValueFunction
+  // The constructor's first, then AddValueFunction's.
+  std::vector<std::shared_ptr<const RbfNetwork>> value_functions_;
   std::shared_ptr<const RbfNetwork> density_;  // Null unless density_floor_ > 0.
   double density_floor_ = 0.0;
   std::string argmax_name_;
