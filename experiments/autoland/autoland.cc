@@ -380,10 +380,14 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
       value_functions = TrainAllDraws(config, train, &chosen, &draw_info);
     } else {
       double flight_seconds = 0.0;
+      std::vector<std::vector<dynamics::AutolandEpisode>> flights;
       chosen = SelectDraw(config, task, projections.forward,
                           *FlightPlant(config.draw_plant, config, projections), train, &draw_info,
-                          &flight_seconds);
+                          &flight_seconds, &flights);
       if (!draw_info.is_null()) seconds["draw_selection"] = flight_seconds;
+      for (std::size_t k = 0; k < flights.size(); ++k) {
+        WriteEpisodesCsv(out_dir + "/" + DrawFlightsFile(static_cast<int>(k)), flights[k], {}, {});
+      }
       value_functions = {chosen.value_function};
     }
     patterns = std::move(chosen.patterns);

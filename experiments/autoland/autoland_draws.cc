@@ -38,7 +38,8 @@ std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& t
 
 TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTask& task,
                         const std::shared_ptr<const Dynamics>& forward, const Dynamics& plant,
-                        const TrainDraw& train, nlohmann::json* info, double* flight_seconds) {
+                        const TrainDraw& train, nlohmann::json* info, double* flight_seconds,
+                        std::vector<std::vector<dynamics::AutolandEpisode>>* flights) {
   VFA_THROW_UNLESS(forward != nullptr && train && info != nullptr && flight_seconds != nullptr,
                    "SelectDraw(): null argument");
   VFA_THROW_UNLESS(config.draws >= 1 && config.draw_runs >= 1,
@@ -51,6 +52,7 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   TrainingDraw best;
   int best_index = -1, best_landed = -1;
   *flight_seconds = 0.0;
+  if (flights != nullptr) flights->clear();
   for (int k = 0; k < config.draws; ++k) {
     TrainingDraw draw = TrainDrawK(train, config.seed, k, "SelectDraw()");
     if (config.draws == 1) {  // Nothing to choose between: no flights, no report.
@@ -60,9 +62,11 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
     const auto t0 = std::chrono::steady_clock::now();
     const std::unique_ptr<GreedyController> greedy =
         MakeGreedy(config, task, forward, draw.value_function);
-    const nlohmann::json stats = EpisodeStatistics(FlyEpisodes(
-        plant, task, *greedy, starts, config.seed, config.threads, 0,
-        "draw " + std::to_string(k + 1) + " of " + std::to_string(config.draws)));
+    std::vector<dynamics::AutolandEpisode> episodes =
+        FlyEpisodes(plant, task, *greedy, starts, config.seed, config.threads, 0,
+                    "draw " + std::to_string(k + 1) + " of " + std::to_string(config.draws));
+    const nlohmann::json stats = EpisodeStatistics(episodes);
+    if (flights != nullptr) flights->push_back(std::move(episodes));
     *flight_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const int landed = stats["successes"].get<int>();
@@ -106,6 +110,11 @@ std::vector<std::shared_ptr<const RbfNetwork>> TrainAllDraws(const AutolandConfi
   }
   *info = {{"draws", draws}, {"combine", "max"}};
   return value_functions;
+}
+
+std::string DrawFlightsFile(int k) {
+  VFA_THROW_UNLESS(k >= 0, "DrawFlightsFile(): draw index is " << k << ", expected >= 0");
+  return "draw_flights" + std::to_string(k) + ".csv";
 }
 
 std::string DrawValueFunctionFile(int k) {

@@ -18,6 +18,7 @@
 #include "vfa/backward_exploration.h"
 #include "vfa/dynamics.h"
 #include "vfa/dynamics/autoland.h"
+#include "vfa/dynamics/autoland_episodes.h"
 #include "vfa/rbf_network.h"
 
 namespace vfa::experiments {
@@ -54,11 +55,14 @@ std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& t
 /// Only the best draw so far is kept in memory. *info gets, per draw, its seed, patterns, neurons,
 /// landings and outcomes, and the chosen index (null with draws = 1); *flight_seconds the
 /// judging flights' wall time, kept out of *info so that it stays the same for the same seed.
+/// If `flights` is not null it gets every draw's judging flights, draw k's at index k (empty
+/// with draws = 1), so that other ways of scoring them can be studied (draw_flights<k>.csv).
 /// @throws std::invalid_argument on a null model, callback or output, draws or draw_runs < 1, or
 /// a draw without a value function.
 TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTask& task,
                         const std::shared_ptr<const Dynamics>& forward, const Dynamics& plant,
-                        const TrainDraw& train, nlohmann::json* info, double* flight_seconds);
+                        const TrainDraw& train, nlohmann::json* info, double* flight_seconds,
+                        std::vector<std::vector<dynamics::AutolandEpisode>>* flights = nullptr);
 
 /// draw_combine=max: trains config.draws draws, draw k with DrawSeed(config.seed, k), and flies
 /// nothing. Returns every draw's value function, draw 0's first; draw 0 itself (patterns, infos)
@@ -70,6 +74,10 @@ std::vector<std::shared_ptr<const RbfNetwork>> TrainAllDraws(const AutolandConfi
                                                              const TrainDraw& train,
                                                              TrainingDraw* first,
                                                              nlohmann::json* info);
+
+/// The file draw k's judging flights are written to (draws > 1, draw_combine=best):
+/// draw_flights<k>.csv, in episodes.csv's columns without baselines.
+std::string DrawFlightsFile(int k);
 
 /// The file draw k's value function is saved in under draw_combine=max: value_function.txt for
 /// draw 0 (as with one draw), value_function_draw<k>.txt for the others.

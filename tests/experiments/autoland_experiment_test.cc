@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -116,6 +117,23 @@ TEST(AutolandExperimentTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
     for (const auto& [name, count] : draw["outcomes"].items()) total += count.get<int>();
     EXPECT_EQ(total, 20) << k;
     if (draw["landed"].get<int>() > selection["draws"][best]["landed"].get<int>()) best = k;
+    // Each draw's judging flights are written out, one row per training start, and its
+    // landings there are the ones it was judged by (outcome code 1 = landed).
+    std::ifstream flights(dir + "/" + DrawFlightsFile(k));
+    ASSERT_TRUE(flights.good()) << DrawFlightsFile(k);
+    std::string line;
+    std::getline(flights, line);
+    EXPECT_THAT(line, testing::StartsWith("run,start_d_x_km,"));
+    int rows = 0, landed = 0;
+    while (std::getline(flights, line)) {
+      ++rows;
+      std::stringstream fields(line);
+      std::string field;
+      for (int column = 0; column <= 6; ++column) std::getline(fields, field, ',');
+      landed += std::stoi(field) == 1 ? 1 : 0;  // column 6: the outcome code
+    }
+    EXPECT_EQ(rows, 20) << k;
+    EXPECT_EQ(landed, draw["landed"].get<int>()) << k;
   }
   ASSERT_EQ(selection["chosen"].get<int>(), best);
   // The judging flights' wall time is a stage time; draw_selection holds only what the seed fixes.
