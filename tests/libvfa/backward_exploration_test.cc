@@ -12,73 +12,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "backward_exploration_systems.h"
+
 namespace vfa {
 namespace {
 
-using ::testing::HasSubstr;
-using ::testing::ThrowsMessage;
-
-// x+ = x + a (any dimension): P- is x = x+ - a, so labels and geometry are known by hand.
-// Predecessors beyond `no_predecessor_beyond` (first coordinate) do not exist.
-class ShiftDynamics final : public Dynamics {
- public:
-  ShiftDynamics(int dim, double action_low, double action_high, double no_predecessor_beyond = 1e300)
-      : Dynamics(dim, dim, 1.0,
-                 Box(Eigen::VectorXd::Constant(dim, action_low),
-                     Eigen::VectorXd::Constant(dim, action_high))),
-        limit_(no_predecessor_beyond) {}
-  std::unique_ptr<Dynamics> Clone() const override {
-    return std::make_unique<ShiftDynamics>(*this);
-  }
-
- private:
-  void DoStep(CRef state, CRef action, Eigen::VectorXd* next) const override {
-    *next = state + action;
-  }
-  bool DoCanStepBack() const override { return true; }
-  StepBackResult DoStepBack(CRef next, CRef action, Eigen::VectorXd* state) const override {
-    if (next(0) - action(0) > limit_) return {false, "no predecessor"};
-    *state = next - action;
-    return {true, ""};
-  }
-  double limit_;
-};
-
-class ForwardOnly final : public Dynamics {
- public:
-  ForwardOnly() : Dynamics(1, 1, 1.0, Box(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1))) {}
-  std::unique_ptr<Dynamics> Clone() const override { return std::make_unique<ForwardOnly>(); }
-
- private:
-  void DoStep(CRef state, CRef action, Eigen::VectorXd* next) const override {
-    *next = state + action;
-  }
-};
-
-// 2-D "height and vertical speed": x = (h, v), x+ = (h + v+, v + a), a in [-1, 1].
-class Fall final : public Dynamics {
- public:
-  Fall() : Dynamics(2, 1, 1.0, Box(Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Ones(1))) {}
-  std::unique_ptr<Dynamics> Clone() const override { return std::make_unique<Fall>(); }
-
- private:
-  void DoStep(CRef z, CRef a, Eigen::VectorXd* next) const override {
-    next->resize(2);
-    (*next)(1) = z(1) + a(0);
-    (*next)(0) = z(0) + (*next)(1);
-  }
-  bool DoCanStepBack() const override { return true; }
-  StepBackResult DoStepBack(CRef next, CRef a, Eigen::VectorXd* z) const override {
-    z->resize(2);
-    (*z)(0) = next(0) - next(1);
-    (*z)(1) = next(1) - a(0);
-    return {true, ""};
-  }
-};
-
-BackwardExploration::TargetSampler AtOrigin(int dim) {
-  return [dim](Rng*) { return Eigen::VectorXd::Zero(dim).eval(); };
-}
+using testing_systems::AtOrigin;
+using testing_systems::Fall;
+using testing_systems::ForwardOnly;
+using testing_systems::ShiftDynamics;
 
 TEST(BackwardExplorationTest, LabelsAreGammaToTheStepsOnAKnownSystem) {
   // x+ = x - 1 (the action is fixed at -1): from the target 0 the k-th predecessor is k, so the
@@ -266,128 +208,6 @@ TEST(BackwardExplorationTest, BacktrackingEscapesDeadEnds) {
     EXPECT_LE(std::abs(p.states(1, j - 1) - p.states(1, j)), 1.0);
     EXPECT_GE(p.states(0, j), 0.0);
   }
-}
-
-TEST(BackwardExplorationTest, BiasSteersTrajectoriesToTheBiasRegion) {
-  // 1-D, a in [-1, 1], x = -sum a: unbiased, x after 15 steps has standard deviation ~2.2;
-  // biased towards [10, 11] with 10 candidates per step, each step moves x by ~0.9 towards it.
-  ShiftDynamics dynamics(1, -1.0, 1.0);
-  BackwardExploration::Options options;
-  options.num_trajectories = 20;
-  options.max_steps = 15;
-  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
-  options.bias_region = Box(Eigen::VectorXd::Constant(1, 10.0), Eigen::VectorXd::Constant(1, 11.0));
-  options.reach_region = options.bias_region;
-  LabelledPatterns p;
-  auto summary = BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
-  EXPECT_EQ(summary.kept_trajectories, 0);
-  EXPECT_EQ(summary.biased_steps, 0);
-  options.bias_probability = 1.0;
-  summary = BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
-  EXPECT_EQ(summary.kept_trajectories, 20);
-  EXPECT_EQ(summary.biased_steps, 20 * 15);
-  for (int j = 0; j < p.size(); ++j) {
-    if (p.steps(j) == 15) {
-      EXPECT_GE(p.states(0, j), 10.0);
-    }
-  }
-}
-
-// Random actions, every step biased towards the bias region [10, 20] (for ShiftDynamics(1)).
-BackwardExploration::Options WalkIntoTenToTwenty(int trajectories, int max_steps) {
-  BackwardExploration::Options options;
-  options.num_trajectories = trajectories;
-  options.max_steps = max_steps;
-  options.action_policy = BackwardExploration::ActionPolicy::kRandom;
-  options.bias_region = Box(Eigen::VectorXd::Constant(1, 10.0), Eigen::VectorXd::Constant(1, 20.0));
-  options.bias_probability = 1.0;
-  return options;
-}
-
-TEST(BackwardExplorationTest, SampledPointAimsSpreadTrajectoriesOverTheBiasRegion) {
-  // 1-D, a in [-1, 1], x = -sum a, bias towards [10, 20] at every step for 25 steps. Aiming at
-  // the region, a trajectory enters at 10 (after ~12 steps: the best of 10 uniform candidates
-  // moves ~0.82 per step) and then walks freely, pushed back
-  // at 10: after 25 steps it is rarely above 15 (a walk of ~14 steps has sd ~2.2). Aiming at a
-  // point drawn uniformly in [10, 20] (reachable in 25 steps), it ends near its point:
-  // about half above 15.
-  ShiftDynamics dynamics(1, -1.0, 1.0);
-  BackwardExploration::Options options = WalkIntoTenToTwenty(200, 25);
-  auto share_above_15 = [&](BackwardExploration::BiasAim aim, double* lowest) {
-    options.bias_aim = aim;
-    LabelledPatterns p;
-    BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
-    int ends = 0, above = 0;
-    *lowest = 1e300;
-    for (int j = 0; j < p.size(); ++j) {
-      if (p.steps(j) != 25) continue;
-      ++ends;
-      above += p.states(0, j) > 15.0;
-      *lowest = std::min(*lowest, p.states(0, j));
-    }
-    EXPECT_EQ(ends, 200);
-    return static_cast<double>(above) / std::max(ends, 1);
-  };
-  double lowest = 0.0;
-  EXPECT_LT(share_above_15(BackwardExploration::BiasAim::kRegion, &lowest), 0.1);
-  EXPECT_GT(lowest, 8.5);
-  const double share = share_above_15(BackwardExploration::BiasAim::kSampledPoint, &lowest);
-  EXPECT_GT(share, 0.35);
-  EXPECT_LT(share, 0.65);
-  EXPECT_GT(lowest, 8.5);
-}
-
-TEST(BackwardExplorationTest, SparsestCellAimsEvenOutTheBiasRegionsCoverage) {
-  // The walk of the test above, 30 steps, bias region [10, 20] in 5 cells. Aiming at the region,
-  // the patterns pile up in the first cell; aiming at uniform points, the near cells still get
-  // more (every trajectory crosses them); aiming at the sparsest of 16 points, later trajectories
-  // head for the cells the earlier ones left thin, and the five cells end up nearly even (shares
-  // of the least covered cell, measured: 0.0002, 0.09, 0.20, and 0.13 with aim_share 0.5).
-  ShiftDynamics dynamics(1, -1.0, 1.0);
-  BackwardExploration::Options options = WalkIntoTenToTwenty(300, 30);
-  options.aim_bins = 5;
-  auto cells = [&](BackwardExploration::BiasAim aim, double share) {
-    options.bias_aim = aim;
-    options.aim_share = share;
-    LabelledPatterns p;
-    BackwardExploration(options).Run(dynamics, AtOrigin(1), nullptr, &p);
-    Eigen::VectorXd count = Eigen::VectorXd::Zero(5);
-    for (int j = 0; j < p.size(); ++j) {
-      const double x = p.states(0, j);
-      if (x >= 10.0 && x <= 20.0) count(std::min(4, static_cast<int>((x - 10.0) / 2.0))) += 1.0;
-    }
-    return Eigen::VectorXd(count / count.sum());
-  };
-  const Eigen::VectorXd region = cells(BackwardExploration::BiasAim::kRegion, 1.0);
-  const Eigen::VectorXd point = cells(BackwardExploration::BiasAim::kSampledPoint, 1.0);
-  const Eigen::VectorXd sparse = cells(BackwardExploration::BiasAim::kSparsestCell, 1.0);
-  const Eigen::VectorXd half = cells(BackwardExploration::BiasAim::kSparsestCell, 0.5);
-  EXPECT_LT(region.minCoeff(), 0.02);
-  EXPECT_GT(point.minCoeff(), region.minCoeff());
-  EXPECT_GT(sparse.minCoeff(), 1.5 * point.minCoeff());
-  EXPECT_GT(half.minCoeff(), region.minCoeff());
-  EXPECT_LT(half.minCoeff(), sparse.minCoeff());
-  // aim_share = 0: every trajectory aims at the region, the same patterns as kRegion.
-  EXPECT_TRUE(cells(BackwardExploration::BiasAim::kSparsestCell, 0.0).isApprox(region));
-}
-
-TEST(BackwardExplorationTest, SparsestCellRefusesAGridTooLargeAndBadAimOptions) {
-  BackwardExploration::Options options;
-  options.aim_share = 1.5;
-  EXPECT_THAT([&] { BackwardExploration b(options); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("aim_share is 1.5")));
-  options.aim_share = 1.0;
-  options.aim_bins = 0;
-  EXPECT_THAT([&] { BackwardExploration b(options); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("aim_bins 0")));
-  options.aim_bins = 64;  // 64^4 = 2^24 cells
-  options.bias_aim = BackwardExploration::BiasAim::kSparsestCell;
-  options.bias_probability = 1.0;
-  options.bias_region = Box(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Ones(4));
-  ShiftDynamics dynamics(4, -1.0, 1.0);
-  LabelledPatterns p;
-  EXPECT_THAT([&] { BackwardExploration(options).Run(dynamics, AtOrigin(4), nullptr, &p); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("more than 1048576 cells")));
 }
 
 // Fall with |v| <= 1.5, heights >= 0 and the bias region h >= 60: random actions, no retries.
