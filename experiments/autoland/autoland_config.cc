@@ -92,6 +92,10 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "draw_plant is '" << draw_plant << "', expected learned or simulator";
   } else if (!one_of(draw_combine, {"best", "max"})) {
     out << "draw_combine is '" << draw_combine << "', expected best or max";
+  } else if (!one_of(draw_score, {"landings", "margin"})) {
+    out << "draw_score is '" << draw_score << "', expected landings or margin";
+  } else if (!(draw_margin >= 0.0 && draw_margin < 0.5)) {
+    out << "draw_margin is " << draw_margin << ", expected in [0, 0.5)";
   } else if (draw_combine == "max" && value_average != "sum") {
     out << "draw_combine=max needs value_average=sum (the greedy takes the maximum of the draws' "
            "plain sums)";

@@ -136,6 +136,12 @@ struct AutolandConfig {
   /// flights: the greedy switches to whichever draw's value function promises most at each
   /// step; docs/autoland.md, session 16).
   std::string draw_combine = "best";
+  /// How draw_combine=best scores a draw's judging flights: landings (the landings) or margin
+  /// (the landings that touch down inside the target region shrunk by draw_margin of its
+  /// extent on each side of d_x, alpha, V_x and V_h: a landing at the edge of the region on P+
+  /// may miss it on the plant; LandingsWithMargin). Ties keep the earlier draw either way.
+  std::string draw_score = "landings";
+  double draw_margin = 0.1;  ///< draw_score=margin: the share of each extent, in [0, 0.5).
 
   // Stage 3: the value function.
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
@@ -354,6 +360,11 @@ struct AutolandConfig {
     a->Visit("draw_combine", &draw_combine,
              "draws > 1: best (keep the draw that lands most judging flights) or max (keep all, "
              "V = the maximum of the draws' value functions)");
+    a->Visit("draw_score", &draw_score,
+             "draws > 1, draw_combine=best: score a draw by its landings (landings) or by its "
+             "landings inside the target region shrunk by draw_margin (margin)");
+    a->Visit("draw_margin", &draw_margin,
+             "draw_score=margin: share of each target extent (d_x, alpha, V_x, V_h) kept off");
     a->Visit("training_target_region", &training_target_region,
              "target region of backward exploration and value iteration's reward, as "
              "task.target_region (\"\" = task.target_region; evaluation always uses the task's)");

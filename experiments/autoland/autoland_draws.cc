@@ -36,6 +36,25 @@ std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& t
   return SeededStarts(task, runs, seed, kDrawStream);
 }
 
+int LandingsWithMargin(const dynamics::AutolandTask& task,
+                       const std::vector<dynamics::AutolandEpisode>& episodes, double fraction) {
+  VFA_THROW_UNLESS(fraction >= 0.0 && fraction < 0.5,
+                   "LandingsWithMargin(): fraction is " << fraction << ", expected in [0, 0.5)");
+  dynamics::AutolandTask::Options options = task.options();
+  Box& target = options.target_region;
+  const Eigen::VectorXd inset = fraction * (target.upper - target.lower);
+  target.lower += inset;
+  target.upper -= inset;
+  const dynamics::AutolandTask inner(options);
+  int landed = 0;
+  for (const dynamics::AutolandEpisode& e : episodes) {
+    if (e.outcome == dynamics::AutolandOutcome::kLanded && inner.IsSuccessfulTouchdown(e.final_state)) {
+      ++landed;
+    }
+  }
+  return landed;
+}
+
 TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTask& task,
                         const std::shared_ptr<const Dynamics>& forward, const Dynamics& plant,
                         const TrainDraw& train, nlohmann::json* info, double* flight_seconds,
@@ -50,7 +69,8 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
                        : std::vector<Eigen::VectorXd>();
   nlohmann::json draws = nlohmann::json::array();
   TrainingDraw best;
-  int best_index = -1, best_landed = -1;
+  int best_index = -1, best_score = -1;
+  const bool margin = config.draw_score == "margin";
   *flight_seconds = 0.0;
   if (flights != nullptr) flights->clear();
   for (int k = 0; k < config.draws; ++k) {
@@ -66,24 +86,29 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
         FlyEpisodes(plant, task, *greedy, starts, config.seed, config.threads, 0,
                     "draw " + std::to_string(k + 1) + " of " + std::to_string(config.draws));
     const nlohmann::json stats = EpisodeStatistics(episodes);
+    const int score = margin ? LandingsWithMargin(task, episodes, config.draw_margin)
+                             : stats["successes"].get<int>();
     if (flights != nullptr) flights->push_back(std::move(episodes));
     *flight_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const int landed = stats["successes"].get<int>();
-    std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu): %d of %d training starts landed on the %s\n",
+    std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu): %d of %d training starts landed on the %s",
                  k + 1, config.draws, static_cast<unsigned long long>(draw.seed), landed,
                  config.draw_runs, config.draw_plant == "simulator" ? "simulator" : "learned P+");
+    if (margin) std::fprintf(stderr, ", %d with margin %g", score, config.draw_margin);
+    std::fprintf(stderr, "\n");
     draws.push_back({{"seed", draw.seed}, {"patterns", draw.patterns.size()},
                      {"neurons", draw.value_function->num_neurons()}, {"landed", landed},
-                     {"outcomes", stats["outcomes"]}});
-    if (landed > best_landed) {
-      best_landed = landed;
+                     {"score", score}, {"outcomes", stats["outcomes"]}});
+    if (score > best_score) {
+      best_score = score;
       best_index = k;
       best = std::move(draw);
     }
   }
   *info = {{"draws", draws},
            {"chosen", best_index},
+           {"score", margin ? "margin" : "landings"},
            {"runs", config.draw_runs},
            {"plant", config.draw_plant}};
   return best;

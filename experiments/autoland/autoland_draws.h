@@ -48,12 +48,19 @@ std::uint64_t DrawSeed(std::uint64_t seed, int k);
 std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& task, int runs,
                                                  std::uint64_t seed);
 
+/// How many `episodes` landed with their touchdown inside task's target region shrunk by
+/// `fraction` of its extent on each side (draw_score=margin); fraction 0 counts the landings.
+/// @throws std::invalid_argument unless fraction is in [0, 0.5).
+int LandingsWithMargin(const dynamics::AutolandTask& task,
+                       const std::vector<dynamics::AutolandEpisode>& episodes, double fraction);
+
 /// Trains config.draws draws, draw k with DrawSeed(config.seed, k), and returns the one whose
 /// greedy policy (MakeGreedy over `forward`, P+) lands most of the config.draw_runs
 /// DrawSelectionStarts(config.seed) flown on `plant` (the learned P+ or the simulator:
-/// draw_plant); ties go to the earlier draw. With draws = 1 it trains draw 0 and flies nothing.
-/// Only the best draw so far is kept in memory. *info gets, per draw, its seed, patterns, neurons,
-/// landings and outcomes, and the chosen index (null with draws = 1); *flight_seconds the
+/// draw_plant), or with draw_score=margin most of them LandingsWithMargin(draw_margin); ties go
+/// to the earlier draw. With draws = 1 it trains draw 0 and flies nothing. Only the best draw so
+/// far is kept in memory. *info gets, per draw, its seed, patterns, neurons, landings, score and
+/// outcomes, the score's name and the chosen index (null with draws = 1); *flight_seconds the
 /// judging flights' wall time, kept out of *info so that it stays the same for the same seed.
 /// If `flights` is not null it gets every draw's judging flights, draw k's at index k (empty
 /// with draws = 1), so that other ways of scoring them can be studied (draw_flights<k>.csv).

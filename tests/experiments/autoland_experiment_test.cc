@@ -17,6 +17,7 @@
 #include "autoland/autoland_draws.h"
 #include "autoland/autoland_evaluation.h"
 #include "autoland_reduced_defaults.h"
+#include "vfa/dynamics/aircraft_model.h"
 #include "vfa/rbf_network.h"
 
 namespace vfa::experiments {
@@ -116,6 +117,7 @@ TEST(AutolandExperimentTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
     int total = 0;
     for (const auto& [name, count] : draw["outcomes"].items()) total += count.get<int>();
     EXPECT_EQ(total, 20) << k;
+    EXPECT_EQ(draw["score"], draw["landed"]) << k;  // draw_score=landings
     if (draw["landed"].get<int>() > selection["draws"][best]["landed"].get<int>()) best = k;
     // Each draw's judging flights are written out, one row per training start, and its
     // landings there are the ones it was judged by (outcome code 1 = landed).
@@ -138,7 +140,8 @@ TEST(AutolandExperimentTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
   ASSERT_EQ(selection["chosen"].get<int>(), best);
   // The judging flights' wall time is a stage time; draw_selection holds only what the seed fixes.
   EXPECT_GT(r["seconds"]["draw_selection"].get<double>(), 0.0);
-  EXPECT_EQ(selection.size(), 4u) << selection.dump();
+  EXPECT_EQ(selection["score"], "landings");
+  EXPECT_EQ(selection.size(), 5u) << selection.dump();
   // The chosen draw is the training of its seed alone: same patterns, same value function, same
   // evaluation; and one draw flies nothing.
   AutolandConfig alone = config;
@@ -203,6 +206,31 @@ TEST(AutolandExperimentTest, DrawSeedsAreTheSeedFirstThenDistinctAndReproducible
   for (int k = 0; k < 3; ++k) EXPECT_FALSE(judged[k].isApprox(evaluated[k])) << k;
 }
 
+TEST(AutolandExperimentTest, LandingsWithMarginCountOnlyTouchdownsClearOfTheRegionsEdges) {
+  // Table 1's target region: d_x [0, 3] km, alpha [0, 30] deg, V_x [0, 300] km/h, V_h [-25, 0]
+  // km/h. A touchdown at its centre, one 0.2 km from the strip's end (inside, but within 10% of
+  // d_x's extent) and one 2 km/h from the sink-rate limit (within 10% of V_h's), and a crash.
+  const dynamics::AutolandTask task;
+  auto episode = [](dynamics::AutolandOutcome outcome, double d_x, double v_h) {
+    dynamics::AutolandEpisode e;
+    e.outcome = outcome;
+    Eigen::VectorXd paper(5);
+    paper << d_x, -0.001, 15.0, 150.0, v_h;
+    e.final_state = dynamics::AircraftStateFromPaperUnits(paper);
+    return e;
+  };
+  using dynamics::AutolandOutcome;
+  const std::vector<dynamics::AutolandEpisode> episodes = {
+      episode(AutolandOutcome::kLanded, 1.5, -12.5), episode(AutolandOutcome::kLanded, 0.2, -12.5),
+      episode(AutolandOutcome::kLanded, 1.5, -23.0), episode(AutolandOutcome::kCrashed, 1.5, -12.5)};
+  EXPECT_EQ(LandingsWithMargin(task, episodes, 0.0), 3);   // the landings
+  EXPECT_EQ(LandingsWithMargin(task, episodes, 0.05), 3);  // 0.15 km and 1.25 km/h kept off
+  EXPECT_EQ(LandingsWithMargin(task, episodes, 0.1), 1);   // 0.3 km and 2.5 km/h kept off
+  EXPECT_EQ(LandingsWithMargin(task, episodes, 0.49), 1);  // the centre stays inside
+  EXPECT_THROW(LandingsWithMargin(task, episodes, 0.5), std::invalid_argument);
+  EXPECT_THROW(LandingsWithMargin(task, episodes, -0.1), std::invalid_argument);
+}
+
 TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   AutolandConfig c = SmallConfig();
   std::string error;
@@ -251,6 +279,14 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   c.value_average = "normalized";
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("draw_combine=max needs value_average=sum"), std::string::npos) << error;
+  c = SmallConfig();
+  c.draw_score = "style";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("draw_score is 'style'"), std::string::npos) << error;
+  c = SmallConfig();
+  c.draw_margin = 0.5;  // nothing of the region would be left
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("draw_margin is 0.5"), std::string::npos) << error;
   c = SmallConfig();
   c.greedy_backup = "q";
   EXPECT_FALSE(c.IsValid(&error));
