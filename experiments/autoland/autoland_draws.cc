@@ -48,9 +48,8 @@ int LandingsWithMargin(const dynamics::AutolandTask& task,
   const dynamics::AutolandTask inner(options);
   int landed = 0;
   for (const dynamics::AutolandEpisode& e : episodes) {
-    if (e.outcome == dynamics::AutolandOutcome::kLanded && inner.IsSuccessfulTouchdown(e.final_state)) {
-      ++landed;
-    }
+    const bool landed_here = e.outcome == dynamics::AutolandOutcome::kLanded;
+    if (landed_here && inner.IsSuccessfulTouchdown(e.final_state)) ++landed;
   }
   return landed;
 }
@@ -86,12 +85,12 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
         FlyEpisodes(plant, task, *greedy, starts, config.seed, config.threads, 0,
                     "draw " + std::to_string(k + 1) + " of " + std::to_string(config.draws));
     const nlohmann::json stats = EpisodeStatistics(episodes);
-    const int score = margin ? LandingsWithMargin(task, episodes, config.draw_margin)
-                             : stats["successes"].get<int>();
+    const int landed = stats["successes"].get<int>();
+    const int score =
+        margin ? LandingsWithMargin(task, episodes, config.draw_margin) : landed;
     if (flights != nullptr) flights->push_back(std::move(episodes));
     *flight_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const int landed = stats["successes"].get<int>();
     std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu): %d of %d training starts landed on the %s",
                  k + 1, config.draws, static_cast<unsigned long long>(draw.seed), landed,
                  config.draw_runs, config.draw_plant == "simulator" ? "simulator" : "learned P+");

@@ -221,8 +221,10 @@ TEST(AutolandExperimentTest, LandingsWithMarginCountOnlyTouchdownsClearOfTheRegi
   };
   using dynamics::AutolandOutcome;
   const std::vector<dynamics::AutolandEpisode> episodes = {
-      episode(AutolandOutcome::kLanded, 1.5, -12.5), episode(AutolandOutcome::kLanded, 0.2, -12.5),
-      episode(AutolandOutcome::kLanded, 1.5, -23.0), episode(AutolandOutcome::kCrashed, 1.5, -12.5)};
+      episode(AutolandOutcome::kLanded, 1.5, -12.5),
+      episode(AutolandOutcome::kLanded, 0.2, -12.5),
+      episode(AutolandOutcome::kLanded, 1.5, -23.0),
+      episode(AutolandOutcome::kCrashed, 1.5, -12.5)};
   EXPECT_EQ(LandingsWithMargin(task, episodes, 0.0), 3);   // the landings
   EXPECT_EQ(LandingsWithMargin(task, episodes, 0.05), 3);  // 0.15 km and 1.25 km/h kept off
   EXPECT_EQ(LandingsWithMargin(task, episodes, 0.1), 1);   // 0.3 km and 2.5 km/h kept off
