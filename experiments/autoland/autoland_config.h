@@ -122,9 +122,9 @@ struct AutolandConfig {
   /// `seed` itself); the draw whose greedy lands most of draw_runs training starts flown on
   /// draw_plant is kept (SelectDraw, docs/autoland.md). 2 since session 16: on validation the
   /// judge replaces the two weakest seeds' draws and keeps draw 0 elsewhere (4830 against 4668
-  /// landings of 5000), and the default run takes 463 s (three draws, not measured, about
-  /// 555 s). 1 = train once and fly nothing (sessions 13-15; 3 in sessions 11-12, with 4000
-  /// trajectories).
+  /// landings of 5000), and the default run takes 463 s. Three draws changed one validation
+  /// seed of ten (4840 against 4830, session 17), for about 90 s more. 1 = train once and fly
+  /// nothing (sessions 13-15; 3 in sessions 11-12, with 4000 trajectories).
   int draws = 2;
   int draw_runs = 200;            ///< Training starts each draw is judged on (draws > 1).
   /// Where the judging flights fly: learned (the learned P+: no more contact with the plant than
@@ -140,6 +140,8 @@ struct AutolandConfig {
   /// (the landings that touch down inside the target region shrunk by draw_margin of its
   /// extent on each side of d_x, alpha, V_x and V_h: a landing at the edge of the region on P+
   /// may miss it on the plant; LandingsWithMargin). Ties keep the earlier draw either way.
+  /// Measured in session 17 and not adopted: it chose the worse draw wherever it overruled the
+  /// landings (4734 against 4830 landings over ten validation seeds with two draws).
   std::string draw_score = "landings";
   double draw_margin = 0.1;  ///< draw_score=margin: the share of each extent, in [0, 0.5).
 
