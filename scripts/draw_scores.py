@@ -53,11 +53,15 @@ def main(dirs):
     if not dirs:
         sys.exit(__doc__)
     for d in dirs:
-        files = glob.glob(os.path.join(d, "draw_flights*.csv"))
+        numbered = [(re.search(r"draw_flights(\d+)\.csv$", p), p)
+                    for p in glob.glob(os.path.join(d, "draw_flights*.csv"))]
+        files = [p for _, p in sorted((int(m.group(1)), p) for m, p in numbered if m)]
         if not files:
             sys.exit(f"draw_scores.py: no draw_flights<k>.csv in {d}")
-        files.sort(key=lambda p: int(re.search(r"draw_flights(\d+)\.csv$", p).group(1)))
-        per_draw = [scores(f) for f in files]
+        try:
+            per_draw = [scores(f) for f in files]
+        except (KeyError, ValueError) as e:  # a missing column or a field that is not a number
+            sys.exit(f"draw_scores.py: {d}: not a draw_flights<k>.csv of vfa autoland ({e!r})")
         out = {"dir": os.path.basename(os.path.normpath(d))}
         for name, i in (("L", 0), ("M", 1), ("S", 2)):
             values = [s[i] for s in per_draw]
