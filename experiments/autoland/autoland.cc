@@ -483,6 +483,41 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   return results;
 }
 
+std::vector<std::string> AutolandOutputFiles(const AutolandConfig& config,
+                                             const nlohmann::json& results, bool loaded) {
+  std::vector<std::string> files = {"config.json", "results.json", "episodes.csv"};
+  for (int k = 0; k < std::min(config.traces, config.runs); ++k) {
+    files.push_back("episode_" + std::to_string(k) + ".csv");
+  }
+  const bool every_draw_kept = config.draws > 1 && config.draw_combine == "max";
+  for (int k = 0; k < (every_draw_kept ? config.draws : 1); ++k) {
+    files.push_back(DrawValueFunctionFile(k));
+  }
+  if (!loaded) {
+    files.push_back("patterns.csv");
+    // SelectDraw flies the judging flights only when there is a choice to make.
+    if (config.draws > 1 && !every_draw_kept) {
+      for (int k = 0; k < config.draws; ++k) files.push_back(DrawFlightsFile(k));
+    }
+  }
+  if (config.projection == "learned") {
+    files.push_back("p_plus.txt");
+    files.push_back("p_minus.txt");
+  }
+  files.push_back("value_slices.svg");
+  files.push_back("trajectories.svg");
+  if (config.traces > 0 && config.runs > 0) {
+    files.push_back("landing_states.svg");
+    files.push_back("landing_actions.svg");
+  }
+  files.push_back("value_function.dat");
+  for (const nlohmann::json& png : results.at("figures").at("png")) {
+    files.push_back(png.get<std::string>());
+    files.push_back(png.get<std::string>() + ".gp");  // the gnuplot script, to render it again
+  }
+  return files;
+}
+
 std::string AutolandSummaryText(const nlohmann::json& r) {
   if (r.value("method", "rbf") == "q-learning") return AutolandQLearningSummaryText(r);
   std::ostringstream out;

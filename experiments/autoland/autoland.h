@@ -6,6 +6,7 @@
 // a = argmax V(P+(z, a)), (5) evaluation on the true simulator from seeded table 1 starts.
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +23,12 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
 
 /// The summary the command prints.
 std::string AutolandSummaryText(const nlohmann::json& results);
+
+/// The files a run with `config` wrote into its output directory, by name, in the order the
+/// command prints them: `results` is what RunAutoland returned (its PNG figures are the ones
+/// gnuplot rendered), and `loaded` says it ran with --load (no patterns, no judging flights).
+std::vector<std::string> AutolandOutputFiles(const AutolandConfig& config,
+                                             const nlohmann::json& results, bool loaded);
 
 /// The config saved in `dir`/config.json by an earlier run (for --load).
 /// @throws std::runtime_error if it is missing or has no "config" object.

@@ -40,9 +40,11 @@ void RegisterAutolandCommand(CLI::App* app) {
                   flags->out_dir.c_str());
       return;
     }
-    std::printf("wrote %s/{config.json,results.json,episodes.csv,value_function.txt,%s"
-                "value_slices.svg,trajectories.svg}\n",
-                flags->out_dir.c_str(), config.projection == "learned" ? "p_plus.txt,p_minus.txt," : "");
+    std::string files;
+    for (const std::string& file : AutolandOutputFiles(config, results, !load->empty())) {
+      files += (files.empty() ? "" : ",") + file;
+    }
+    std::printf("wrote %s/{%s}\n", flags->out_dir.c_str(), files.c_str());
   });
 }
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -83,6 +84,13 @@ TEST(AutolandExperimentTest, RunsEndToEndAndLoadReproducesTheResults) {
   } else {
     EXPECT_NE(r["figures"]["error"].get<std::string>().find("gnuplot"), std::string::npos);
   }
+  // The files the command says it wrote are the ones in the directory.
+  const std::vector<std::string> files = AutolandOutputFiles(config, r, false);
+  EXPECT_THAT(files, testing::IsSupersetOf({"episode_1.csv", "patterns.csv", "landing_actions.svg"}));
+  EXPECT_THAT(files, testing::Not(testing::Contains("episode_2.csv")));  // traces = 2
+  for (const std::string& file : files) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+  }
   // --load: same value function, same starts, same decisions.
   AutolandConfig again = config;
   again.baselines = false;
@@ -91,6 +99,12 @@ TEST(AutolandExperimentTest, RunsEndToEndAndLoadReproducesTheResults) {
   const nlohmann::json loaded = RunAutoland(again, dir2, dir);
   for (const char* key : {"success_rate", "outcomes", "mean_steps", "touchdown"}) {
     EXPECT_EQ(loaded[key], r[key]) << key;
+  }
+  const std::vector<std::string> loaded_files = AutolandOutputFiles(again, loaded, true);
+  EXPECT_THAT(loaded_files, testing::Not(testing::Contains("patterns.csv")));
+  EXPECT_FALSE(std::filesystem::exists(dir2 + "/patterns.csv"));
+  for (const std::string& file : loaded_files) {
+    EXPECT_TRUE(std::filesystem::exists(dir2 + "/" + file)) << file;
   }
   EXPECT_EQ(RbfNetwork::Load(dir2 + "/value_function.txt").parameters(),
             RbfNetwork::Load(dir + "/value_function.txt").parameters());
@@ -138,6 +152,13 @@ TEST(AutolandExperimentTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
     EXPECT_EQ(landed, draw["landed"].get<int>()) << k;
   }
   ASSERT_EQ(selection["chosen"].get<int>(), best);
+  const std::vector<std::string> files = AutolandOutputFiles(config, r, false);
+  EXPECT_THAT(files, testing::IsSupersetOf({DrawFlightsFile(0), DrawFlightsFile(1),
+                                            DrawFlightsFile(2)}));
+  EXPECT_THAT(files, testing::Not(testing::Contains(DrawValueFunctionFile(1))));
+  for (const std::string& file : files) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+  }
   // The judging flights' wall time is a stage time; draw_selection holds only what the seed fixes.
   EXPECT_GT(r["seconds"]["draw_selection"].get<double>(), 0.0);
   EXPECT_EQ(selection["score"], "landings");
@@ -173,6 +194,13 @@ TEST(AutolandExperimentTest, DrawCombineMaxKeepsEveryDrawAndLoadReadsThemAll) {
   const RbfNetwork v0 = RbfNetwork::Load(dir + "/value_function.txt");
   const RbfNetwork v1 = RbfNetwork::Load(dir + "/" + DrawValueFunctionFile(1));
   EXPECT_EQ(r["neurons"].get<int>(), v0.num_neurons() + v1.num_neurons());
+  const std::vector<std::string> files = AutolandOutputFiles(config, r, false);
+  EXPECT_THAT(files, testing::Contains(DrawValueFunctionFile(1)));
+  EXPECT_THAT(files, testing::Not(testing::Contains(DrawFlightsFile(0))));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/" + DrawFlightsFile(0)));
+  for (const std::string& file : files) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+  }
   AutolandConfig alone = config;
   alone.draws = 1;
   alone.seed = DrawSeed(config.seed, 1);
