@@ -26,6 +26,7 @@ add_library(vfa_experiments STATIC
   autoland/autoland.cc
   autoland/autoland_config.cc
   autoland/autoland_draws.cc
+  autoland/autoland_projections.cc
   autoland/autoland_exploration.cc
   autoland/autoland_evaluation.cc
   autoland/autoland_qlearning.cc

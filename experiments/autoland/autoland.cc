@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <vector>
@@ -12,6 +11,7 @@
 #include "autoland/autoland_draws.h"
 #include "autoland/autoland_evaluation.h"
 #include "autoland/autoland_exploration.h"
+#include "autoland/autoland_projections.h"
 #include "autoland/autoland_qlearning.h"
 #include "autoland/autoland_report.h"
 #include "autoland/autoland_value_function.h"
@@ -24,8 +24,6 @@
 #include "vfa/dynamics/aircraft_controllers.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/dynamics/aircraft_model.h"
-#include "vfa/forward_exploration.h"
-#include "vfa/learned_projection.h"
 #include "vfa/version.h"
 
 namespace vfa::experiments {
@@ -34,138 +32,18 @@ namespace {
 using dynamics::AircraftStateFromPaperUnits;
 using dynamics::AircraftStateToPaperUnits;
 using Clock = std::chrono::steady_clock;
-namespace fs = std::filesystem;
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
-
-bool Exists(const std::string& path) { return fs::exists(fs::path(path)); }
 
 // Adds the time since `since` to (*seconds)[stage] (stages that run once per training draw).
 void AddSeconds(nlohmann::json* seconds, const char* stage, Clock::time_point since) {
   (*seconds)[stage] = seconds->value(stage, 0.0) + Seconds(since);
 }
 
-// The forward model the greedy policy uses and the model backward exploration steps back with.
-struct Projections {
-  std::shared_ptr<const Dynamics> forward;
-  std::shared_ptr<const Dynamics> backward;
-  std::shared_ptr<const LearnedProjection> learned;  // Null for projection=true.
-  nlohmann::json info = nlohmann::json::object();
-};
-
-// Where greedy flights during training fly (combined_plant, draw_plant): `simulator`, the true
-// simulator (config.integrator), else the method's own P+.
-std::shared_ptr<const Dynamics> FlightPlant(const std::string& which, const AutolandConfig& config,
-                                            const Projections& p) {
-  if (which == "simulator") return dynamics::MakeAircraftDynamics(config.integrator);
-  return p.forward;
-}
-
-// Trains P+ and P- on box data (projection_data=box) into dir, learn-projections' training setup.
-nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const Box& box,
-                                       const std::string& dir) {
-  EnsureDirectory(dir);
-  const auto model = dynamics::MakeAircraftDynamics(c.integrator);
-  TransitionDataset train(5, 2, model->time_step(), model->action_bounds());
-  TransitionDataset test = train;
-  ForwardExplorationOptions options;
-  options.num_transitions = c.samples;
-  options.seed = c.seed;
-  options.actions_per_state = c.actions_per_state;
-  // projection_data=box: states uniform in the box, uniform actions, no policy.
-  const ForwardExplorationSummary train_summary = ExploreBox(*model, box, options, &train);
-  options.num_transitions = c.test_samples;
-  options.seed = c.seed ^ 0x9e3779b97f4a7c15ULL;
-  ExploreBox(*model, box, options, &test);
-  // The same training setup as learn-projections (so fitter and exact_pitch_update apply here too).
-  const ProjectionNetwork::TrainingOptions training = c.TrainingOptions();
-  const std::unique_ptr<Trainer> fitter = c.MakeFitter();
-  const Trainer& trainer = *fitter;
-  nlohmann::json rmse = nlohmann::json::object();
-  for (const auto direction :
-       {ProjectionNetwork::Direction::kForward, ProjectionNetwork::Direction::kInverse}) {
-    const bool forward = direction == ProjectionNetwork::Direction::kForward;
-    TrainerSummary summary;
-    const ProjectionNetwork net = ProjectionNetwork::Train(train, direction, training, trainer, &summary);
-    std::fprintf(stderr, "  %s (box data): %s\n", forward ? "P+" : "P-", summary.BriefReport().c_str());
-    net.Save(dir + (forward ? "/p_plus.txt" : "/p_minus.txt"));
-    Eigen::MatrixXd predicted;
-    net.PredictBatch(forward ? test.states() : test.next_states(), test.actions(), &predicted);
-    const Eigen::MatrixXd truth = forward ? test.next_states() : test.states();
-    std::vector<double> per_dim;
-    for (int k = 0; k < 5; ++k) {
-      Eigen::VectorXd e = Eigen::VectorXd::Zero(5);
-      e(k) = std::sqrt((predicted.row(k) - truth.row(k)).squaredNorm() / std::max<Eigen::Index>(1, truth.cols()));
-      per_dim.push_back(AircraftStateToPaperUnits(e)(k));
-    }
-    rmse[forward ? "p_plus" : "p_minus"] = per_dim;
-  }
-  return {{"data", "box"}, {"train", train_summary.message}, {"held_out_rmse_paper_units", rmse}};
-}
-
-Projections MakeProjections(const AutolandConfig& config, const std::string& out_dir,
-                            const std::string& load_dir) {
-  Projections p;
-  if (config.projection == "true") {
-    std::shared_ptr<const Dynamics> truth(dynamics::MakeAircraftDynamics(config.integrator));
-    p.forward = truth;
-    p.backward = truth;
-    p.info = {{"source", "true model (ablation: the exact P+ and inverse)"}};
-    return p;
-  }
-  std::string dir = !load_dir.empty() ? load_dir : config.projection_dir;
-  if (dir.empty()) {
-    // Train, or reuse a cache in out_dir/projections made with the same settings.
-    dir = out_dir + "/projections";
-    nlohmann::json key = {{"projection_data", config.projection_data},
-                          {"projections", ConfigToJson(config.projections)}};
-    // Box data are drawn from the task's regions (or projection_box), so they are part of what
-    // the cache was made of; projection_box only when set, so caches of the hull stay valid.
-    if (config.projection_data == "box") {
-      key["task"] = ConfigToJson(config.task);
-      if (!config.projection_box.empty()) key["projection_box"] = config.projection_box;
-    }
-    const std::string key_path = dir + "/autoland_cache_key.json";
-    const bool cached = Exists(dir + "/p_plus.txt") && Exists(dir + "/p_minus.txt") &&
-                        Exists(key_path) && ReadJsonFile(key_path) == key;
-    if (cached) {
-      std::fprintf(stderr, "[1/5] projections: reusing %s (same settings)\n", dir.c_str());
-      p.info = {{"source", "cache " + dir}};
-    } else {
-      std::fprintf(stderr, "[1/5] projections: forward exploration (%s) and training P+, P-\n",
-                   config.projection_data.c_str());
-      if (config.projection_data == "box") {
-        const Box box = config.projection_box.empty()
-                            ? StartTargetHull(dynamics::AutolandTask(config.task.ToOptions()))
-                            : AircraftBoxFromPaperString(config.projection_box);
-        p.info = TrainProjectionsFromBox(config.projections, box, dir);
-        p.info["box"] = AircraftBoxToPaperString(box);
-      } else {
-        const nlohmann::json r = RunLearnProjections(config.projections, dir);
-        p.info = {{"data", "episodes of the reference controller (learn-projections)"},
-                  {"one_step", r["one_step"]},
-                  {"landing_agreement", r["rollouts"]["landing_agreement"]}};
-      }
-      WriteJson(key_path, key);
-    }
-  } else {
-    std::fprintf(stderr, "[1/5] projections: loading %s/p_plus.txt, p_minus.txt\n", dir.c_str());
-    p.info = {{"source", dir}};
-  }
-  auto learned = std::make_shared<const LearnedProjection>(
-      LearnedProjection::Load(dir + "/p_plus.txt", dir + "/p_minus.txt"));
-  learned->forward().Save(out_dir + "/p_plus.txt");
-  learned->inverse().Save(out_dir + "/p_minus.txt");
-  p.learned = learned;
-  p.forward = learned;
-  p.backward = learned;
-  return p;
-}
-
 // The box backward (and bidirectional forward) exploration must stay in (key backward_box).
-Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task, const Projections& p) {
+Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task, const AutolandProjections& p) {
   Box box = task.options().state_box;
   box.lower(dynamics::kDh) = 0.0;
   if (config.backward_box == "hull") {
@@ -174,7 +52,7 @@ Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task
   } else if (config.backward_box == "near") {
     // Only the hull's far d_x bound: states beyond the start region (plus 10%) serve no start.
     box.upper(dynamics::kDx) = std::min(box.upper(dynamics::kDx), StartTargetHull(task).upper(dynamics::kDx));
-  } else if (config.backward_box == "domain" && p.learned != nullptr) {
+  } else if (config.backward_box == "domain" && p.learned != nullptr) {  // pair 0's, of an ensemble
     const Box& domain = p.learned->inverse().domain();
     box = Box(box.lower.cwiseMax(domain.lower), box.upper.cwiseMin(domain.upper));
   }
@@ -189,7 +67,7 @@ Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task
 // Stage 2. Target states: uniform in table 1's target region at touchdown, d_h in
 // [V_h dt, 0] (touchdown is the first step with d_h <= 0). Predecessors must be airborne.
 LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::AutolandTask& task,
-                                  const Projections& p, nlohmann::json* info) {
+                                  const AutolandProjections& p, nlohmann::json* info) {
   BackwardExploration::Options o = SearchOptions(config);
   if (config.backward_actions == "grid") {
     o.action_set = GridActions(p.backward->action_bounds(), config.value_iteration_actions);
@@ -318,7 +196,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
                                        {"build", BuildInfo()}});
 
   Clock::time_point t0 = Clock::now();
-  const Projections projections = MakeProjections(config, out_dir, load_dir);
+  const AutolandProjections projections = MakeProjections(config, out_dir, load_dir);
   seconds["projections"] = Seconds(t0);
 
   nlohmann::json backward_info = nlohmann::json::object(), fit_info = nlohmann::json::object();
@@ -501,8 +379,10 @@ std::vector<std::string> AutolandOutputFiles(const AutolandConfig& config,
     }
   }
   if (config.projection == "learned") {
-    files.push_back("p_plus.txt");
-    files.push_back("p_minus.txt");
+    for (int k = 0; k < config.ProjectionMembers(); ++k) {
+      files.push_back(ProjectionPairFile("p_plus", k));
+      files.push_back(ProjectionPairFile("p_minus", k));
+    }
   }
   files.push_back("value_slices.svg");
   files.push_back("trajectories.svg");

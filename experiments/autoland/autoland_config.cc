@@ -8,6 +8,7 @@
 #include <string>
 
 #include "autoland/autoland_evaluation.h"
+#include "common/split.h"
 #include "common/validates.h"
 #include "vfa/assert.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
@@ -73,6 +74,19 @@ bool AutolandConfig::IsValid(std::string* error) const {
   } else if (!projection_box.empty() &&
              !Validates([this] { AircraftBoxFromPaperString(projection_box); }, &detail)) {
     out << "projection_box: " << detail;
+  } else if (projection_members < 1 || projection_members > 16) {
+    out << "projection_members is " << projection_members << ", expected 1 to 16";
+  } else if (projection_members > 1 && projection != "learned") {
+    out << "projection_members is " << projection_members
+        << ", but projection=" << projection << " has no learned pairs to average";
+  } else if (!projection_dir.empty() &&
+             static_cast<int>(ProjectionDirs().size()) !=
+                 static_cast<int>(SplitList(projection_dir, ':', true).size())) {
+    out << "projection_dir '" << projection_dir << "' has an empty directory between its ':'";
+  } else if (!projection_dir.empty() && projection_members != 1 &&
+             projection_members != static_cast<int>(ProjectionDirs().size())) {
+    out << "projection_members is " << projection_members << ", but projection_dir names "
+        << ProjectionDirs().size() << " directories";
   } else if (!projections.IsValid(&detail)) {
     out << "projections." << detail;
   } else if (!one_of(exploration, {"backward", "forward", "combined", "bidirectional"})) {
@@ -227,6 +241,14 @@ bool AutolandConfig::IsValid(std::string* error) const {
   }
   if (error != nullptr) *error = out.str();
   return false;
+}
+
+std::vector<std::string> AutolandConfig::ProjectionDirs() const {
+  return SplitList(projection_dir, ':');
+}
+
+int AutolandConfig::ProjectionMembers() const {
+  return projection_dir.empty() ? projection_members : static_cast<int>(ProjectionDirs().size());
 }
 
 }  // namespace vfa::experiments

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "autoland/autoland_qlearning_config.h"
 #include "common/aircraft_config.h"
@@ -42,7 +43,13 @@ struct AutolandConfig {
   /// regions, widened by 10% (StartTargetHull). Session 13 measured a box with steeper dives
   /// (V_h from -390 km/h): fewer landings, harder touchdowns (docs/autoland.md).
   std::string projection_box;
-  std::string projection_dir;     ///< Load p_plus.txt / p_minus.txt from here instead of training.
+  /// Load p_plus.txt / p_minus.txt from here instead of training. Several directories joined
+  /// by ':' load one pair each, and P+ and P- are the pairs' mean (vfa::ProjectionEnsemble).
+  std::string projection_dir;
+  /// Independently trained P+ / P- pairs whose mean is the method's P+ and P-
+  /// (vfa::ProjectionEnsemble; session 18). Pair k is trained as with projections.seed + k, so
+  /// pair 0 is the one-pair default's. 1 (the default): one pair, the pipeline of session 17.
+  int projection_members = 1;
   LearnProjectionsConfig projections = DefaultProjections();
 
   // Stage 2: exploration (docs/autoland.md).
@@ -270,7 +277,11 @@ struct AutolandConfig {
              "projection_data=box: the states' box, lo:hi per state in paper units (empty: the "
              "start/target hull widened by 10%)");
     a->Visit("projection_dir", &projection_dir,
-             "load p_plus.txt and p_minus.txt from this directory instead of training");
+             "load p_plus.txt and p_minus.txt from this directory instead of training (several "
+             "joined by ':': the mean of their pairs)");
+    a->Visit("projection_members", &projection_members,
+             "P+ / P- pairs trained with projections.seed + k whose mean is the method's P+ and "
+             "P- (1: one pair)");
     SerializeNested(a, "projections", &projections);
     a->Visit("exploration", &exploration,
              "backward (the paper: P- from the target), forward (label landed random-policy "
@@ -437,10 +448,17 @@ struct AutolandConfig {
     a->Visit("local_neurons", &local_neurons,
              "value functions with at least this many neurons are evaluated per decision through "
              "LocalRbfNetwork around the successors (same values to ~1e-14; 0 = never)");
-    a->Visit("seed", &seed, "seed of projections, backward exploration and fit");
+    a->Visit("seed", &seed,
+             "seed of backward exploration and fit (the projections have projections.seed)");
     SerializeNested(a, "task", &task);
   }
   bool IsValid(std::string* error) const;
+
+  /// projection_dir's directories (split at ':'); empty if it is.
+  std::vector<std::string> ProjectionDirs() const;
+  /// How many P+ / P- pairs the method averages: projection_dir's directories if it is set,
+  /// else projection_members.
+  int ProjectionMembers() const;
 };
 
 /// The task with training_target_region, if set, as its target region: what backward

@@ -220,6 +220,61 @@ TEST(AutolandExperimentTest, DrawCombineMaxKeepsEveryDrawAndLoadReadsThemAll) {
   for (const std::string& d : {dir, dir1, dir2}) std::filesystem::remove_all(d);
 }
 
+std::string FileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in.good()) << path;
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(AutolandExperimentTest, ProjectionMembersAreTheMeanOfPairsTrainedWithConsecutiveSeeds) {
+  // Tiny learned pairs (600 box transitions, 6 hidden units, 5 epochs): the networks are poor,
+  // but what is tested is which networks the method uses, not how well they land.
+  AutolandConfig config = ReducedDefaults(60, 3);
+  config.projection = "learned";
+  config.projections.samples = 600;
+  config.projections.test_samples = 100;
+  config.projections.hidden = "6";
+  config.projections.epochs = 5;
+  config.projection_members = 2;
+  const std::string dir = TempDir("members");
+  const nlohmann::json r = RunAutoland(config, dir, "");
+  ASSERT_EQ(r["projections"]["members"].size(), 2u) << r["projections"].dump();
+  const std::vector<std::string> files = AutolandOutputFiles(config, r, false);
+  EXPECT_THAT(files, testing::IsSupersetOf({"p_plus.txt", "p_minus.txt", "p_plus_1.txt",
+                                            "p_minus_1.txt"}));
+  for (const std::string& file : files) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+  }
+  // Pair 1 is the pair a one-pair run trains with projections.seed + 1.
+  AutolandConfig second = config;
+  second.projection_members = 1;
+  second.projections.seed = config.projections.seed + 1;
+  const std::string dir1 = TempDir("members_second");
+  const nlohmann::json one = RunAutoland(second, dir1, "");
+  EXPECT_EQ(FileText(dir + "/p_plus_1.txt"), FileText(dir1 + "/p_plus.txt"));
+  EXPECT_EQ(FileText(dir + "/p_minus_1.txt"), FileText(dir1 + "/p_minus.txt"));
+  EXPECT_NE(FileText(dir + "/p_plus.txt"), FileText(dir1 + "/p_plus.txt"));
+  // Backward exploration steps back with the mean of the pairs, not with one of them.
+  EXPECT_NE(one["backward_exploration"], r["backward_exploration"]);
+  // The same two pairs named by projection_dir, and --load, fly the same as the training run.
+  AutolandConfig named = config;
+  named.projection_members = 1;
+  named.projection_dir = dir + "/projections:" + dir + "/projections_1";
+  ASSERT_EQ(named.ProjectionMembers(), 2);
+  const std::string dir2 = TempDir("members_named");
+  const nlohmann::json again = RunAutoland(named, dir2, "");
+  EXPECT_EQ(again["backward_exploration"], r["backward_exploration"]);
+  EXPECT_EQ(again["outcomes"], r["outcomes"]);
+  const std::string dir3 = TempDir("members_load");
+  const nlohmann::json loaded = RunAutoland(config, dir3, dir);
+  EXPECT_EQ(loaded["outcomes"], r["outcomes"]);
+  EXPECT_EQ(loaded["touchdown"], r["touchdown"]);
+  EXPECT_EQ(FileText(dir3 + "/p_plus_1.txt"), FileText(dir + "/p_plus_1.txt"));
+  for (const std::string& d : {dir, dir1, dir2, dir3}) std::filesystem::remove_all(d);
+}
+
 TEST(AutolandExperimentTest, DrawSeedsAreTheSeedFirstThenDistinctAndReproducible) {
   EXPECT_EQ(DrawSeed(7, 0), 7u);
   EXPECT_EQ(DrawSeed(7, 1), DrawSeed(7, 1));
@@ -317,6 +372,23 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   c.draw_margin = 0.5;  // nothing of the region would be left
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("draw_margin is 0.5"), std::string::npos) << error;
+  c = SmallConfig();
+  c.projection = "learned";
+  c.projection_members = 0;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("projection_members is 0, expected 1 to 16"), std::string::npos) << error;
+  c.projection_members = 2;
+  c.projection_dir = "a:b:c";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("projection_members is 2, but projection_dir names 3 directories"),
+            std::string::npos) << error;
+  c.projection_dir = "a::b";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("projection_dir 'a::b' has an empty directory"), std::string::npos) << error;
+  c.projection_dir = "";
+  c.projection = "true";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("projection=true has no learned pairs"), std::string::npos) << error;
   c = SmallConfig();
   c.greedy_backup = "q";
   EXPECT_FALSE(c.IsValid(&error));

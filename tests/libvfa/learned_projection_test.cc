@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <memory>
+#include <stdexcept>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -10,6 +12,7 @@
 #include "testing/gradient_check.h"
 #include "vfa/atomic_file.h"
 #include "vfa/forward_exploration.h"
+#include "vfa/projection_ensemble.h"
 #include "vfa/solvers/rprop_trainer.h"
 #include "vfa/transition_dataset.h"
 
@@ -86,8 +89,12 @@ class LinearProjectionTest : public ::testing::Test {
     test_ = new TransitionDataset(Explore(dynamics, 200, 2));
     model_ = new LearnedProjection(TrainSmall(*train_, Direction::kForward),
                                    TrainSmall(*train_, Direction::kInverse));
+    // A second training from another initialisation, for the ensemble tests.
+    other_ = new LearnedProjection(TrainSmall(*train_, Direction::kForward, 1500, 11),
+                                   TrainSmall(*train_, Direction::kInverse, 1500, 11));
   }
   static void TearDownTestSuite() {
+    delete other_;
     delete model_;
     delete test_;
     delete train_;
@@ -95,10 +102,12 @@ class LinearProjectionTest : public ::testing::Test {
   static TransitionDataset* train_;
   static TransitionDataset* test_;
   static LearnedProjection* model_;
+  static LearnedProjection* other_;
 };
 TransitionDataset* LinearProjectionTest::train_ = nullptr;
 TransitionDataset* LinearProjectionTest::test_ = nullptr;
 LearnedProjection* LinearProjectionTest::model_ = nullptr;
+LearnedProjection* LinearProjectionTest::other_ = nullptr;
 
 TEST_F(LinearProjectionTest, RecoversTheLinearSystem) {
   const LinearDynamics truth;
@@ -171,6 +180,106 @@ TEST_F(LinearProjectionTest, StepManyEqualsStepPerColumn) {
     // Only the vectorised vs scalar tail of exp() may differ: a few ulps.
     EXPECT_LT((many.col(j) - one).norm(), 1e-14) << j;
   }
+}
+
+TEST_F(LinearProjectionTest, EnsembleIsTheMeanOfItsMembersInEveryStep) {
+  const auto a = std::make_shared<const LearnedProjection>(*model_);
+  const auto b = std::make_shared<const LearnedProjection>(*other_);
+  const ProjectionEnsemble ensemble({a, b});
+  ASSERT_EQ(ensemble.size(), 2);
+  EXPECT_TRUE(ensemble.can_step_back());
+  EXPECT_TRUE(ensemble.has_analytic_action_jacobian());
+  const Eigen::Vector2d state(0.4, -0.3);
+  const Eigen::VectorXd action = Eigen::VectorXd::Constant(1, 0.6);
+  Eigen::VectorXd mean, next_a, next_b;
+  ensemble.Step(state, action, &mean);
+  a->Step(state, action, &next_a);
+  b->Step(state, action, &next_b);
+  EXPECT_NE(next_a, next_b);  // two trainings, two models
+  EXPECT_LT((mean - 0.5 * (next_a + next_b)).norm(), 1e-15);
+  Eigen::VectorXd back, back_a, back_b;
+  ASSERT_TRUE(ensemble.StepBack(state, action, &back).ok);
+  ASSERT_TRUE(a->StepBack(state, action, &back_a).ok);
+  ASSERT_TRUE(b->StepBack(state, action, &back_b).ok);
+  EXPECT_LT((back - 0.5 * (back_a + back_b)).norm(), 1e-15);
+  Eigen::MatrixXd actions(1, 7);
+  for (int j = 0; j < 7; ++j) actions(0, j) = -1.0 + j / 3.0;
+  Eigen::MatrixXd many;
+  ensemble.StepMany(state, actions, &many);
+  Eigen::VectorXd one;
+  for (int j = 0; j < 7; ++j) {
+    ensemble.Step(state, actions.col(j), &one);
+    EXPECT_LT((many.col(j) - one).norm(), 1e-14) << j;
+  }
+  Eigen::VectorXd successor;
+  Eigen::MatrixXd jacobian;
+  ASSERT_TRUE(ensemble.StepWithActionJacobian(state, action, &successor, &jacobian).ok);
+  EXPECT_LT((successor - mean).norm(), 1e-15);
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::VectorXd numeric = testing::CentralDifferenceGradient(
+        [&](const Eigen::VectorXd& u) {
+          Eigen::VectorXd out;
+          ensemble.Step(state, u, &out);
+          return out(k);
+        },
+        action);
+    EXPECT_LT(testing::MaxRelativeError(jacobian.row(k).transpose(), numeric), 1e-7) << k;
+  }
+  // One member is that member exactly; a copy flies the same.
+  const ProjectionEnsemble single({a});
+  Eigen::VectorXd alone;
+  single.Step(state, action, &alone);
+  EXPECT_EQ(alone, next_a);
+  const std::unique_ptr<Dynamics> copy = ensemble.Clone();
+  copy->Step(state, action, &one);
+  EXPECT_EQ(one, mean);
+}
+
+TEST_F(LinearProjectionTest, EnsembleErrorIsAtMostTheMembersMeanError) {
+  // The squared error is convex, so the mean prediction's error on held-out transitions is never
+  // above the members' average error (and is below it where the members disagree).
+  const auto a = std::make_shared<const LearnedProjection>(*model_);
+  const auto b = std::make_shared<const LearnedProjection>(*other_);
+  const ProjectionEnsemble ensemble({a, b});
+  double sq_ensemble = 0, sq_a = 0, sq_b = 0;
+  Eigen::VectorXd next;
+  for (int i = 0; i < test_->size(); ++i) {
+    const auto truth = test_->next_states().col(i);
+    ensemble.Step(test_->states().col(i), test_->actions().col(i), &next);
+    sq_ensemble += (next - truth).squaredNorm();
+    a->Step(test_->states().col(i), test_->actions().col(i), &next);
+    sq_a += (next - truth).squaredNorm();
+    b->Step(test_->states().col(i), test_->actions().col(i), &next);
+    sq_b += (next - truth).squaredNorm();
+  }
+  EXPECT_LT(sq_ensemble, 0.5 * (sq_a + sq_b));
+}
+
+TEST_F(LinearProjectionTest, EnsembleRejectsBadMembersAndStepsBackOnlyWithEveryInverse) {
+  const auto a = std::make_shared<const LearnedProjection>(*model_);
+  EXPECT_THAT([] { ProjectionEnsemble({}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("no members")));
+  EXPECT_THAT([&] { ProjectionEnsemble({a, nullptr}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("member 1 is null")));
+  // A member of another system (3 states) cannot be averaged with a 2-state one.
+  TransitionDataset wide(3, 1, 0.5, model_->action_bounds());
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(3), u = Eigen::VectorXd::Zero(1);
+  for (int i = 0; i < 30; ++i) {
+    z(0) = 0.03 * i;
+    wide.Add(z, u, z);
+  }
+  const auto other_size =
+      std::make_shared<const LearnedProjection>(TrainSmall(wide, Direction::kForward, 5));
+  EXPECT_THAT([&] { ProjectionEnsemble({a, other_size}); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("member 1 differs from member 0")));
+  const auto forward_only = std::make_shared<const LearnedProjection>(model_->forward());
+  const ProjectionEnsemble no_inverse({a, forward_only});
+  EXPECT_FALSE(no_inverse.can_step_back());
+  Eigen::VectorXd back;
+  EXPECT_THROW(no_inverse.StepBack(Eigen::Vector2d(0.1, 0.2), Eigen::VectorXd::Zero(1), &back),
+               std::logic_error);
+  EXPECT_THAT([&] { no_inverse.member(2); },
+              ThrowsMessage<std::out_of_range>(HasSubstr("index 2 of 2 members")));
 }
 
 TEST_F(LinearProjectionTest, SaveLoadRoundTripIsExactAndCorruptionIsReported) {

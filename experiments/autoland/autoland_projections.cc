@@ -1,0 +1,172 @@
+#include "autoland/autoland_projections.h"
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "autoland/autoland_exploration.h"
+#include "common/config_archive.h"
+#include "common/output.h"
+#include "projections/learn_projections.h"
+#include "vfa/dynamics/aircraft_dynamics.h"
+#include "vfa/dynamics/aircraft_model.h"
+#include "vfa/forward_exploration.h"
+#include "vfa/projection_ensemble.h"
+#include "vfa/transition_dataset.h"
+
+namespace vfa::experiments {
+namespace {
+
+using dynamics::AircraftStateToPaperUnits;
+
+bool Exists(const std::string& path) { return std::filesystem::exists(path); }
+
+// Trains P+ and P- on box data (projection_data=box) into dir, learn-projections' training setup.
+nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const Box& box,
+                                       const std::string& dir) {
+  EnsureDirectory(dir);
+  const auto model = dynamics::MakeAircraftDynamics(c.integrator);
+  TransitionDataset train(5, 2, model->time_step(), model->action_bounds());
+  TransitionDataset test = train;
+  ForwardExplorationOptions options;
+  options.num_transitions = c.samples;
+  options.seed = c.seed;
+  options.actions_per_state = c.actions_per_state;
+  // projection_data=box: states uniform in the box, uniform actions, no policy.
+  const ForwardExplorationSummary train_summary = ExploreBox(*model, box, options, &train);
+  options.num_transitions = c.test_samples;
+  options.seed = c.seed ^ 0x9e3779b97f4a7c15ULL;
+  ExploreBox(*model, box, options, &test);
+  // The same training setup as learn-projections (so fitter and exact_pitch_update apply here too).
+  const ProjectionNetwork::TrainingOptions training = c.TrainingOptions();
+  const std::unique_ptr<Trainer> fitter = c.MakeFitter();
+  const Trainer& trainer = *fitter;
+  nlohmann::json rmse = nlohmann::json::object();
+  for (const auto direction :
+       {ProjectionNetwork::Direction::kForward, ProjectionNetwork::Direction::kInverse}) {
+    const bool forward = direction == ProjectionNetwork::Direction::kForward;
+    TrainerSummary summary;
+    const ProjectionNetwork net = ProjectionNetwork::Train(train, direction, training, trainer, &summary);
+    std::fprintf(stderr, "  %s (box data): %s\n", forward ? "P+" : "P-", summary.BriefReport().c_str());
+    net.Save(dir + (forward ? "/p_plus.txt" : "/p_minus.txt"));
+    Eigen::MatrixXd predicted;
+    net.PredictBatch(forward ? test.states() : test.next_states(), test.actions(), &predicted);
+    const Eigen::MatrixXd truth = forward ? test.next_states() : test.states();
+    std::vector<double> per_dim;
+    for (int k = 0; k < 5; ++k) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(5);
+      e(k) = std::sqrt((predicted.row(k) - truth.row(k)).squaredNorm() / std::max<Eigen::Index>(1, truth.cols()));
+      per_dim.push_back(AircraftStateToPaperUnits(e)(k));
+    }
+    rmse[forward ? "p_plus" : "p_minus"] = per_dim;
+  }
+  return {{"data", "box"}, {"train", train_summary.message}, {"held_out_rmse_paper_units", rmse}};
+}
+
+// Pair k of the learned projections, in the directory `dir`: trained there (or reused from a
+// cache there with the same settings) with projections.seed + k, unless `load` says the pair is
+// already in `dir` under `plus` and `minus`. Returns the pair and writes what it did to *info.
+std::shared_ptr<const LearnedProjection> MakeProjectionPair(
+    const AutolandConfig& config, int k, const std::string& dir, bool load,
+    const std::string& plus, const std::string& minus, nlohmann::json* info) {
+  if (load) {
+    std::fprintf(stderr, "[1/5] projections: loading %s/%s, %s\n", dir.c_str(), plus.c_str(),
+                 minus.c_str());
+    *info = {{"source", dir}};
+  } else {
+    LearnProjectionsConfig projections = config.projections;
+    projections.seed += static_cast<std::uint64_t>(k);
+    nlohmann::json key = {{"projection_data", config.projection_data},
+                          {"projections", ConfigToJson(projections)}};
+    // Box data are drawn from the task's regions (or projection_box), so they are part of what
+    // the cache was made of; projection_box only when set, so caches of the hull stay valid.
+    if (config.projection_data == "box") {
+      key["task"] = ConfigToJson(config.task);
+      if (!config.projection_box.empty()) key["projection_box"] = config.projection_box;
+    }
+    const std::string key_path = dir + "/autoland_cache_key.json";
+    const bool cached = Exists(dir + "/p_plus.txt") && Exists(dir + "/p_minus.txt") &&
+                        Exists(key_path) && ReadJsonFile(key_path) == key;
+    if (cached) {
+      std::fprintf(stderr, "[1/5] projections: reusing %s (same settings)\n", dir.c_str());
+      *info = {{"source", "cache " + dir}};
+    } else {
+      std::fprintf(stderr, "[1/5] projections: forward exploration (%s) and training P+, P-\n",
+                   config.projection_data.c_str());
+      if (config.projection_data == "box") {
+        const Box box = config.projection_box.empty()
+                            ? StartTargetHull(dynamics::AutolandTask(config.task.ToOptions()))
+                            : AircraftBoxFromPaperString(config.projection_box);
+        *info = TrainProjectionsFromBox(projections, box, dir);
+        (*info)["box"] = AircraftBoxToPaperString(box);
+      } else {
+        const nlohmann::json r = RunLearnProjections(projections, dir);
+        *info = {{"data", "episodes of the reference controller (learn-projections)"},
+                 {"one_step", r["one_step"]},
+                 {"landing_agreement", r["rollouts"]["landing_agreement"]}};
+      }
+      WriteJson(key_path, key);
+    }
+  }
+  return std::make_shared<const LearnedProjection>(
+      LearnedProjection::Load(dir + "/" + plus, dir + "/" + minus));
+}
+
+}  // namespace
+
+std::shared_ptr<const Dynamics> FlightPlant(const std::string& which, const AutolandConfig& config,
+                                            const AutolandProjections& p) {
+  if (which == "simulator") return dynamics::MakeAircraftDynamics(config.integrator);
+  return p.forward;
+}
+
+std::string ProjectionPairFile(const char* name, int k) {
+  return std::string(name) + (k == 0 ? "" : "_" + std::to_string(k)) + ".txt";
+}
+
+AutolandProjections MakeProjections(const AutolandConfig& config, const std::string& out_dir,
+                            const std::string& load_dir) {
+  AutolandProjections p;
+  if (config.projection == "true") {
+    std::shared_ptr<const Dynamics> truth(dynamics::MakeAircraftDynamics(config.integrator));
+    p.forward = truth;
+    p.backward = truth;
+    p.info = {{"source", "true model (ablation: the exact P+ and inverse)"}};
+    return p;
+  }
+  const int members = config.ProjectionMembers();
+  const std::vector<std::string> dirs = config.ProjectionDirs();
+  std::vector<std::shared_ptr<const LearnedProjection>> pairs;
+  nlohmann::json infos = nlohmann::json::array();
+  for (int k = 0; k < members; ++k) {
+    nlohmann::json info;
+    std::shared_ptr<const LearnedProjection> pair;
+    if (!load_dir.empty()) {  // --load: the pairs the earlier run saved
+      pair = MakeProjectionPair(config, k, load_dir, true, ProjectionPairFile("p_plus", k),
+                                ProjectionPairFile("p_minus", k), &info);
+    } else if (!dirs.empty()) {
+      pair = MakeProjectionPair(config, k, dirs[static_cast<std::size_t>(k)], true, "p_plus.txt",
+                                "p_minus.txt", &info);
+    } else {  // trained, or cached, in out_dir/projections (pair 0) and projections_<k>
+      pair = MakeProjectionPair(config, k,
+                                out_dir + "/projections" + (k == 0 ? "" : "_" + std::to_string(k)),
+                                false, "p_plus.txt", "p_minus.txt", &info);
+    }
+    pair->forward().Save(out_dir + "/" + ProjectionPairFile("p_plus", k));
+    pair->inverse().Save(out_dir + "/" + ProjectionPairFile("p_minus", k));
+    pairs.push_back(pair);
+    infos.push_back(info);
+  }
+  p.learned = pairs.front();
+  if (members == 1) {
+    p.info = infos.front();
+    p.forward = p.backward = pairs.front();
+  } else {
+    p.info = {{"members", infos}, {"ensemble", "mean of " + std::to_string(members) + " pairs"}};
+    p.forward = p.backward = std::make_shared<const ProjectionEnsemble>(pairs);
+  }
+  return p;
+}
+
+}  // namespace vfa::experiments
