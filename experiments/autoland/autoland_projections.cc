@@ -1,8 +1,11 @@
 #include "autoland/autoland_projections.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <future>
+#include <thread>
 #include <vector>
 
 #include "autoland/autoland_exploration.h"
@@ -137,33 +140,41 @@ AutolandProjections MakeProjections(const AutolandConfig& config, const std::str
   }
   const int members = config.ProjectionMembers();
   const std::vector<std::string> dirs = config.ProjectionDirs();
-  std::vector<std::shared_ptr<const LearnedProjection>> pairs;
-  nlohmann::json infos = nlohmann::json::array();
-  for (int k = 0; k < members; ++k) {
-    nlohmann::json info;
-    std::shared_ptr<const LearnedProjection> pair;
+  std::vector<std::shared_ptr<const LearnedProjection>> pairs(static_cast<std::size_t>(members));
+  std::vector<nlohmann::json> infos(static_cast<std::size_t>(members));
+  const auto make = [&](int k) {
+    const std::size_t i = static_cast<std::size_t>(k);
     if (!load_dir.empty()) {  // --load: the pairs the earlier run saved
-      pair = MakeProjectionPair(config, k, load_dir, true, ProjectionPairFile("p_plus", k),
-                                ProjectionPairFile("p_minus", k), &info);
+      pairs[i] = MakeProjectionPair(config, k, load_dir, true, ProjectionPairFile("p_plus", k),
+                                    ProjectionPairFile("p_minus", k), &infos[i]);
     } else if (!dirs.empty()) {
-      pair = MakeProjectionPair(config, k, dirs[static_cast<std::size_t>(k)], true, "p_plus.txt",
-                                "p_minus.txt", &info);
+      pairs[i] = MakeProjectionPair(config, k, dirs[i], true, "p_plus.txt", "p_minus.txt",
+                                    &infos[i]);
     } else {  // trained, or cached, in out_dir/projections (pair 0) and projections_<k>
-      pair = MakeProjectionPair(config, k,
-                                out_dir + "/projections" + (k == 0 ? "" : "_" + std::to_string(k)),
-                                false, "p_plus.txt", "p_minus.txt", &info);
+      pairs[i] = MakeProjectionPair(
+          config, k, out_dir + "/projections" + (k == 0 ? "" : "_" + std::to_string(k)), false,
+          "p_plus.txt", "p_minus.txt", &infos[i]);
     }
-    pair->forward().Save(out_dir + "/" + ProjectionPairFile("p_plus", k));
-    pair->inverse().Save(out_dir + "/" + ProjectionPairFile("p_minus", k));
-    pairs.push_back(pair);
-    infos.push_back(info);
+    pairs[i]->forward().Save(out_dir + "/" + ProjectionPairFile("p_plus", k));
+    pairs[i]->inverse().Save(out_dir + "/" + ProjectionPairFile("p_minus", k));
+  };
+  // The pairs train independently (each from its own seed), so on `threads` cores they train
+  // side by side in batches, with the same networks as one after the other.
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int workers = std::max(1, std::min(members, config.threads > 0 ? config.threads : hardware));
+  for (int first = 0; first < members; first += workers) {
+    std::vector<std::future<void>> batch;
+    for (int k = first; k < std::min(members, first + workers); ++k) {
+      batch.push_back(std::async(std::launch::async, make, k));
+    }
+    for (std::future<void>& done : batch) done.get();  // rethrows a pair's error
   }
   p.learned = pairs.front();
   if (members == 1) {
     p.info = infos.front();
     p.forward = p.backward = pairs.front();
   } else {
-    p.info = {{"members", infos}, {"ensemble", "mean of " + std::to_string(members) + " pairs"}};
+    p.info = {{"members", nlohmann::json(infos)}, {"ensemble", "mean of " + std::to_string(members) + " pairs"}};
     p.forward = p.backward = std::make_shared<const ProjectionEnsemble>(pairs);
   }
   return p;
