@@ -1,10 +1,13 @@
 #include "autoland/autoland_projections.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <future>
+#include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -129,7 +132,7 @@ std::string ProjectionPairFile(const char* name, int k) {
 }
 
 AutolandProjections MakeProjections(const AutolandConfig& config, const std::string& out_dir,
-                            const std::string& load_dir) {
+                                    const std::string& load_dir) {
   AutolandProjections p;
   if (config.projection == "true") {
     std::shared_ptr<const Dynamics> truth(dynamics::MakeAircraftDynamics(config.integrator));
