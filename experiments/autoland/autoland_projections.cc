@@ -164,7 +164,8 @@ AutolandProjections MakeProjections(const AutolandConfig& config, const std::str
   // The pairs train independently (each from its own seed), so on `threads` cores they train
   // side by side in batches, with the same networks as one after the other.
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int workers = std::max(1, std::min(members, config.threads > 0 ? config.threads : hardware));
+  const int workers =
+      std::max(1, std::min(members, config.threads > 0 ? config.threads : hardware));
   for (int first = 0; first < members; first += workers) {
     std::vector<std::future<void>> batch;
     for (int k = first; k < std::min(members, first + workers); ++k) {
@@ -177,7 +178,8 @@ AutolandProjections MakeProjections(const AutolandConfig& config, const std::str
     p.info = infos.front();
     p.forward = p.backward = pairs.front();
   } else {
-    p.info = {{"members", nlohmann::json(infos)}, {"ensemble", "mean of " + std::to_string(members) + " pairs"}};
+    p.info = {{"members", nlohmann::json(infos)},
+              {"ensemble", "mean of " + std::to_string(members) + " pairs"}};
     p.forward = p.backward = std::make_shared<const ProjectionEnsemble>(pairs);
   }
   return p;

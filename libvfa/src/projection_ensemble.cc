@@ -11,7 +11,8 @@ namespace {
 
 const LearnedProjection& First(const std::vector<std::shared_ptr<const LearnedProjection>>& m) {
   VFA_THROW_UNLESS(!m.empty(), "ProjectionEnsemble::ProjectionEnsemble(): no members");
-  VFA_THROW_UNLESS(m.front() != nullptr, "ProjectionEnsemble::ProjectionEnsemble(): member 0 is null");
+  VFA_THROW_UNLESS(m.front() != nullptr,
+                   "ProjectionEnsemble::ProjectionEnsemble(): member 0 is null");
   return *m.front();
 }
 

@@ -244,7 +244,7 @@ TEST_F(LinearProjectionTest, EnsembleErrorIsAtMostTheMembersMeanError) {
   double sq_ensemble = 0, sq_a = 0, sq_b = 0;
   Eigen::VectorXd next;
   for (int i = 0; i < test_->size(); ++i) {
-    const auto truth = test_->next_states().col(i);
+    const Eigen::VectorXd truth = test_->next_states().col(i);  // a copy: the Ref is a temporary
     ensemble.Step(test_->states().col(i), test_->actions().col(i), &next);
     sq_ensemble += (next - truth).squaredNorm();
     a->Step(test_->states().col(i), test_->actions().col(i), &next);
