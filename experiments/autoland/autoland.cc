@@ -37,6 +37,12 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
+// How many value functions the greedy reads: every draw's under draw_combine=max, else the kept
+// draw's alone.
+int KeptDraws(const AutolandConfig& config) {
+  return config.draws > 1 && config.draw_combine == "max" ? config.draws : 1;
+}
+
 // Adds the time since `since` to (*seconds)[stage] (stages that run once per training draw).
 void AddSeconds(nlohmann::json* seconds, const char* stage, Clock::time_point since) {
   (*seconds)[stage] = seconds->value(stage, 0.0) + Seconds(since);
@@ -205,7 +211,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
   // The greedy's value function: the kept draw's, or every draw's under draw_combine=max (draw
   // 0 first, the one the figures show).
   std::vector<std::shared_ptr<const RbfNetwork>> value_functions;
-  const int kept_draws = config.draws > 1 && config.draw_combine == "max" ? config.draws : 1;
+  const int kept_draws = KeptDraws(config);
   if (!load_dir.empty()) {
     std::fprintf(stderr, "[2/5] [3/5] loading %s/value_function.txt\n", load_dir.c_str());
     for (int k = 0; k < kept_draws; ++k) {
@@ -367,19 +373,18 @@ std::vector<std::string> AutolandOutputFiles(const AutolandConfig& config,
   for (int k = 0; k < std::min(config.traces, config.runs); ++k) {
     files.push_back("episode_" + std::to_string(k) + ".csv");
   }
-  const bool every_draw_kept = config.draws > 1 && config.draw_combine == "max";
-  for (int k = 0; k < (every_draw_kept ? config.draws : 1); ++k) {
-    files.push_back(DrawValueFunctionFile(k));
-  }
+  const int kept_draws = KeptDraws(config);
+  for (int k = 0; k < kept_draws; ++k) files.push_back(DrawValueFunctionFile(k));
   if (!loaded) {
     files.push_back("patterns.csv");
     // SelectDraw flies the judging flights only when there is a choice to make.
-    if (config.draws > 1 && !every_draw_kept) {
+    if (config.draws > 1 && kept_draws == 1) {
       for (int k = 0; k < config.draws; ++k) files.push_back(DrawFlightsFile(k));
     }
   }
   if (config.projection == "learned") {
-    for (int k = 0; k < config.ProjectionMembers(); ++k) {
+    const int members = config.ProjectionMembers();
+    for (int k = 0; k < members; ++k) {
       files.push_back(ProjectionPairFile("p_plus", k));
       files.push_back(ProjectionPairFile("p_minus", k));
     }

@@ -80,11 +80,10 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "projection_members is " << projection_members
         << ", but projection=" << projection << " has no learned pairs to average";
   } else if (!projection_dir.empty() &&
-             static_cast<int>(ProjectionDirs().size()) !=
-                 static_cast<int>(SplitList(projection_dir, ':', true).size())) {
+             ProjectionDirs().size() != SplitList(projection_dir, ':', true).size()) {
     out << "projection_dir '" << projection_dir << "' has an empty directory between its ':'";
   } else if (!projection_dir.empty() && projection_members != 1 &&
-             projection_members != static_cast<int>(ProjectionDirs().size())) {
+             projection_members != ProjectionMembers()) {
     out << "projection_members is " << projection_members << ", but projection_dir names "
         << ProjectionDirs().size() << " directories";
   } else if (!projections.IsValid(&detail)) {

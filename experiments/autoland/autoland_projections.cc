@@ -70,53 +70,43 @@ nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const Bo
   return {{"data", "box"}, {"train", train_summary.message}, {"held_out_rmse_paper_units", rmse}};
 }
 
-// Pair k of the learned projections, in the directory `dir`: trained there (or reused from a
-// cache there with the same settings) with projections.seed + k, unless `load` says the pair is
-// already in `dir` under `plus` and `minus`. Returns the pair and writes what it did to *info.
-std::shared_ptr<const LearnedProjection> MakeProjectionPair(
-    const AutolandConfig& config, int k, const std::string& dir, bool load,
-    const std::string& plus, const std::string& minus, nlohmann::json* info) {
-  if (load) {
-    std::fprintf(stderr, "[1/5] projections: loading %s/%s, %s\n", dir.c_str(), plus.c_str(),
-                 minus.c_str());
-    *info = {{"source", dir}};
-  } else {
-    LearnProjectionsConfig projections = config.projections;
-    projections.seed += static_cast<std::uint64_t>(k);
-    nlohmann::json key = {{"projection_data", config.projection_data},
-                          {"projections", ConfigToJson(projections)}};
-    // Box data are drawn from the task's regions (or projection_box), so they are part of what
-    // the cache was made of; projection_box only when set, so caches of the hull stay valid.
-    if (config.projection_data == "box") {
-      key["task"] = ConfigToJson(config.task);
-      if (!config.projection_box.empty()) key["projection_box"] = config.projection_box;
-    }
-    const std::string key_path = dir + "/autoland_cache_key.json";
-    const bool cached = Exists(dir + "/p_plus.txt") && Exists(dir + "/p_minus.txt") &&
-                        Exists(key_path) && ReadJsonFile(key_path) == key;
-    if (cached) {
-      std::fprintf(stderr, "[1/5] projections: reusing %s (same settings)\n", dir.c_str());
-      *info = {{"source", "cache " + dir}};
-    } else {
-      std::fprintf(stderr, "[1/5] projections: forward exploration (%s) and training P+, P-\n",
-                   config.projection_data.c_str());
-      if (config.projection_data == "box") {
-        const Box box = config.projection_box.empty()
-                            ? StartTargetHull(dynamics::AutolandTask(config.task.ToOptions()))
-                            : AircraftBoxFromPaperString(config.projection_box);
-        *info = TrainProjectionsFromBox(projections, box, dir);
-        (*info)["box"] = AircraftBoxToPaperString(box);
-      } else {
-        const nlohmann::json r = RunLearnProjections(projections, dir);
-        *info = {{"data", "episodes of the reference controller (learn-projections)"},
-                 {"one_step", r["one_step"]},
-                 {"landing_agreement", r["rollouts"]["landing_agreement"]}};
-      }
-      WriteJson(key_path, key);
-    }
+// Makes sure pair k of the learned projections (projections.seed + k) is in `dir` as p_plus.txt
+// and p_minus.txt: reused if a cache there was made with the same settings, else trained there.
+// Returns what it did, for results.json.
+nlohmann::json TrainOrReusePair(const AutolandConfig& config, int k, const std::string& dir) {
+  LearnProjectionsConfig projections = config.projections;
+  projections.seed += static_cast<std::uint64_t>(k);
+  nlohmann::json key = {{"projection_data", config.projection_data},
+                        {"projections", ConfigToJson(projections)}};
+  // Box data are drawn from the task's regions (or projection_box), so they are part of what
+  // the cache was made of; projection_box only when set, so caches of the hull stay valid.
+  if (config.projection_data == "box") {
+    key["task"] = ConfigToJson(config.task);
+    if (!config.projection_box.empty()) key["projection_box"] = config.projection_box;
   }
-  return std::make_shared<const LearnedProjection>(
-      LearnedProjection::Load(dir + "/" + plus, dir + "/" + minus));
+  const std::string key_path = dir + "/autoland_cache_key.json";
+  if (Exists(dir + "/p_plus.txt") && Exists(dir + "/p_minus.txt") && Exists(key_path) &&
+      ReadJsonFile(key_path) == key) {
+    std::fprintf(stderr, "[1/5] projections: reusing %s (same settings)\n", dir.c_str());
+    return {{"source", "cache " + dir}};
+  }
+  std::fprintf(stderr, "[1/5] projections: forward exploration (%s) and training P+, P-\n",
+               config.projection_data.c_str());
+  nlohmann::json info;
+  if (config.projection_data == "box") {
+    const Box box = config.projection_box.empty()
+                        ? StartTargetHull(dynamics::AutolandTask(config.task.ToOptions()))
+                        : AircraftBoxFromPaperString(config.projection_box);
+    info = TrainProjectionsFromBox(projections, box, dir);
+    info["box"] = AircraftBoxToPaperString(box);
+  } else {
+    const nlohmann::json r = RunLearnProjections(projections, dir);
+    info = {{"data", "episodes of the reference controller (learn-projections)"},
+            {"one_step", r["one_step"]},
+            {"landing_agreement", r["rollouts"]["landing_agreement"]}};
+  }
+  WriteJson(key_path, key);
+  return info;
 }
 
 }  // namespace
@@ -147,17 +137,22 @@ AutolandProjections MakeProjections(const AutolandConfig& config, const std::str
   std::vector<nlohmann::json> infos(static_cast<std::size_t>(members));
   const auto make = [&](int k) {
     const std::size_t i = static_cast<std::size_t>(k);
-    if (!load_dir.empty()) {  // --load: the pairs the earlier run saved
-      pairs[i] = MakeProjectionPair(config, k, load_dir, true, ProjectionPairFile("p_plus", k),
-                                    ProjectionPairFile("p_minus", k), &infos[i]);
-    } else if (!dirs.empty()) {
-      pairs[i] = MakeProjectionPair(config, k, dirs[i], true, "p_plus.txt", "p_minus.txt",
-                                    &infos[i]);
-    } else {  // trained, or cached, in out_dir/projections (pair 0) and projections_<k>
-      pairs[i] = MakeProjectionPair(
-          config, k, out_dir + "/projections" + (k == 0 ? "" : "_" + std::to_string(k)), false,
-          "p_plus.txt", "p_minus.txt", &infos[i]);
+    // --load: the pairs the earlier run saved; projection_dir: one pair per directory; else
+    // trained, or cached, in out_dir/projections (pair 0) and out_dir/projections_<k>.
+    const bool saved_run = !load_dir.empty();
+    std::string dir = saved_run ? load_dir : !dirs.empty() ? dirs[i] : "";
+    const std::string plus = saved_run ? ProjectionPairFile("p_plus", k) : "p_plus.txt";
+    const std::string minus = saved_run ? ProjectionPairFile("p_minus", k) : "p_minus.txt";
+    if (dir.empty()) {
+      dir = out_dir + "/projections" + (k == 0 ? "" : "_" + std::to_string(k));
+      infos[i] = TrainOrReusePair(config, k, dir);
+    } else {
+      std::fprintf(stderr, "[1/5] projections: loading %s/%s, %s\n", dir.c_str(), plus.c_str(),
+                   minus.c_str());
+      infos[i] = {{"source", dir}};
     }
+    pairs[i] = std::make_shared<const LearnedProjection>(
+        LearnedProjection::Load(dir + "/" + plus, dir + "/" + minus));
     pairs[i]->forward().Save(out_dir + "/" + ProjectionPairFile("p_plus", k));
     pairs[i]->inverse().Save(out_dir + "/" + ProjectionPairFile("p_minus", k));
   };

@@ -49,13 +49,12 @@ std::unique_ptr<Dynamics> ProjectionEnsemble::Clone() const {
   return std::make_unique<ProjectionEnsemble>(*this);
 }
 
+// The hooks call the members' networks, not their public Dynamics methods: the arguments were
+// checked once by this ensemble's public method. A member's non-finite prediction makes the mean
+// non-finite, which is how a failed step shows.
 void ProjectionEnsemble::DoStep(CRef state, CRef action, Eigen::VectorXd* next_state) const {
-  Eigen::VectorXd one;
   next_state->setZero(state_size());
-  for (const auto& m : members_) {
-    m->Step(state, action, &one);
-    *next_state += one;
-  }
+  for (const auto& m : members_) *next_state += m->forward().Predict(state, action);
   *next_state /= static_cast<double>(members_.size());
 }
 
@@ -64,7 +63,7 @@ void ProjectionEnsemble::DoStepMany(CRef state, const Eigen::MatrixXd& actions,
   Eigen::MatrixXd one;
   next_states->setZero(state_size(), actions.cols());
   for (const auto& m : members_) {
-    m->StepMany(state, actions, &one);
+    m->forward().PredictMany(state, actions, &one);
     *next_states += one;
   }
   *next_states /= static_cast<double>(members_.size());
@@ -78,27 +77,23 @@ StepStatus ProjectionEnsemble::DoStepWithActionJacobian(CRef state, CRef action,
   next_state->setZero(state_size());
   jacobian->setZero(state_size(), action_size());
   for (const auto& m : members_) {
-    const StepStatus status = m->StepWithActionJacobian(state, action, &one, &one_jacobian);
-    if (!status.ok) return status;
+    m->forward().PredictWithActionJacobian(state, action, &one, &one_jacobian);
     *next_state += one;
     *jacobian += one_jacobian;
   }
   const double count = static_cast<double>(members_.size());
   *next_state /= count;
   *jacobian /= count;
+  if (!next_state->allFinite()) return {false, "the learned successor is not finite"};
   return {true, ""};
 }
 
 StepBackResult ProjectionEnsemble::DoStepBack(CRef next_state, CRef action,
                                               Eigen::VectorXd* state) const {
-  Eigen::VectorXd one;
   state->setZero(state_size());
-  for (const auto& m : members_) {
-    const StepBackResult result = m->StepBack(next_state, action, &one);
-    if (!result.ok) return result;
-    *state += one;
-  }
+  for (const auto& m : members_) *state += m->inverse().Predict(next_state, action);
   *state /= static_cast<double>(members_.size());
+  if (!state->allFinite()) return {false, "the learned predecessor is not finite"};
   return {true, ""};
 }
 
