@@ -13,6 +13,7 @@ vfa_add_library(core
     src/mlp_io.cc
     src/pattern_value_iteration.cc
     src/projection_ensemble.cc
+    src/refined_inverse.cc
     src/projection_network.cc
     src/held_action_dynamics.cc
     src/local_rbf_network.cc

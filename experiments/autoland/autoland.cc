@@ -21,6 +21,7 @@
 #include "vfa/assert.h"
 #include "vfa/atomic_file.h"
 #include "vfa/backward_exploration.h"
+#include "vfa/refined_inverse.h"
 #include "vfa/dynamics/aircraft_controllers.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/dynamics/aircraft_model.h"
@@ -108,9 +109,18 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
     return z;
   };
   auto airborne = [](CRef z) { return z(dynamics::kDh) > 0.0; };
+  std::unique_ptr<Dynamics> refined;
+  if (config.backward_inverse == "refined") {
+    RefinedInverse::Options r;
+    r.max_iterations = config.refine_iterations;
+    r.tolerance = config.refine_tolerance;
+    const Box& state_box = task.options().state_box;
+    r.scale = state_box.upper - state_box.lower;
+    refined = std::make_unique<RefinedInverse>(*p.backward, r);
+  }
   LabelledPatterns patterns;
-  const BackwardExploration::Summary s =
-      BackwardExploration(o).Run(*p.backward, sample, airborne, &patterns);
+  const BackwardExploration::Summary s = BackwardExploration(o).Run(
+      refined != nullptr ? *refined : *p.backward, sample, airborne, &patterns);
   std::fprintf(stderr, "[2/5] backward exploration: %s\n", s.message.c_str());
   const int recorded = patterns.size();
   if (config.record_high_every > 1) {

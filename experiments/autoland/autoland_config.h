@@ -96,6 +96,13 @@ struct AutolandConfig {
   /// the box itself, the default; docs/autoland.md, "Sink-rate resolution near the ground, and
   /// zooms": measured worse).
   double backward_climb_margin = 0.0;
+  /// learned (P- alone, the paper) | refined (P-'s predecessor refined by Gauss-Newton until the
+  /// same pair's P+ maps it back, vfa::RefinedInverse; docs/autoland.md, session 19).
+  std::string backward_inverse = "learned";
+  int refine_iterations = 3;      ///< backward_inverse=refined: Gauss-Newton iterations (0 = check only).
+  /// backward_inverse=refined: accepted round-trip residual per dimension, in widths of the
+  /// task's state box.
+  double refine_tolerance = 1e-4;
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
   int backtrack_steps = 1;        ///< On a dead end, back up this many states and explore anew.
@@ -327,6 +334,15 @@ struct AutolandConfig {
     a->Visit("backward_climb_margin", &backward_climb_margin,
              "backward predecessors climb at least this much [km/h] slower than the state box's "
              "V_h limit (0 = the box)");
+    a->Visit("backward_inverse", &backward_inverse,
+             "backward steps: learned (P- alone) or refined (P- refined until P+ maps the "
+             "predecessor back onto the state, Gauss-Newton)");
+    a->Visit("refine_iterations", &refine_iterations,
+             "backward_inverse=refined: Gauss-Newton iterations, 0 = only reject predecessors "
+             "whose round trip misses");
+    a->Visit("refine_tolerance", &refine_tolerance,
+             "backward_inverse=refined: accepted round-trip residual, in widths of the task's "
+             "state box per dimension");
     a->Visit("keep", &keep, "backward trajectories kept: all or start-region (those entering it)");
     a->Visit("retries", &retries,
              "new random actions tried when a predecessor is missing or inadmissible");

@@ -10,6 +10,7 @@
 #include "vfa/forward_exploration.h"
 #include "vfa/learned_projection.h"
 #include "vfa/projection_ensemble.h"
+#include "vfa/refined_inverse.h"
 #include "vfa/least_squares_objective.h"
 #include "vfa/mlp.h"
 #include "vfa/mlp_fit_objective.h"
