@@ -436,6 +436,34 @@ TEST(AutolandExplorationTest, TheTrainingTargetRegionIsWhereBackwardTrajectories
   EXPECT_NE(error.find("training_target_region"), std::string::npos) << error;
 }
 
+TEST(AutolandExplorationTest, RefiningTheTrueInverseChangesNothing) {
+  // The true P- already round-trips through the true P+ (to far below refine_tolerance), so
+  // backward_inverse=refined, with or without iterations, explores exactly the same states.
+  AutolandConfig c = Reduced();
+  c.runs = 1;
+  const LabelledPatterns learned = TrainedPatterns(c, "inverse_learned");
+  c.backward_inverse = "refined";
+  for (int iterations : {0, 3}) {
+    c.refine_iterations = iterations;
+    const LabelledPatterns refined = TrainedPatterns(c, "inverse_refined");
+    ASSERT_EQ(refined.size(), learned.size()) << iterations;
+    EXPECT_EQ(refined.states, learned.states) << iterations;
+  }
+  std::string error;
+  c.backward_inverse = "exact";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("backward_inverse is 'exact', expected learned or refined"), std::string::npos)
+      << error;
+  c.backward_inverse = "refined";
+  c.refine_iterations = -1;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("refine_iterations is -1"), std::string::npos) << error;
+  c.refine_iterations = 3;
+  c.refine_tolerance = 0.0;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("refine_tolerance is 0"), std::string::npos) << error;
+}
+
 TEST(AutolandExplorationTest, TheMarginsKeepBackwardStatesOffBothVhLimits) {
   AutolandConfig c = Reduced();
   c.runs = 1;

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "backward_exploration_systems.h"
+#include "vfa/backward_exploration.h"
 
 namespace vfa {
 namespace {
@@ -165,6 +166,49 @@ TEST(RefinedInverseTest, ForwardStepsAreTheModelsAndCloneAgrees) {
   ASSERT_TRUE(refined.StepBack(z, actions.col(2), &a).ok);
   ASSERT_TRUE(copy->StepBack(z, actions.col(2), &b).ok);
   EXPECT_EQ(a, b);
+}
+
+// The smallest residual max_d |P+(z, a) - next|_d over the actions of `set`.
+double BestRoundTrip(const Dynamics& model, CRef z, CRef next, const Eigen::MatrixXd& set) {
+  double best = 1e300;
+  for (Eigen::Index j = 0; j < set.cols(); ++j) {
+    best = std::min(best, RoundTrip(model, z, set.col(j), next, Eigen::Vector2d::Ones()));
+  }
+  return best;
+}
+
+TEST(RefinedInverseTest, BackwardTrajectoriesBecomeStepsOfPPlus) {
+  // Backward exploration over three actions: with the biased P- alone no action of the set
+  // takes a pattern to its successor under P+; refined, one of them does, at every step.
+  const Twist model(0.05);
+  BackwardExploration::Options o;
+  o.num_trajectories = 5;
+  o.max_steps = 20;
+  o.action_set = Eigen::RowVector3d(-0.5, 0.0, 0.5);
+  o.seed = 3;
+  RefinedInverse::Options r;
+  r.tolerance = 1e-10;
+  double worst[2] = {0.0, 0.0}, best_biased = 1e300;
+  int pairs = 0;
+  for (int refined = 0; refined < 2; ++refined) {
+    LabelledPatterns p;
+    if (refined == 1) {
+      BackwardExploration(o).Run(RefinedInverse(model, r), testing_systems::AtOrigin(2), {}, &p);
+    } else {
+      BackwardExploration(o).Run(model, testing_systems::AtOrigin(2), {}, &p);
+    }
+    ASSERT_EQ(p.size(), 5 * 21);
+    for (int j = 1; j < p.size(); ++j) {
+      if (p.trajectory(j) != p.trajectory(j - 1)) continue;
+      const double e = BestRoundTrip(model, p.states.col(j), p.states.col(j - 1), o.action_set);
+      worst[refined] = std::max(worst[refined], e);
+      if (refined == 0) best_biased = std::min(best_biased, e);
+      pairs += refined;
+    }
+  }
+  EXPECT_EQ(pairs, 5 * 20);
+  EXPECT_GT(best_biased, 1e-3);  // every raw step misses P+ by 1e7 times the refined ones
+  EXPECT_LE(worst[1], 1e-10);
 }
 
 TEST(RefinedInverseTest, BadOptionsAreRefusedByName) {
