@@ -231,9 +231,10 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     fit_info = {{"source", load_dir}, {"neurons", value_functions.front()->num_neurons()}};
   } else {
     // Stages 2 and 3 with one seed: a training draw (option draws trains several).
-    const TrainDraw train = [&](std::uint64_t seed) {
+    const TrainDraw train = [&](std::uint64_t seed, const std::string& backward_inverse) {
       AutolandConfig c = config;
       c.seed = seed;
+      c.backward_inverse = backward_inverse;
       TrainingDraw draw;
       Clock::time_point t = Clock::now();
       if (c.exploration == "forward") {
@@ -388,8 +389,8 @@ std::vector<std::string> AutolandOutputFiles(const AutolandConfig& config,
   if (!loaded) {
     files.push_back("patterns.csv");
     // SelectDraw flies the judging flights only when there is a choice to make.
-    if (config.draws > 1 && kept_draws == 1) {
-      for (int k = 0; k < config.draws; ++k) files.push_back(DrawFlightsFile(k));
+    if (DrawCandidates(config) > 1 && kept_draws == 1) {
+      for (int k = 0; k < DrawCandidates(config); ++k) files.push_back(DrawFlightsFile(k));
     }
   }
   if (config.projection == "learned") {

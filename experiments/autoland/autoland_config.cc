@@ -105,6 +105,10 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "draw_plant is '" << draw_plant << "', expected learned or simulator";
   } else if (!one_of(draw_combine, {"best", "max"})) {
     out << "draw_combine is '" << draw_combine << "', expected best or max";
+  } else if (!one_of(draw_inverse, {"same", "both"})) {
+    out << "draw_inverse is '" << draw_inverse << "', expected same or both";
+  } else if (draw_inverse == "both" && draw_combine == "max") {
+    out << "draw_inverse=both needs draw_combine=best (the judge chooses the P-)";
   } else if (!one_of(draw_score, {"landings", "margin"})) {
     out << "draw_score is '" << draw_score << "', expected landings or margin";
   } else if (!(draw_margin >= 0.0 && draw_margin < 0.5)) {

@@ -157,6 +157,10 @@ struct AutolandConfig {
   /// Measured in session 17 and not adopted: it chose the worse draw wherever it overruled the
   /// landings (4734 against 4830 landings over ten validation seeds with two draws).
   std::string draw_score = "landings";
+  /// same (every draw steps back with backward_inverse) | both (each draw seed is trained twice,
+  /// with backward_inverse=learned and =refined, and the judge keeps one of the 2 x draws;
+  /// session 19, docs/autoland.md). Needs draw_combine=best.
+  std::string draw_inverse = "same";
   double draw_margin = 0.1;  ///< draw_score=margin: the share of each extent, in [0, 0.5).
 
   // Stage 3: the value function.
@@ -386,6 +390,9 @@ struct AutolandConfig {
     a->Visit("draw_plant", &draw_plant,
              "draws > 1: the judging flights fly on the learned P+ (learned) or on the true "
              "simulator (simulator: plant contact)");
+    a->Visit("draw_inverse", &draw_inverse,
+             "same (every draw uses backward_inverse) or both (each draw seed once with the "
+             "learned and once with the refined P-, the judge keeps one)");
     a->Visit("draw_combine", &draw_combine,
              "draws > 1: best (keep the draw that lands most judging flights) or max (keep all, "
              "V = the maximum of the draws' value functions)");

@@ -13,10 +13,11 @@ namespace vfa::experiments {
 namespace {
 constexpr std::uint32_t kDrawStream = 0xd4a5u;
 
-// Draw k of `seed`: trained with DrawSeed(seed, k), which it records; `method` names the caller
-// in the error for a draw without a value function.
-TrainingDraw TrainDrawK(const TrainDraw& train, std::uint64_t seed, int k, const char* method) {
-  TrainingDraw draw = train(DrawSeed(seed, k));
+// Draw k of `seed`: trained with DrawSeed(seed, k) and `inverse`, and records the seed; `method`
+// names the caller in the error for a draw without a value function.
+TrainingDraw TrainDrawK(const TrainDraw& train, std::uint64_t seed, int k,
+                        const std::string& inverse, const char* method) {
+  TrainingDraw draw = train(DrawSeed(seed, k), inverse);
   draw.seed = DrawSeed(seed, k);
   VFA_THROW_UNLESS(draw.value_function != nullptr,
                    method << ": draw " << k << " has no value function");
@@ -29,6 +30,10 @@ std::uint64_t DrawSeed(std::uint64_t seed, int k) {
   if (k == 0) return seed;
   Rng rng = TrialRng(seed, static_cast<std::uint64_t>(k), kDrawStream);
   return rng();
+}
+
+int DrawCandidates(const AutolandConfig& config) {
+  return config.draw_inverse == "both" ? 2 * config.draws : config.draws;
 }
 
 std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& task, int runs,
@@ -63,18 +68,23 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   VFA_THROW_UNLESS(config.draws >= 1 && config.draw_runs >= 1,
                    "SelectDraw(): draws is " << config.draws << " and draw_runs "
                                              << config.draw_runs << ", expected >= 1");
+  const int candidates = DrawCandidates(config);
+  const bool both = config.draw_inverse == "both";
   const std::vector<Eigen::VectorXd> starts =
-      config.draws > 1 ? DrawSelectionStarts(task, config.draw_runs, config.seed)
-                       : std::vector<Eigen::VectorXd>();
+      candidates > 1 ? DrawSelectionStarts(task, config.draw_runs, config.seed)
+                     : std::vector<Eigen::VectorXd>();
   nlohmann::json draws = nlohmann::json::array();
   TrainingDraw best;
   int best_index = -1, best_score = -1;
   const bool margin = config.draw_score == "margin";
   *flight_seconds = 0.0;
   if (flights != nullptr) flights->clear();
-  for (int k = 0; k < config.draws; ++k) {
-    TrainingDraw draw = TrainDrawK(train, config.seed, k, "SelectDraw()");
-    if (config.draws == 1) {  // Nothing to choose between: no flights, no report.
+  for (int k = 0; k < candidates; ++k) {
+    const std::string inverse =
+        both ? (k < config.draws ? "learned" : "refined") : config.backward_inverse;
+    TrainingDraw draw =
+        TrainDrawK(train, config.seed, k % config.draws, inverse, "SelectDraw()");
+    if (candidates == 1) {  // Nothing to choose between: no flights, no report.
       *info = nlohmann::json();
       return draw;
     }
@@ -83,7 +93,7 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
         MakeGreedy(config, task, forward, draw.value_function);
     std::vector<dynamics::AutolandEpisode> episodes =
         FlyEpisodes(plant, task, *greedy, starts, config.seed, config.threads, 0,
-                    "draw " + std::to_string(k + 1) + " of " + std::to_string(config.draws));
+                    "draw " + std::to_string(k + 1) + " of " + std::to_string(candidates));
     const nlohmann::json stats = EpisodeStatistics(episodes);
     const int landed = stats["successes"].get<int>();
     const int score =
@@ -91,12 +101,14 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
     if (flights != nullptr) flights->push_back(std::move(episodes));
     *flight_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu): %d of %d training starts landed on the %s",
-                 k + 1, config.draws, static_cast<unsigned long long>(draw.seed), landed,
-                 config.draw_runs, config.draw_plant == "simulator" ? "simulator" : "learned P+");
+    std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu, %s P-): %d of %d training starts landed "
+                 "on the %s", k + 1, candidates, static_cast<unsigned long long>(draw.seed),
+                 inverse.c_str(), landed, config.draw_runs,
+                 config.draw_plant == "simulator" ? "simulator" : "learned P+");
     if (margin) std::fprintf(stderr, ", %d with margin %g", score, config.draw_margin);
     std::fprintf(stderr, "\n");
-    draws.push_back({{"seed", draw.seed}, {"patterns", draw.patterns.size()},
+    draws.push_back({{"seed", draw.seed}, {"backward_inverse", inverse},
+                     {"patterns", draw.patterns.size()},
                      {"neurons", draw.value_function->num_neurons()}, {"landed", landed},
                      {"score", score}, {"outcomes", stats["outcomes"]}});
     if (score > best_score) {
@@ -123,7 +135,8 @@ std::vector<std::shared_ptr<const RbfNetwork>> TrainAllDraws(const AutolandConfi
   std::vector<std::shared_ptr<const RbfNetwork>> value_functions;
   nlohmann::json draws = nlohmann::json::array();
   for (int k = 0; k < config.draws; ++k) {
-    TrainingDraw draw = TrainDrawK(train, config.seed, k, "TrainAllDraws()");
+    TrainingDraw draw =
+        TrainDrawK(train, config.seed, k, config.backward_inverse, "TrainAllDraws()");
     std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu): %d patterns, %d neurons\n", k + 1,
                  config.draws, static_cast<unsigned long long>(draw.seed), draw.patterns.size(),
                  draw.value_function->num_neurons());

@@ -34,8 +34,13 @@ struct TrainingDraw {
 };
 
 /// Trains one draw: the whole of stages 2 and 3 as `config` describes them, with `seed` in place
-/// of config.seed.
-using TrainDraw = std::function<TrainingDraw(std::uint64_t seed)>;
+/// of config.seed and `backward_inverse` in place of config.backward_inverse.
+using TrainDraw =
+    std::function<TrainingDraw(std::uint64_t seed, const std::string& backward_inverse)>;
+
+/// The draws SelectDraw judges: config.draws, or with draw_inverse=both twice as many (each draw
+/// seed once with the learned P- and once refined).
+int DrawCandidates(const AutolandConfig& config);
 
 /// The training seed of draw k: `seed` itself for k = 0 (so draws = 1 is the single training of
 /// before), else the first 64-bit draw of TrialRng(seed, k, 0xd4a5). `vfa autoland --set
@@ -54,13 +59,15 @@ std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& t
 int LandingsWithMargin(const dynamics::AutolandTask& task,
                        const std::vector<dynamics::AutolandEpisode>& episodes, double fraction);
 
-/// Trains config.draws draws, draw k with DrawSeed(config.seed, k), and returns the one whose
-/// greedy policy (MakeGreedy over `forward`, P+) lands most of the config.draw_runs
-/// DrawSelectionStarts(config.seed) flown on `plant` (the learned P+ or the simulator:
-/// draw_plant), or with draw_score=margin most of them LandingsWithMargin(draw_margin); ties go
-/// to the earlier draw. With draws = 1 it trains draw 0 and flies nothing. Only the best draw so
-/// far is kept in memory. *info gets, per draw, its seed, patterns, neurons, landings, score and
-/// outcomes, the score's name and the chosen index (null with draws = 1); *flight_seconds the
+/// Trains DrawCandidates(config) draws and returns the one whose greedy policy (MakeGreedy over
+/// `forward`, P+) lands most of the config.draw_runs DrawSelectionStarts(config.seed) flown on
+/// `plant` (the learned P+ or the simulator: draw_plant), or with draw_score=margin most of
+/// them LandingsWithMargin(draw_margin); ties go to the earlier draw. Draw k has the seed
+/// DrawSeed(config.seed, k % config.draws) and, with draw_inverse=both, the learned P- for
+/// k < config.draws and the refined one after (else config.backward_inverse). With one
+/// candidate it trains draw 0 and flies nothing. Only the best draw so far is kept in memory.
+/// *info gets, per draw, its seed, backward inverse, patterns, neurons, landings, score and
+/// outcomes, the score's name and the chosen index (null with one candidate); *flight_seconds the
 /// judging flights' wall time, kept out of *info so that it stays the same for the same seed.
 /// If `flights` is not null it gets every draw's judging flights, draw k's at index k (empty
 /// with draws = 1), so that other ways of scoring them can be studied (draw_flights<k>.csv).

@@ -179,6 +179,43 @@ TEST(AutolandExperimentTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
   std::filesystem::remove_all(dir2);
 }
 
+TEST(AutolandExperimentTest, DrawInverseBothJudgesEachSeedWithTheLearnedAndTheRefinedInverse) {
+  // draw_inverse=both with one draw seed: two candidates, the learned P- first. On the true
+  // projections the refined inverse is the true one again (it already round-trips), so both
+  // candidates are the same training and the tie keeps the first.
+  AutolandConfig config = ReducedDefaults(300, 4);
+  config.draw_inverse = "both";
+  config.draw_runs = 10;
+  const std::string dir = TempDir("draw_inverse");
+  const nlohmann::json r = RunAutoland(config, dir, "");
+  const nlohmann::json& selection = r["draw_selection"];
+  ASSERT_EQ(selection["draws"].size(), 2u) << selection.dump();
+  const nlohmann::json& learned = selection["draws"][0];
+  const nlohmann::json& refined = selection["draws"][1];
+  EXPECT_EQ(learned["backward_inverse"], "learned");
+  EXPECT_EQ(refined["backward_inverse"], "refined");
+  for (const char* key : {"seed", "patterns", "neurons", "landed", "outcomes"}) {
+    EXPECT_EQ(learned[key], refined[key]) << key;
+  }
+  EXPECT_EQ(learned["seed"].get<std::uint64_t>(), config.seed);
+  EXPECT_EQ(selection["chosen"].get<int>(), 0);
+  const std::vector<std::string> files = AutolandOutputFiles(config, r, false);
+  EXPECT_THAT(files, testing::IsSupersetOf({DrawFlightsFile(0), DrawFlightsFile(1)}));
+  for (const std::string& file : files) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+  }
+  std::filesystem::remove_all(dir);
+  std::string error;
+  config.draw_inverse = "all";
+  EXPECT_FALSE(config.IsValid(&error));
+  EXPECT_THAT(error, testing::HasSubstr("draw_inverse is 'all', expected same or both"));
+  config.draw_inverse = "both";
+  config.draws = 2;
+  config.draw_combine = "max";
+  EXPECT_FALSE(config.IsValid(&error));
+  EXPECT_THAT(error, testing::HasSubstr("draw_inverse=both needs draw_combine=best"));
+}
+
 TEST(AutolandExperimentTest, DrawCombineMaxKeepsEveryDrawAndLoadReadsThemAll) {
   // draw_combine=max: two draws, no judging flights, both value functions saved; each is the
   // training of its seed alone, and --load flies the same maximum again.
