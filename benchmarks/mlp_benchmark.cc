@@ -1,5 +1,8 @@
 // The projection MLP: batched forward pass over candidate actions (as the greedy policy calls
-// it) against a per-sample loop, and one full-batch training epoch (cost + gradient).
+// it) against a per-sample loop, one full-batch training epoch (cost + gradient), and a backward
+// step with the learned P- alone against one refined on P+ (vfa::RefinedInverse).
+
+#include <cstdint>
 
 #include <benchmark/benchmark.h>
 
@@ -7,18 +10,20 @@
 #include "vfa/mlp.h"
 #include "vfa/mlp_fit_objective.h"
 #include "vfa/random.h"
+#include "vfa/refined_inverse.h"
 
 namespace {
 
 // The aircraft projection's shape: (5 states + 2 actions) -> 48 -> 48 -> 5 (the command's default).
-vfa::ProjectionNetwork MakeProjection() {
+vfa::ProjectionNetwork MakeProjection(
+    vfa::ProjectionNetwork::Direction direction = vfa::ProjectionNetwork::Direction::kForward,
+    std::uint64_t seed = 1) {
   vfa::Mlp mlp(vfa::Mlp::Options{{7, 48, 48, 5}});
-  vfa::Rng rng(1);
+  vfa::Rng rng(seed);
   mlp.Initialize(&rng);
   const vfa::Box actions(Eigen::Vector2d(0, -0.17), Eigen::Vector2d(1.03e6, 0.17));
   const vfa::Box domain(Eigen::VectorXd::Zero(5), Eigen::VectorXd::Ones(5));
-  return vfa::ProjectionNetwork(vfa::ProjectionNetwork::Direction::kForward, 1.0, actions, domain,
-                                mlp);
+  return vfa::ProjectionNetwork(direction, 1.0, actions, domain, mlp);
 }
 
 Eigen::MatrixXd CandidateActions(int count) {
@@ -53,6 +58,40 @@ void BM_ProjectionNetwork_PredictPerSampleLoop(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * actions.cols());
 }
 BENCHMARK(BM_ProjectionNetwork_PredictPerSampleLoop)->ArgNames({"actions"})->Arg(40)->Arg(256);
+
+// An untrained pair: P+ and P- are each the identity plus a small Glorot-initialised change, so
+// P-'s guess is off by about the sum of the two changes, as a separately learned P- would be.
+vfa::LearnedProjection MakePair() {
+  return vfa::LearnedProjection(MakeProjection(),
+                                MakeProjection(vfa::ProjectionNetwork::Direction::kInverse, 2));
+}
+
+void BM_LearnedProjection_StepBack(benchmark::State& state) {
+  const vfa::LearnedProjection pair = MakePair();
+  const Eigen::Vector2d action(5e5, 0.05);
+  Eigen::VectorXd previous;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(pair.StepBack(kState, action, &previous).ok);
+    benchmark::DoNotOptimize(previous.data());
+  }
+}
+BENCHMARK(BM_LearnedProjection_StepBack);
+
+// The autoland setting: 3 iterations, tolerance 1e-4 of the widths of the task's state box.
+void BM_RefinedInverse_StepBack(benchmark::State& state) {
+  vfa::RefinedInverse::Options options;
+  options.scale = (Eigen::VectorXd(5) << 4e4, 1.3e4, 1.571, 350.0, 300.0).finished();
+  const vfa::RefinedInverse refined(MakePair(), options);
+  const Eigen::Vector2d action(5e5, 0.05);
+  Eigen::VectorXd previous;
+  int accepted = 0;
+  for (auto _ : state) {
+    accepted += refined.StepBack(kState, action, &previous).ok ? 1 : 0;
+    benchmark::DoNotOptimize(previous.data());
+  }
+  state.counters["accepted"] = static_cast<double>(accepted) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_RefinedInverse_StepBack);
 
 void BM_MlpFitObjective_Epoch(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
