@@ -21,10 +21,10 @@
 #include "vfa/assert.h"
 #include "vfa/atomic_file.h"
 #include "vfa/backward_exploration.h"
-#include "vfa/refined_inverse.h"
 #include "vfa/dynamics/aircraft_controllers.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/dynamics/aircraft_model.h"
+#include "vfa/refined_inverse.h"
 #include "vfa/version.h"
 
 namespace vfa::experiments {
@@ -389,8 +389,9 @@ std::vector<std::string> AutolandOutputFiles(const AutolandConfig& config,
   if (!loaded) {
     files.push_back("patterns.csv");
     // SelectDraw flies the judging flights only when there is a choice to make.
-    if (DrawCandidates(config) > 1 && kept_draws == 1) {
-      for (int k = 0; k < DrawCandidates(config); ++k) files.push_back(DrawFlightsFile(k));
+    const int candidates = DrawCandidates(config);
+    if (candidates > 1 && kept_draws == 1) {
+      for (int k = 0; k < candidates; ++k) files.push_back(DrawFlightsFile(k));
     }
   }
   if (config.projection == "learned") {

@@ -36,6 +36,15 @@ int DrawCandidates(const AutolandConfig& config) {
   return config.draw_inverse == "both" ? 2 * config.draws : config.draws;
 }
 
+namespace {
+// The backward inverse of candidate k of DrawCandidates(config): with draw_inverse=both the
+// learned P- for the first config.draws, then the refined one.
+std::string CandidateInverse(const AutolandConfig& config, int k) {
+  if (config.draw_inverse != "both") return config.backward_inverse;
+  return k < config.draws ? "learned" : "refined";
+}
+}  // namespace
+
 std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& task, int runs,
                                                  std::uint64_t seed) {
   return SeededStarts(task, runs, seed, kDrawStream);
@@ -69,7 +78,6 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
                    "SelectDraw(): draws is " << config.draws << " and draw_runs "
                                              << config.draw_runs << ", expected >= 1");
   const int candidates = DrawCandidates(config);
-  const bool both = config.draw_inverse == "both";
   const std::vector<Eigen::VectorXd> starts =
       candidates > 1 ? DrawSelectionStarts(task, config.draw_runs, config.seed)
                      : std::vector<Eigen::VectorXd>();
@@ -80,8 +88,7 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   *flight_seconds = 0.0;
   if (flights != nullptr) flights->clear();
   for (int k = 0; k < candidates; ++k) {
-    const std::string inverse =
-        both ? (k < config.draws ? "learned" : "refined") : config.backward_inverse;
+    const std::string inverse = CandidateInverse(config, k);
     TrainingDraw draw =
         TrainDrawK(train, config.seed, k % config.draws, inverse, "SelectDraw()");
     if (candidates == 1) {  // Nothing to choose between: no flights, no report.
