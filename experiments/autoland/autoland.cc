@@ -24,6 +24,7 @@
 #include "vfa/dynamics/aircraft_controllers.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/dynamics/aircraft_model.h"
+#include "vfa/random.h"
 #include "vfa/refined_inverse.h"
 #include "vfa/version.h"
 
@@ -69,6 +70,12 @@ Box BackwardBox(const AutolandConfig& config, const dynamics::AutolandTask& task
   // The same at the climb-rate limit: zooms that P- finds admissible leave the box forwards.
   box.upper(dynamics::kVh) -= config.backward_climb_margin / 3.6;
   return box;
+}
+
+// The seed of tube_transitions' scouting backward exploration: from projections.seed alone.
+std::uint64_t TubeScoutSeed(std::uint64_t projection_seed) {
+  Rng rng = TrialRng(projection_seed, 0, 0x70be);
+  return rng();
 }
 
 // Stage 2. Target states: uniform in table 1's target region at touchdown, d_h in
@@ -212,8 +219,22 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
                                        {"build", BuildInfo()}});
 
   Clock::time_point t0 = Clock::now();
-  const AutolandProjections projections = MakeProjections(config, out_dir, load_dir);
+  AutolandProjections projections = MakeProjections(config, out_dir, load_dir);
   seconds["projections"] = Seconds(t0);
+  if (config.tube_transitions > 0 && load_dir.empty()) {
+    // The scouting exploration depends on the projection settings only, not on `seed`, so the
+    // retrained pair is a property of the projections like the box-trained one.
+    t0 = Clock::now();
+    AutolandConfig scout = config;
+    scout.seed = TubeScoutSeed(config.projections.seed);
+    nlohmann::json scout_info;
+    std::fprintf(stderr, "[1/5] tube data: scouting backward exploration\n");
+    const LabelledPatterns tubes = ExploreBackwards(scout, training_task, projections, &scout_info);
+    projections.info["tube_data"] = RetrainOnTubeData(config, tubes.states, out_dir, &projections);
+    projections.info["tube_data"]["scout_seed"] = scout.seed;
+    projections.info["tube_data"]["scout_patterns"] = tubes.size();
+    seconds["tube_data"] = Seconds(t0);
+  }
 
   nlohmann::json backward_info = nlohmann::json::object(), fit_info = nlohmann::json::object();
   nlohmann::json results_combined, draw_info;

@@ -86,6 +86,14 @@ bool AutolandConfig::IsValid(std::string* error) const {
              projection_members != ProjectionMembers()) {
     out << "projection_members is " << projection_members << ", but projection_dir names "
         << ProjectionDirs().size() << " directories";
+  } else if (tube_transitions < 0 || tube_transitions > 1000000) {
+    out << "tube_transitions is " << tube_transitions << ", expected 0 to 1000000";
+  } else if (!one_of(tube_refit, {"inverse", "both"})) {
+    out << "tube_refit is '" << tube_refit << "', expected inverse or both";
+  } else if (tube_transitions > 0 && (projection != "learned" || projection_data != "box" ||
+                                      ProjectionMembers() != 1 || exploration == "forward")) {
+    out << "tube_transitions needs projection=learned, projection_data=box, one pair and "
+           "backward exploration (the tubes are P-'s backward trajectories)";
   } else if (!projections.IsValid(&detail)) {
     out << "projections." << detail;
   } else if (!one_of(exploration, {"backward", "forward", "combined", "bidirectional"})) {

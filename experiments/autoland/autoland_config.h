@@ -50,6 +50,15 @@ struct AutolandConfig {
   /// (vfa::ProjectionEnsemble; session 18). Pair k is trained as with projections.seed + k, so
   /// pair 0 is the one-pair default's. 1 (the default): one pair, the pipeline of session 17.
   int projection_members = 1;
+  /// Tube data (session 20; 0, the default, is off): after the pair is learned from the box
+  /// data, a scouting backward exploration (the config's, seeded from projections.seed alone)
+  /// shows where the backward tubes run, and this many more forward-exploration transitions
+  /// from its patterns' states, uniform actions, are added to the box data; the pair is then
+  /// retrained on both (docs/autoland.md, "Forward exploration along the backward tubes").
+  int tube_transitions = 0;
+  /// tube_transitions > 0: which networks are retrained on box + tube data: inverse (P-, the
+  /// one backward exploration steps with) or both.
+  std::string tube_refit = "inverse";
   LearnProjectionsConfig projections = DefaultProjections();
 
   // Stage 2: exploration (docs/autoland.md).
@@ -293,6 +302,11 @@ struct AutolandConfig {
     a->Visit("projection_members", &projection_members,
              "P+ / P- pairs trained with projections.seed + k whose mean is the method's P+ and "
              "P- (1: one pair)");
+    a->Visit("tube_transitions", &tube_transitions,
+             "forward-exploration transitions added at the states of a scouting backward "
+             "exploration, then the pair retrained (0 = off: box data only)");
+    a->Visit("tube_refit", &tube_refit,
+             "tube_transitions > 0: retrain inverse (P-) or both on box + tube data");
     SerializeNested(a, "projections", &projections);
     a->Visit("exploration", &exploration,
              "backward (the paper: P- from the target), forward (label landed random-policy "

@@ -16,6 +16,7 @@
 #include "common/output.h"
 #include "projections/learn_projections.h"
 #include "vfa/dynamics/aircraft_dynamics.h"
+#include "vfa/assert.h"
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/forward_exploration.h"
 #include "vfa/projection_ensemble.h"
@@ -28,46 +29,72 @@ using dynamics::AircraftStateToPaperUnits;
 
 bool Exists(const std::string& path) { return std::filesystem::exists(path); }
 
-// Trains P+ and P- on box data (projection_data=box) into dir, learn-projections' training setup.
+constexpr std::uint64_t kTubeDataSeedSalt = 0x70be0da7a5eedULL;
+
+// Box data (projection_data=box): states uniform in the box, uniform actions, no policy; the
+// held-out set from a seed of its own.
+std::string ExploreProjectionBox(const LearnProjectionsConfig& c, const Dynamics& model,
+                                 const Box& box, TransitionDataset* train, TransitionDataset* test) {
+  ForwardExplorationOptions options;
+  options.num_transitions = c.samples;
+  options.seed = c.seed;
+  options.actions_per_state = c.actions_per_state;
+  const ForwardExplorationSummary train_summary = ExploreBox(model, box, options, train);
+  options.num_transitions = c.test_samples;
+  options.seed = c.seed ^ 0x9e3779b97f4a7c15ULL;
+  ExploreBox(model, box, options, test);
+  return train_summary.message;
+}
+
+// Trains one direction of a pair on `train` with learn-projections' training setup (so fitter
+// and exact_pitch_update apply here too), saves it as `path` and returns its held-out RMSE per
+// dimension in paper units.
+std::vector<double> TrainDirection(const LearnProjectionsConfig& c, const TransitionDataset& train,
+                                   const TransitionDataset& test,
+                                   ProjectionNetwork::Direction direction, const std::string& path,
+                                   const char* data_name) {
+  const bool forward = direction == ProjectionNetwork::Direction::kForward;
+  const std::unique_ptr<Trainer> fitter = c.MakeFitter();
+  TrainerSummary summary;
+  const ProjectionNetwork net =
+      ProjectionNetwork::Train(train, direction, c.TrainingOptions(), *fitter, &summary);
+  std::fprintf(stderr, "  %s (%s): %s\n", forward ? "P+" : "P-", data_name,
+               summary.BriefReport().c_str());
+  net.Save(path);
+  Eigen::MatrixXd predicted;
+  net.PredictBatch(forward ? test.states() : test.next_states(), test.actions(), &predicted);
+  const Eigen::MatrixXd truth = forward ? test.next_states() : test.states();
+  std::vector<double> per_dim;
+  for (int k = 0; k < 5; ++k) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(5);
+    e(k) = std::sqrt((predicted.row(k) - truth.row(k)).squaredNorm() /
+                     std::max<Eigen::Index>(1, truth.cols()));
+    per_dim.push_back(AircraftStateToPaperUnits(e)(k));
+  }
+  return per_dim;
+}
+
+// The box of projection_data=box: projection_box, or the start/target hull.
+Box ProjectionDataBox(const AutolandConfig& config) {
+  return config.projection_box.empty()
+             ? StartTargetHull(dynamics::AutolandTask(config.task.ToOptions()))
+             : AircraftBoxFromPaperString(config.projection_box);
+}
+
+// Trains P+ and P- on box data (projection_data=box) into dir.
 nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const Box& box,
                                        const std::string& dir) {
   EnsureDirectory(dir);
   const auto model = dynamics::MakeAircraftDynamics(c.integrator);
   TransitionDataset train(5, 2, model->time_step(), model->action_bounds());
   TransitionDataset test = train;
-  ForwardExplorationOptions options;
-  options.num_transitions = c.samples;
-  options.seed = c.seed;
-  options.actions_per_state = c.actions_per_state;
-  // projection_data=box: states uniform in the box, uniform actions, no policy.
-  const ForwardExplorationSummary train_summary = ExploreBox(*model, box, options, &train);
-  options.num_transitions = c.test_samples;
-  options.seed = c.seed ^ 0x9e3779b97f4a7c15ULL;
-  ExploreBox(*model, box, options, &test);
-  // The same training setup as learn-projections (so fitter and exact_pitch_update apply here too).
-  const ProjectionNetwork::TrainingOptions training = c.TrainingOptions();
-  const std::unique_ptr<Trainer> fitter = c.MakeFitter();
-  const Trainer& trainer = *fitter;
+  const std::string message = ExploreProjectionBox(c, *model, box, &train, &test);
   nlohmann::json rmse = nlohmann::json::object();
-  for (const auto direction :
-       {ProjectionNetwork::Direction::kForward, ProjectionNetwork::Direction::kInverse}) {
-    const bool forward = direction == ProjectionNetwork::Direction::kForward;
-    TrainerSummary summary;
-    const ProjectionNetwork net = ProjectionNetwork::Train(train, direction, training, trainer, &summary);
-    std::fprintf(stderr, "  %s (box data): %s\n", forward ? "P+" : "P-", summary.BriefReport().c_str());
-    net.Save(dir + (forward ? "/p_plus.txt" : "/p_minus.txt"));
-    Eigen::MatrixXd predicted;
-    net.PredictBatch(forward ? test.states() : test.next_states(), test.actions(), &predicted);
-    const Eigen::MatrixXd truth = forward ? test.next_states() : test.states();
-    std::vector<double> per_dim;
-    for (int k = 0; k < 5; ++k) {
-      Eigen::VectorXd e = Eigen::VectorXd::Zero(5);
-      e(k) = std::sqrt((predicted.row(k) - truth.row(k)).squaredNorm() / std::max<Eigen::Index>(1, truth.cols()));
-      per_dim.push_back(AircraftStateToPaperUnits(e)(k));
-    }
-    rmse[forward ? "p_plus" : "p_minus"] = per_dim;
-  }
-  return {{"data", "box"}, {"train", train_summary.message}, {"held_out_rmse_paper_units", rmse}};
+  rmse["p_plus"] = TrainDirection(c, train, test, ProjectionNetwork::Direction::kForward,
+                                  dir + "/p_plus.txt", "box data");
+  rmse["p_minus"] = TrainDirection(c, train, test, ProjectionNetwork::Direction::kInverse,
+                                   dir + "/p_minus.txt", "box data");
+  return {{"data", "box"}, {"train", message}, {"held_out_rmse_paper_units", rmse}};
 }
 
 // Makes sure pair k of the learned projections (projections.seed + k) is in `dir` as p_plus.txt
@@ -94,9 +121,7 @@ nlohmann::json TrainOrReusePair(const AutolandConfig& config, int k, const std::
                config.projection_data.c_str());
   nlohmann::json info;
   if (config.projection_data == "box") {
-    const Box box = config.projection_box.empty()
-                        ? StartTargetHull(dynamics::AutolandTask(config.task.ToOptions()))
-                        : AircraftBoxFromPaperString(config.projection_box);
+    const Box box = ProjectionDataBox(config);
     info = TrainProjectionsFromBox(projections, box, dir);
     info["box"] = AircraftBoxToPaperString(box);
   } else {
@@ -178,6 +203,41 @@ AutolandProjections MakeProjections(const AutolandConfig& config, const std::str
     p.forward = p.backward = std::make_shared<const ProjectionEnsemble>(pairs);
   }
   return p;
+}
+
+nlohmann::json RetrainOnTubeData(const AutolandConfig& config, const Eigen::MatrixXd& tube_states,
+                                 const std::string& out_dir, AutolandProjections* p) {
+  VFA_THROW_UNLESS(p != nullptr && p->learned != nullptr && config.ProjectionMembers() == 1,
+                   "RetrainOnTubeData(): needs one learned pair");
+  const LearnProjectionsConfig& c = config.projections;
+  const auto model = dynamics::MakeAircraftDynamics(c.integrator);
+  TransitionDataset train(5, 2, model->time_step(), model->action_bounds());
+  TransitionDataset test = train;
+  // The pair's own box data again (the same seeds), then the tube transitions on top.
+  const std::string box_message = ExploreProjectionBox(c, *model, ProjectionDataBox(config), &train, &test);
+  ForwardExplorationOptions options;
+  options.num_transitions = config.tube_transitions;
+  options.seed = c.seed ^ kTubeDataSeedSalt;
+  const ForwardExplorationSummary tube = ExploreAtStates(*model, tube_states, options, &train);
+  std::fprintf(stderr, "[1/5] tube data: %s at %d pattern states\n", tube.message.c_str(),
+               static_cast<int>(tube_states.cols()));
+  nlohmann::json rmse = nlohmann::json::object();
+  const std::string plus = out_dir + "/" + ProjectionPairFile("p_plus", 0);
+  const std::string minus = out_dir + "/" + ProjectionPairFile("p_minus", 0);
+  if (config.tube_refit == "both") {
+    rmse["p_plus"] = TrainDirection(c, train, test, ProjectionNetwork::Direction::kForward, plus,
+                                    "box + tube data");
+  }
+  rmse["p_minus"] = TrainDirection(c, train, test, ProjectionNetwork::Direction::kInverse, minus,
+                                   "box + tube data");
+  auto pair = std::make_shared<const LearnedProjection>(LearnedProjection::Load(plus, minus));
+  p->learned = pair;
+  p->forward = p->backward = pair;
+  return {{"tube_transitions", tube.recorded},
+          {"tube_states", tube_states.cols()},
+          {"refit", config.tube_refit},
+          {"box_data", box_message},
+          {"held_out_rmse_paper_units (box test data)", rmse}};
 }
 
 }  // namespace vfa::experiments

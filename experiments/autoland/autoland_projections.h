@@ -33,6 +33,15 @@ struct AutolandProjections {
 AutolandProjections MakeProjections(const AutolandConfig& config, const std::string& out_dir,
                                     const std::string& load_dir);
 
+/// tube_transitions (docs/autoland.md, "Forward exploration along the backward tubes"): pair 0's
+/// box data again, plus config.tube_transitions forward-exploration transitions from states
+/// drawn from `tube_states` (the patterns of a scouting backward exploration; seed
+/// projections.seed with a salt of its own), uniform actions; config.tube_refit's networks are
+/// retrained on both, saved in out_dir as pair 0, and replace p's. Returns results.json's
+/// projections "tube_data". @throws std::invalid_argument unless p holds one learned pair.
+nlohmann::json RetrainOnTubeData(const AutolandConfig& config, const Eigen::MatrixXd& tube_states,
+                                 const std::string& out_dir, AutolandProjections* p);
+
 /// Where greedy flights during training fly (combined_plant, draw_plant): `simulator`, the true
 /// simulator (config.integrator), else the method's own P+.
 std::shared_ptr<const Dynamics> FlightPlant(const std::string& which, const AutolandConfig& config,

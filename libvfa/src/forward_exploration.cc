@@ -1,5 +1,6 @@
 #include "vfa/forward_exploration.h"
 
+#include <random>
 #include <sstream>
 
 #include "vfa/assert.h"
@@ -22,6 +23,34 @@ void Finish(const ForwardExplorationOptions& options, ForwardExplorationSummary*
   if (summary->episodes > 0) out << " over " << summary->episodes << " episodes";
   if (!summary->complete) out << "; gave up after max_attempts_factor * num_transitions steps";
   summary->message = out.str();
+}
+
+// Records (z, a, Step(z, a)) for z from `sample_state` and a uniform in the action bounds
+// until options.num_transitions are recorded or the attempts run out.
+template <typename StateSampler>
+ForwardExplorationSummary ExploreUniformActions(const Dynamics& dynamics,
+                                                const StateSampler& sample_state,
+                                                const ForwardExplorationOptions& options,
+                                                TransitionDataset* data) {
+  Rng rng(options.seed);
+  ForwardExplorationSummary summary;
+  const long long max_attempts =
+      static_cast<long long>(options.max_attempts_factor) * options.num_transitions;
+  Eigen::VectorXd next(dynamics.state_size());
+  data->Reserve(data->size() + options.num_transitions);
+  while (summary.recorded < options.num_transitions && summary.attempted_steps < max_attempts) {
+    const Eigen::VectorXd state = sample_state(&rng);
+    const Eigen::VectorXd action = UniformPoints(dynamics.action_bounds(), 1, &rng).col(0);
+    ++summary.attempted_steps;
+    if (!dynamics.TryStep(state, action, &next).ok) {
+      ++summary.failed_steps;
+      continue;
+    }
+    data->Add(state, action, next);
+    ++summary.recorded;
+  }
+  Finish(options, &summary);
+  return summary;
 }
 
 }  // namespace
@@ -60,25 +89,30 @@ ForwardExplorationSummary ExploreBox(const Dynamics& dynamics, const Box& region
   VFA_THROW_UNLESS(region.IsValid(&error) && region.dim() == dynamics.state_size(),
                    "ExploreBox(): the region must be a valid box of dimension "
                        << dynamics.state_size());
-  Rng rng(options.seed);
-  ForwardExplorationSummary summary;
-  const long long max_attempts =
-      static_cast<long long>(options.max_attempts_factor) * options.num_transitions;
-  Eigen::VectorXd next(dynamics.state_size());
-  data->Reserve(data->size() + options.num_transitions);
-  while (summary.recorded < options.num_transitions && summary.attempted_steps < max_attempts) {
-    const Eigen::VectorXd state = UniformPoints(region, 1, &rng).col(0);
-    const Eigen::VectorXd action = UniformPoints(dynamics.action_bounds(), 1, &rng).col(0);
-    ++summary.attempted_steps;
-    if (!dynamics.TryStep(state, action, &next).ok) {
-      ++summary.failed_steps;
-      continue;
-    }
-    data->Add(state, action, next);
-    ++summary.recorded;
-  }
-  Finish(options, &summary);
-  return summary;
+  return ExploreUniformActions(
+      dynamics, [&region](Rng* rng) { return Eigen::VectorXd(UniformPoints(region, 1, rng).col(0)); },
+      options, data);
+}
+
+ForwardExplorationSummary ExploreAtStates(const Dynamics& dynamics, const Eigen::MatrixXd& states,
+                                          const ForwardExplorationOptions& options,
+                                          TransitionDataset* data) {
+  std::string error;
+  VFA_THROW_UNLESS(options.IsValid(&error), "ExploreAtStates(): invalid options: " << error);
+  CheckData("ExploreAtStates", dynamics, data);
+  VFA_THROW_UNLESS(states.rows() == dynamics.state_size() && states.cols() >= 1,
+                   "ExploreAtStates(): states is " << states.rows() << " x " << states.cols()
+                                                   << ", expected " << dynamics.state_size()
+                                                   << " rows and at least one column");
+  VFA_THROW_UNLESS(states.allFinite(), "ExploreAtStates(): states are not all finite");
+  const Eigen::Index n = states.cols();
+  return ExploreUniformActions(
+      dynamics,
+      [&states, n](Rng* rng) {
+        std::uniform_int_distribution<Eigen::Index> pick(0, n - 1);
+        return Eigen::VectorXd(states.col(pick(*rng)));
+      },
+      options, data);
 }
 
 ForwardExplorationSummary ExploreAlongEpisodes(const Dynamics& dynamics, const StartSampler& start,

@@ -42,6 +42,19 @@ AutolandConfig SmallConfig() {
   return c;
 }
 
+// Tiny learned pairs (600 box transitions, 6 hidden units, 5 epochs): the networks are poor, but
+// what the tests using them check is which networks the method trains and uses, not how well
+// they land.
+AutolandConfig TinyLearnedPairs() {
+  AutolandConfig config = ReducedDefaults(60, 3);
+  config.projection = "learned";
+  config.projections.samples = 600;
+  config.projections.test_samples = 100;
+  config.projections.hidden = "6";
+  config.projections.epochs = 5;
+  return config;
+}
+
 std::string TempDir(const std::string& name) {
   const std::string dir = (std::filesystem::temp_directory_path() / ("vfa_autoland_test_" + name)).string();
   std::filesystem::remove_all(dir);
@@ -266,14 +279,7 @@ std::string FileText(const std::string& path) {
 }
 
 TEST(AutolandExperimentTest, ProjectionMembersAreTheMeanOfPairsTrainedWithConsecutiveSeeds) {
-  // Tiny learned pairs (600 box transitions, 6 hidden units, 5 epochs): the networks are poor,
-  // but what is tested is which networks the method uses, not how well they land.
-  AutolandConfig config = ReducedDefaults(60, 3);
-  config.projection = "learned";
-  config.projections.samples = 600;
-  config.projections.test_samples = 100;
-  config.projections.hidden = "6";
-  config.projections.epochs = 5;
+  AutolandConfig config = TinyLearnedPairs();
   config.projection_members = 2;
   const std::string dir = TempDir("members");
   const nlohmann::json r = RunAutoland(config, dir, "");
@@ -310,6 +316,53 @@ TEST(AutolandExperimentTest, ProjectionMembersAreTheMeanOfPairsTrainedWithConsec
   EXPECT_EQ(loaded["touchdown"], r["touchdown"]);
   EXPECT_EQ(FileText(dir3 + "/p_plus_1.txt"), FileText(dir + "/p_plus_1.txt"));
   for (const std::string& d : {dir, dir1, dir2, dir3}) std::filesystem::remove_all(d);
+}
+
+TEST(AutolandExperimentTest, TubeDataRetrainThePairOnBoxAndScoutedTubeTransitions) {
+  AutolandConfig config = TinyLearnedPairs();
+  config.tube_transitions = 300;
+  const std::string dir = TempDir("tube");
+  const nlohmann::json r = RunAutoland(config, dir, "");
+  const nlohmann::json& tube = r["projections"]["tube_data"];
+  EXPECT_EQ(tube["tube_transitions"], 300) << tube.dump();
+  EXPECT_EQ(tube["refit"], "inverse");
+  EXPECT_GT(tube["scout_patterns"].get<int>(), 60);
+  // P+ is the box-trained network; P- was retrained on box + tube data.
+  EXPECT_EQ(FileText(dir + "/p_plus.txt"), FileText(dir + "/projections/p_plus.txt"));
+  EXPECT_NE(FileText(dir + "/p_minus.txt"), FileText(dir + "/projections/p_minus.txt"));
+  // The scout is seeded from projections.seed alone: another training seed, the same P-.
+  AutolandConfig other_seed = config;
+  other_seed.seed = 17;
+  const std::string dir1 = TempDir("tube_seed");
+  RunAutoland(other_seed, dir1, "");
+  EXPECT_EQ(FileText(dir1 + "/p_minus.txt"), FileText(dir + "/p_minus.txt"));
+  // The saved pair is what the run flew: loaded as projection_dir without tube data, and with
+  // --load, it explores and lands the same.
+  AutolandConfig named = config;
+  named.tube_transitions = 0;
+  named.projection_dir = dir;
+  const std::string dir2 = TempDir("tube_named");
+  const nlohmann::json again = RunAutoland(named, dir2, "");
+  EXPECT_EQ(again["backward_exploration"], r["backward_exploration"]);
+  EXPECT_EQ(again["outcomes"], r["outcomes"]);
+  const nlohmann::json loaded = RunAutoland(config, TempDir("tube_load"), dir);
+  EXPECT_EQ(loaded["outcomes"], r["outcomes"]);
+  EXPECT_EQ(loaded["touchdown"], r["touchdown"]);
+  // Without tube data the box pair explores differently.
+  AutolandConfig box_only = config;
+  box_only.tube_transitions = 0;
+  const nlohmann::json box = RunAutoland(box_only, TempDir("tube_box"), "");
+  EXPECT_NE(box["backward_exploration"], r["backward_exploration"]);
+  // tube_refit=both retrains P+ too.
+  AutolandConfig both = config;
+  both.tube_refit = "both";
+  const std::string dir3 = TempDir("tube_both");
+  RunAutoland(both, dir3, "");
+  EXPECT_NE(FileText(dir3 + "/p_plus.txt"), FileText(dir3 + "/projections/p_plus.txt"));
+  EXPECT_EQ(FileText(dir3 + "/p_minus.txt"), FileText(dir + "/p_minus.txt"));
+  for (const std::string& d : {dir, dir1, dir2, dir3, TempDir("tube_load"), TempDir("tube_box")}) {
+    std::filesystem::remove_all(d);
+  }
 }
 
 TEST(AutolandExperimentTest, DrawSeedsAreTheSeedFirstThenDistinctAndReproducible) {
@@ -426,6 +479,17 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   c.projection = "true";
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("projection=true has no learned pairs"), std::string::npos) << error;
+  c = SmallConfig();
+  c.tube_transitions = -1;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("tube_transitions is -1"), std::string::npos) << error;
+  c.tube_transitions = 100;
+  c.tube_refit = "forward";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("tube_refit is 'forward'"), std::string::npos) << error;
+  c.tube_refit = "inverse";  // SmallConfig flies the true projections: no pair to retrain
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("tube_transitions needs projection=learned"), std::string::npos) << error;
   c = SmallConfig();
   c.greedy_backup = "q";
   EXPECT_FALSE(c.IsValid(&error));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -411,6 +412,55 @@ TEST(ForwardExplorationTest, DropsAndCountsFailedSteps) {
   EXPECT_LT(summary.failed_steps, 160);
   EXPECT_LE(data.states().row(0).maxCoeff(), 0.5);
   EXPECT_THAT(summary.message, HasSubstr("failed and dropped"));
+}
+
+TEST(ForwardExplorationTest, AtStatesStartsOnlyFromTheGivenStatesAndDropsFailures) {
+  const LinearDynamics dynamics(/*fail_above=*/0.5);
+  Eigen::MatrixXd states(2, 3);
+  states << 0.1, -0.7, 0.9,  // The third state always fails.
+      0.3, 0.2, -0.4;
+  TransitionDataset data(2, 1, 0.5, dynamics.action_bounds());
+  ForwardExplorationOptions options;
+  options.num_transitions = 300;
+  options.seed = 4;
+  const ForwardExplorationSummary summary = ExploreAtStates(dynamics, states, options, &data);
+  EXPECT_TRUE(summary.complete) << summary.message;
+  EXPECT_EQ(data.size(), 300);
+  EXPECT_EQ(summary.attempted_steps, summary.recorded + summary.failed_steps);
+  EXPECT_GT(summary.failed_steps, 100);  // Expect ~150: a third of ~450 attempts.
+  EXPECT_LT(summary.failed_steps, 220);
+  int first = 0;
+  for (int j = 0; j < data.size(); ++j) {
+    const bool is_first = data.states().col(j) == states.col(0);
+    first += is_first;
+    EXPECT_TRUE(is_first || data.states().col(j) == states.col(1)) << "column " << j;
+    EXPECT_LT((data.next_states().col(j) - dynamics.a() * data.states().col(j) -
+               dynamics.b() * data.actions()(0, j)).norm(), 1e-15);
+  }
+  EXPECT_GT(first, 100);  // Both usable states are drawn (expect ~150 each).
+  EXPECT_LT(first, 200);
+  EXPECT_GT(data.actions().row(0).maxCoeff() - data.actions().row(0).minCoeff(), 1.8);
+  // The same seed gives the same data.
+  TransitionDataset again(2, 1, 0.5, dynamics.action_bounds());
+  ExploreAtStates(dynamics, states, options, &again);
+  EXPECT_EQ(again.ToCsv(), data.ToCsv());
+}
+
+TEST(ForwardExplorationTest, AtStatesRejectsBadStates) {
+  const LinearDynamics dynamics;
+  TransitionDataset data(2, 1, 0.5, dynamics.action_bounds());
+  const ForwardExplorationOptions options;
+  EXPECT_THAT([&] { ExploreAtStates(dynamics, Eigen::MatrixXd(2, 0), options, &data); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("ExploreAtStates(): states is 2 x 0")));
+  EXPECT_THAT([&] { ExploreAtStates(dynamics, Eigen::MatrixXd::Zero(3, 4), options, &data); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("expected 2 rows")));
+  Eigen::MatrixXd nan = Eigen::MatrixXd::Zero(2, 2);
+  nan(1, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT([&] { ExploreAtStates(dynamics, nan, options, &data); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("not all finite")));
+  EXPECT_THAT([&] { ExploreAtStates(dynamics, Eigen::MatrixXd::Zero(2, 2), options, nullptr); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("ExploreAtStates(): data is null")));
+  EXPECT_EQ(data.size(), 0);
 }
 
 TEST(ForwardExplorationTest, EpisodesFollowThePolicyAndExploreAroundIt) {

@@ -14,8 +14,10 @@
 namespace vfa {
 
 /// Forward exploration (paper section 2: P+ and P- are "trained ... with data acquired by
-/// forward exploration"): record transitions (z, a, z') of the true model. Two sources of z:
+/// forward exploration"): record transitions (z, a, z') of the true model. Three sources of z:
 /// - ExploreBox: z uniform in a box;
+/// - ExploreAtStates: z drawn from a given set of states (e.g. where backward exploration went,
+///   so the projections learn most where they are used);
 /// - ExploreAlongEpisodes: the states a given policy visits on the true model (the region its
 ///   trajectories pass through), optionally jittered.
 /// At each source state, `actions_per_state` actions are tried: with probability
@@ -66,6 +68,13 @@ using EpisodeDone = std::function<bool(CRef state, int steps)>;
 ForwardExplorationSummary ExploreBox(const Dynamics& dynamics, const Box& region,
                                      const ForwardExplorationOptions& options,
                                      TransitionDataset* data);
+
+/// States drawn uniformly, with replacement, from the columns of `states` (state_size x n, n >=
+/// 1, finite), actions uniform in dynamics.action_bounds(). @throws std::invalid_argument on
+/// invalid options, a null output or bad states.
+ForwardExplorationSummary ExploreAtStates(const Dynamics& dynamics, const Eigen::MatrixXd& states,
+                                          const ForwardExplorationOptions& options,
+                                          TransitionDataset* data);
 
 /// Episodes of `policy` from `start` until `done` (or max_episode_steps), as described above.
 /// @throws std::invalid_argument on invalid options, null arguments or size mismatches.
