@@ -74,6 +74,37 @@ std::vector<double> TrainDirection(const LearnProjectionsConfig& c, const Transi
   return per_dim;
 }
 
+// Trains P- into minus_path and, unless plus_path is empty, P+ into plus_path; the two are
+// independent, so with `parallel` they train side by side (the same networks either way).
+// Returns their held-out RMSE.
+nlohmann::json TrainDirections(const LearnProjectionsConfig& c, const TransitionDataset& train,
+                               const TransitionDataset& test, const std::string& plus_path,
+                               const std::string& minus_path, const char* data_name,
+                               bool parallel) {
+  const auto inverse = [&] {
+    return TrainDirection(c, train, test, ProjectionNetwork::Direction::kInverse, minus_path,
+                          data_name);
+  };
+  nlohmann::json rmse = nlohmann::json::object();
+  if (plus_path.empty()) {
+    rmse["p_minus"] = inverse();
+    return rmse;
+  }
+  std::future<std::vector<double>> minus =
+      std::async(parallel ? std::launch::async : std::launch::deferred, inverse);
+  rmse["p_plus"] = TrainDirection(c, train, test, ProjectionNetwork::Direction::kForward,
+                                  plus_path, data_name);
+  rmse["p_minus"] = minus.get();
+  return rmse;
+}
+
+// Whether a pair's two networks may train on two threads: `threads` allows it and no other
+// pairs train beside it.
+bool TrainDirectionsInParallel(const AutolandConfig& config) {
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return config.ProjectionMembers() == 1 && (config.threads > 0 ? config.threads : hardware) >= 2;
+}
+
 // The box of projection_data=box: projection_box, or the start/target hull.
 Box ProjectionDataBox(const AutolandConfig& config) {
   return config.projection_box.empty()
@@ -83,17 +114,14 @@ Box ProjectionDataBox(const AutolandConfig& config) {
 
 // Trains P+ and P- on box data (projection_data=box) into dir.
 nlohmann::json TrainProjectionsFromBox(const LearnProjectionsConfig& c, const Box& box,
-                                       const std::string& dir) {
+                                       const std::string& dir, bool parallel) {
   EnsureDirectory(dir);
   const auto model = dynamics::MakeAircraftDynamics(c.integrator);
   TransitionDataset train(5, 2, model->time_step(), model->action_bounds());
   TransitionDataset test = train;
   const std::string message = ExploreProjectionBox(c, *model, box, &train, &test);
-  nlohmann::json rmse = nlohmann::json::object();
-  rmse["p_plus"] = TrainDirection(c, train, test, ProjectionNetwork::Direction::kForward,
-                                  dir + "/p_plus.txt", "box data");
-  rmse["p_minus"] = TrainDirection(c, train, test, ProjectionNetwork::Direction::kInverse,
-                                   dir + "/p_minus.txt", "box data");
+  const nlohmann::json rmse = TrainDirections(c, train, test, dir + "/p_plus.txt",
+                                              dir + "/p_minus.txt", "box data", parallel);
   return {{"data", "box"}, {"train", message}, {"held_out_rmse_paper_units", rmse}};
 }
 
@@ -122,7 +150,7 @@ nlohmann::json TrainOrReusePair(const AutolandConfig& config, int k, const std::
   nlohmann::json info;
   if (config.projection_data == "box") {
     const Box box = ProjectionDataBox(config);
-    info = TrainProjectionsFromBox(projections, box, dir);
+    info = TrainProjectionsFromBox(projections, box, dir, TrainDirectionsInParallel(config));
     info["box"] = AircraftBoxToPaperString(box);
   } else {
     const nlohmann::json r = RunLearnProjections(projections, dir);
@@ -221,15 +249,11 @@ nlohmann::json RetrainOnTubeData(const AutolandConfig& config, const Eigen::Matr
   const ForwardExplorationSummary tube = ExploreAtStates(*model, tube_states, options, &train);
   std::fprintf(stderr, "[1/5] tube data: %s at %d pattern states\n", tube.message.c_str(),
                static_cast<int>(tube_states.cols()));
-  nlohmann::json rmse = nlohmann::json::object();
   const std::string plus = out_dir + "/" + ProjectionPairFile("p_plus", 0);
   const std::string minus = out_dir + "/" + ProjectionPairFile("p_minus", 0);
-  if (config.tube_refit == "both") {
-    rmse["p_plus"] = TrainDirection(c, train, test, ProjectionNetwork::Direction::kForward, plus,
-                                    "box + tube data");
-  }
-  rmse["p_minus"] = TrainDirection(c, train, test, ProjectionNetwork::Direction::kInverse, minus,
-                                   "box + tube data");
+  const nlohmann::json rmse =
+      TrainDirections(c, train, test, config.tube_refit == "both" ? plus : "", minus,
+                      "box + tube data", TrainDirectionsInParallel(config));
   auto pair = std::make_shared<const LearnedProjection>(LearnedProjection::Load(plus, minus));
   p->learned = pair;
   p->forward = p->backward = pair;
