@@ -409,10 +409,13 @@ std::vector<std::string> AutolandOutputFiles(const AutolandConfig& config,
   for (int k = 0; k < kept_draws; ++k) files.push_back(DrawValueFunctionFile(k));
   if (!loaded) {
     files.push_back("patterns.csv");
-    // SelectDraw flies the judging flights only when there is a choice to make.
-    const int candidates = DrawCandidates(config);
-    if (candidates > 1 && kept_draws == 1) {
-      for (int k = 0; k < candidates; ++k) files.push_back(DrawFlightsFile(k));
+    // SelectDraw flies the judging flights only when there is a choice to make, one file per
+    // draw judged (with extra_draws, results.json says how many were).
+    const auto judged = results.find("draw_selection");
+    if (kept_draws == 1 && judged != results.end() && judged->contains("draws")) {
+      for (std::size_t k = 0; k < (*judged)["draws"].size(); ++k) {
+        files.push_back(DrawFlightsFile(static_cast<int>(k)));
+      }
     }
   }
   if (config.projection == "learned") {

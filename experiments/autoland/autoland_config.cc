@@ -121,6 +121,12 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "draw_score is '" << draw_score << "', expected landings or margin";
   } else if (!(draw_margin >= 0.0 && draw_margin < 0.5)) {
     out << "draw_margin is " << draw_margin << ", expected in [0, 0.5)";
+  } else if (extra_draws < 0 || extra_draws > 64) {
+    out << "extra_draws is " << extra_draws << ", expected 0 to 64";
+  } else if (!(extra_draws_below > 0.0 && extra_draws_below <= 1.0)) {
+    out << "extra_draws_below is " << extra_draws_below << ", expected in (0, 1]";
+  } else if (extra_draws > 0 && (draw_combine != "best" || draw_inverse != "same")) {
+    out << "extra_draws needs draw_combine=best and draw_inverse=same";
   } else if (draw_combine == "max" && value_average != "sum") {
     out << "draw_combine=max needs value_average=sum (the greedy takes the maximum of the draws' "
            "plain sums)";

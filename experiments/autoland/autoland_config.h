@@ -171,6 +171,12 @@ struct AutolandConfig {
   /// session 19, docs/autoland.md). Needs draw_combine=best.
   std::string draw_inverse = "same";
   double draw_margin = 0.1;  ///< draw_score=margin: the share of each extent, in [0, 0.5).
+  /// More draws where the judge doubts (session 20; 0, the default, is off): if the best of the
+  /// `draws` draws scores below extra_draws_below x draw_runs, draws `draws` to `draws` +
+  /// extra_draws - 1 (DrawSeed) are trained and judged too, and the best of them all is kept.
+  /// draw_combine=best and draw_inverse=same only.
+  int extra_draws = 0;
+  double extra_draws_below = 0.95;  ///< extra_draws > 0: the share of draw_runs, in (0, 1].
 
   // Stage 3: the value function.
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
@@ -415,6 +421,11 @@ struct AutolandConfig {
              "landings inside the target region shrunk by draw_margin (margin)");
     a->Visit("draw_margin", &draw_margin,
              "draw_score=margin: share of each target extent (d_x, alpha, V_x, V_h) kept off");
+    a->Visit("extra_draws", &extra_draws,
+             "draws also trained and judged when the best of the draws scores below "
+             "extra_draws_below x draw_runs (0 = never)");
+    a->Visit("extra_draws_below", &extra_draws_below,
+             "extra_draws > 0: the judging score, as a share of draw_runs, below which they train");
     a->Visit("training_target_region", &training_target_region,
              "target region of backward exploration and value iteration's reward, as "
              "task.target_region (\"\" = task.target_region; evaluation always uses the task's)");

@@ -77,10 +77,11 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   VFA_THROW_UNLESS(config.draws >= 1 && config.draw_runs >= 1,
                    "SelectDraw(): draws is " << config.draws << " and draw_runs "
                                              << config.draw_runs << ", expected >= 1");
-  const int candidates = DrawCandidates(config);
+  int candidates = DrawCandidates(config);
+  const int most = candidates + config.extra_draws;
   const std::vector<Eigen::VectorXd> starts =
-      candidates > 1 ? DrawSelectionStarts(task, config.draw_runs, config.seed)
-                     : std::vector<Eigen::VectorXd>();
+      most > 1 ? DrawSelectionStarts(task, config.draw_runs, config.seed)
+               : std::vector<Eigen::VectorXd>();
   nlohmann::json draws = nlohmann::json::array();
   TrainingDraw best;
   int best_index = -1, best_score = -1;
@@ -89,9 +90,10 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   if (flights != nullptr) flights->clear();
   for (int k = 0; k < candidates; ++k) {
     const std::string inverse = CandidateInverse(config, k);
-    TrainingDraw draw =
-        TrainDrawK(train, config.seed, k % config.draws, inverse, "SelectDraw()");
-    if (candidates == 1) {  // Nothing to choose between: no flights, no report.
+    // Extra draws (draw_inverse=same only) continue the draw seeds past config.draws.
+    const int seed_index = k < DrawCandidates(config) ? k % config.draws : k;
+    TrainingDraw draw = TrainDrawK(train, config.seed, seed_index, inverse, "SelectDraw()");
+    if (most == 1) {  // Nothing to choose between: no flights, no report.
       *info = nlohmann::json();
       return draw;
     }
@@ -123,12 +125,19 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
       best_index = k;
       best = std::move(draw);
     }
+    // After the last regular draw: the extra ones, all of them, if the judge doubts the best.
+    if (k + 1 == DrawCandidates(config) && config.extra_draws > 0 &&
+        best_score < config.extra_draws_below * config.draw_runs) {
+      candidates = most;
+    }
   }
   *info = {{"draws", draws},
            {"chosen", best_index},
+
            {"score", margin ? "margin" : "landings"},
            {"runs", config.draw_runs},
            {"plant", config.draw_plant}};
+  if (config.extra_draws > 0) (*info)["extra_draws"] = candidates - DrawCandidates(config);
   return best;
 }
 

@@ -5,6 +5,7 @@
 
 #include "autoland/autoland.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -190,6 +191,44 @@ TEST(AutolandExperimentTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
   EXPECT_EQ(single["outcomes"], r["outcomes"]);
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(dir2);
+}
+
+TEST(AutolandExperimentTest, ExtraDrawsTrainOnlyWhenTheBestDrawScoresBelowTheShare) {
+  // 2000 backward trajectories on the true projections. Measured: draws 0, 1 and 2 land 10, 3
+  // and 11 of 20 training starts.
+  AutolandConfig config = ReducedDefaults(2000, 6);
+  config.draws = 2;
+  config.draw_runs = 20;
+  config.extra_draws = 1;
+  config.extra_draws_below = 0.95;  // 19 of 20: the better of draws 0 and 1 lands fewer
+  const std::string dir = TempDir("extra_draws");
+  const nlohmann::json r = RunAutoland(config, dir, "");
+  AutolandConfig enough = config;
+  enough.extra_draws_below = 0.5;  // 10 of 20: draw 0 reaches it, so no extra draw
+  const nlohmann::json e = RunAutoland(enough, TempDir("extra_draws_enough"), "");
+  const nlohmann::json& selection = r["draw_selection"];
+  ASSERT_EQ(selection["draws"].size(), 3u) << selection.dump();
+  ASSERT_EQ(e["draw_selection"]["draws"].size(), 2u) << e["draw_selection"].dump();
+  EXPECT_EQ(selection["extra_draws"], 1);
+  EXPECT_EQ(e["draw_selection"]["extra_draws"], 0);
+  EXPECT_EQ(selection["draws"][2]["seed"].get<std::uint64_t>(), DrawSeed(config.seed, 2));
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(selection["draws"][k], e["draw_selection"]["draws"][k]);
+  // The extra draw lands most, so it is kept; without it draw 0 is.
+  const int extra = selection["draws"][2]["landed"].get<int>();
+  const int regular = std::max(selection["draws"][0]["landed"].get<int>(),
+                               selection["draws"][1]["landed"].get<int>());
+  ASSERT_LT(regular, 19);
+  ASSERT_GE(regular, 10);
+  ASSERT_GT(extra, regular);
+  EXPECT_EQ(selection["chosen"], 2);
+  EXPECT_EQ(e["draw_selection"]["chosen"], 0);
+  const std::vector<std::string> files = AutolandOutputFiles(config, r, false);
+  EXPECT_THAT(files, testing::Contains(DrawFlightsFile(2)));
+  for (const std::string& file : files) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+  }
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(TempDir("extra_draws_enough"));
 }
 
 TEST(AutolandExperimentTest, DrawInverseBothJudgesEachSeedWithTheLearnedAndTheRefinedInverse) {
@@ -479,6 +518,19 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   c.projection = "true";
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("projection=true has no learned pairs"), std::string::npos) << error;
+  c = SmallConfig();
+  c.extra_draws = -1;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("extra_draws is -1"), std::string::npos) << error;
+  c.extra_draws = 2;
+  c.extra_draws_below = 0.0;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("extra_draws_below is 0"), std::string::npos) << error;
+  c.extra_draws_below = 0.9;
+  c.draw_inverse = "both";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("extra_draws needs draw_combine=best and draw_inverse=same"),
+            std::string::npos) << error;
   c = SmallConfig();
   c.tube_transitions = -1;
   EXPECT_FALSE(c.IsValid(&error));
