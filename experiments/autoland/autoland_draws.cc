@@ -77,8 +77,9 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   VFA_THROW_UNLESS(config.draws >= 1 && config.draw_runs >= 1,
                    "SelectDraw(): draws is " << config.draws << " and draw_runs "
                                              << config.draw_runs << ", expected >= 1");
-  int candidates = DrawCandidates(config);
-  const int most = candidates + config.extra_draws;
+  const int regular = DrawCandidates(config);
+  const int most = regular + config.extra_draws;
+  int candidates = regular;
   const std::vector<Eigen::VectorXd> starts =
       most > 1 ? DrawSelectionStarts(task, config.draw_runs, config.seed)
                : std::vector<Eigen::VectorXd>();
@@ -91,7 +92,7 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   for (int k = 0; k < candidates; ++k) {
     const std::string inverse = CandidateInverse(config, k);
     // Extra draws (draw_inverse=same only) continue the draw seeds past config.draws.
-    const int seed_index = k < DrawCandidates(config) ? k % config.draws : k;
+    const int seed_index = k < regular ? k % config.draws : k;
     TrainingDraw draw = TrainDrawK(train, config.seed, seed_index, inverse, "SelectDraw()");
     if (most == 1) {  // Nothing to choose between: no flights, no report.
       *info = nlohmann::json();
@@ -126,18 +127,17 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
       best = std::move(draw);
     }
     // After the last regular draw: the extra ones, all of them, if the judge doubts the best.
-    if (k + 1 == DrawCandidates(config) && config.extra_draws > 0 &&
+    if (k + 1 == regular && config.extra_draws > 0 &&
         best_score < config.extra_draws_below * config.draw_runs) {
       candidates = most;
     }
   }
   *info = {{"draws", draws},
            {"chosen", best_index},
-
            {"score", margin ? "margin" : "landings"},
            {"runs", config.draw_runs},
            {"plant", config.draw_plant}};
-  if (config.extra_draws > 0) (*info)["extra_draws"] = candidates - DrawCandidates(config);
+  if (config.extra_draws > 0) (*info)["extra_draws"] = candidates - regular;
   return best;
 }
 

@@ -64,8 +64,11 @@ int LandingsWithMargin(const dynamics::AutolandTask& task,
 /// `plant` (the learned P+ or the simulator: draw_plant), or with draw_score=margin most of
 /// them LandingsWithMargin(draw_margin); ties go to the earlier draw. Draw k has the seed
 /// DrawSeed(config.seed, k % config.draws) and, with draw_inverse=both, the learned P- for
-/// k < config.draws and the refined one after (else config.backward_inverse). With one
-/// candidate it trains draw 0 and flies nothing. Only the best draw so far is kept in memory.
+/// k < config.draws and the refined one after (else config.backward_inverse). With
+/// config.extra_draws > 0, if the best of those scores below config.extra_draws_below x
+/// draw_runs, draws DrawCandidates(config) .. + extra_draws - 1 (seeds DrawSeed(config.seed, k))
+/// are trained and judged too (*info "extra_draws" says how many). With one candidate and no
+/// extra draws it trains draw 0 and flies nothing. Only the best draw so far is kept in memory.
 /// *info gets, per draw, its seed, backward inverse, patterns, neurons, landings, score and
 /// outcomes, the score's name and the chosen index (null with one candidate); *flight_seconds the
 /// judging flights' wall time, kept out of *info so that it stays the same for the same seed.
