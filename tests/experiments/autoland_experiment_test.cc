@@ -357,6 +357,31 @@ TEST(AutolandExperimentTest, ProjectionMembersAreTheMeanOfPairsTrainedWithConsec
   for (const std::string& d : {dir, dir1, dir2, dir3}) std::filesystem::remove_all(d);
 }
 
+TEST(AutolandExperimentTest, OnePairTrainsTheSameNetworksOnOneThreadAsOnTwo) {
+  // threads=2 trains P+ and P- side by side, threads=1 one after the other: the same networks,
+  // and so the same run.
+  AutolandConfig config = TinyLearnedPairs();
+  config.threads = 2;
+  const std::string dir2 = TempDir("pair_threads2");
+  const nlohmann::json two = RunAutoland(config, dir2, "");
+  config.threads = 1;
+  const std::string dir1 = TempDir("pair_threads1");
+  const nlohmann::json one = RunAutoland(config, dir1, "");
+  for (const char* file : {"/p_plus.txt", "/p_minus.txt"}) {
+    ASSERT_FALSE(FileText(dir2 + file).empty()) << file;
+    EXPECT_EQ(FileText(dir1 + file), FileText(dir2 + file)) << file;
+  }
+  EXPECT_NE(FileText(dir2 + "/p_plus.txt"), FileText(dir2 + "/p_minus.txt"));
+  for (const char* key : {"backward_exploration", "outcomes", "touchdown", "mean_steps"}) {
+    EXPECT_EQ(one[key], two[key]) << key;
+  }
+  ASSERT_TRUE(two["projections"].contains("held_out_rmse_paper_units")) << two["projections"];
+  EXPECT_EQ(one["projections"]["held_out_rmse_paper_units"],
+            two["projections"]["held_out_rmse_paper_units"]);
+  std::filesystem::remove_all(dir1);
+  std::filesystem::remove_all(dir2);
+}
+
 TEST(AutolandExperimentTest, TubeDataRetrainThePairOnBoxAndScoutedTubeTransitions) {
   AutolandConfig config = TinyLearnedPairs();
   config.tube_transitions = 300;
