@@ -29,6 +29,7 @@ add_library(vfa_experiments STATIC
   autoland/autoland_projections.cc
   autoland/autoland_exploration.cc
   autoland/autoland_evaluation.cc
+  autoland/autoland_model_error.cc
   autoland/autoland_qlearning.cc
   autoland/autoland_report.cc
   autoland/autoland_value_function.cc

@@ -11,6 +11,7 @@
 #include "autoland/autoland_draws.h"
 #include "autoland/autoland_evaluation.h"
 #include "autoland/autoland_exploration.h"
+#include "autoland/autoland_model_error.h"
 #include "autoland/autoland_projections.h"
 #include "autoland/autoland_qlearning.h"
 #include "autoland/autoland_report.h"
@@ -332,6 +333,13 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
 
   nlohmann::json results = EpisodeStatistics(episodes);
   results["crash_limits"] = CrashLimits(episodes, task);
+  if (config.projection != "true" && config.traces > 0) {
+    const Dynamics* inverse =
+        projections.backward && projections.backward->can_step_back() ? projections.backward.get()
+                                                                      : nullptr;
+    results["model_error_along_flights"] =
+        ModelErrorAlongFlights(*projections.forward, inverse, episodes);
+  }
   results["paper_claim"] = "in more than 500 runs it always attracted the aircraft and led it "
                            "towards the target (section 4.2)";
   std::vector<std::string> baseline_names;

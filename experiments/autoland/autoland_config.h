@@ -28,7 +28,7 @@ struct AutolandConfig {
   std::string integrator = "euler";  ///< The true simulator for evaluation.
   int threads = 0;                ///< Evaluation threads; 0 = hardware concurrency.
   bool baselines = true;          ///< Random, constant and reference policies on the same starts.
-  int traces = 4;                 ///< Evaluation episodes (the first ones) kept for plots.
+  int traces = 4;                 ///< Evaluation episodes (the first ones) traced: plots, model error.
 
   // Stage 1: the projections.
   std::string projection = "learned";      ///< learned | true (the true P+/P-: an ablation).
@@ -294,7 +294,7 @@ struct AutolandConfig {
     a->Visit("integrator", &integrator, "true simulator for evaluation: euler or cvode");
     a->Visit("threads", &threads, "evaluation threads (0 = all cores)");
     a->Visit("baselines", &baselines, "also fly random, constant and reference policies");
-    a->Visit("traces", &traces, "evaluation episodes kept for the trajectory plots");
+    a->Visit("traces", &traces, "evaluation episodes kept for the trajectory plots and results.json's model_error_along_flights");
     a->Visit("projection", &projection, "P+/P- used by the method: learned or true (ablation)");
     a->Visit("projection_data", &projection_data,
              "forward exploration for the learned projections: episodes (along reference-"

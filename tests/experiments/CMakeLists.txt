@@ -178,4 +178,5 @@ add_test(NAME cli_autoland_load
 set_tests_properties(cli_autoland_load PROPERTIES LABELS smoke DEPENDS cli_autoland_smoke
                      PASS_REGULAR_EXPRESSION "loading .*value_function.txt.*greedy +[0-9]+ / 3 ")
 vfa_add_test(autoland_greedy_test DEPS vfa_experiments LABEL unit)
+vfa_add_test(autoland_model_error_test DEPS vfa_experiments LABEL unit)
 vfa_add_test(autoland_value_function_test DEPS vfa_experiments LABEL unit)

@@ -71,6 +71,7 @@ TEST(AutolandExperimentTest, RunsEndToEndAndLoadReproducesTheResults) {
     EXPECT_TRUE(r.contains(key)) << key;
   }
   EXPECT_EQ(r["runs"].get<int>(), 24);
+  EXPECT_FALSE(r.contains("model_error_along_flights"));  // projection=true: nothing to measure
   int total = 0;
   for (const auto& [name, count] : r["outcomes"].items()) total += count.get<int>();
   EXPECT_EQ(total, 24);
@@ -380,6 +381,45 @@ TEST(AutolandExperimentTest, OnePairTrainsTheSameNetworksOnOneThreadAsOnTwo) {
             two["projections"]["held_out_rmse_paper_units"]);
   std::filesystem::remove_all(dir1);
   std::filesystem::remove_all(dir2);
+}
+
+TEST(AutolandExperimentTest, ModelErrorAlongFlightsMeasuresTheLearnedPairOnTheTracedEpisodes) {
+  AutolandConfig config = TinyLearnedPairs();
+  config.traces = 2;
+  const std::string dir = TempDir("model_error");
+  const nlohmann::json r = RunAutoland(config, dir, "");
+  ASSERT_TRUE(r.contains("model_error_along_flights")) << r.dump();
+  ASSERT_EQ(r["outcomes"]["non-finite"], 0);
+  const nlohmann::json& error = r["model_error_along_flights"];
+  EXPECT_EQ(error["traced_episodes"], 2);
+  // Every step of the two traced episodes, and only those, is measured.
+  int traced_steps = 0;
+  for (const char* file : {"/episode_0.csv", "/episode_1.csv"}) {
+    std::ifstream in(dir + file);
+    std::string line;
+    int lines = 0;
+    while (std::getline(in, line)) ++lines;
+    traced_steps += lines - 2;  // a header, and the last state has no step
+  }
+  EXPECT_EQ(error["steps"], traced_steps);
+  for (const char* model : {"p_plus", "p_minus"}) {
+    int steps = 0;
+    for (const auto& [outcome, bands] : error[model].items()) {
+      for (const nlohmann::json& band : bands) steps += band["steps"].get<int>();
+    }
+    EXPECT_EQ(steps + (std::string(model) == "p_minus"
+                           ? error["p_minus_no_predecessor"].get<int>() : 0),
+              traced_steps) << model;
+  }
+  // The tiny networks are poor: their errors are not zero.
+  const nlohmann::json& first = error["p_plus"].begin().value()[0];
+  EXPECT_GT(first["median_abs"][4].get<double>(), 0.0);
+  // Without traces there is nothing to measure, and the true model (SmallConfig) is not measured.
+  config.traces = 0;
+  const std::string untraced = TempDir("model_error_untraced");
+  EXPECT_FALSE(RunAutoland(config, untraced, "").contains("model_error_along_flights"));
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(untraced);
 }
 
 TEST(AutolandExperimentTest, TubeDataRetrainThePairOnBoxAndScoutedTubeTransitions) {
