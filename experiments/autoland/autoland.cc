@@ -117,18 +117,21 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
     return z;
   };
   auto airborne = [](CRef z) { return z(dynamics::kDh) > 0.0; };
-  std::unique_ptr<Dynamics> refined;
-  if (config.backward_inverse == "refined") {
+  std::unique_ptr<Dynamics> inverse_override;
+  if (config.backward_inverse == "simulator") {
+    // An ablation: the simulator's exact inverse lays the patterns; P+ stays the learned one.
+    inverse_override = dynamics::MakeAircraftDynamics(config.integrator);
+  } else if (config.backward_inverse == "refined") {
     RefinedInverse::Options r;
     r.max_iterations = config.refine_iterations;
     r.tolerance = config.refine_tolerance;
     const Box& state_box = task.options().state_box;
     r.scale = state_box.upper - state_box.lower;
-    refined = std::make_unique<RefinedInverse>(*p.backward, r);
+    inverse_override = std::make_unique<RefinedInverse>(*p.backward, r);
   }
   LabelledPatterns patterns;
   const BackwardExploration::Summary s = BackwardExploration(o).Run(
-      refined != nullptr ? *refined : *p.backward, sample, airborne, &patterns);
+      inverse_override != nullptr ? *inverse_override : *p.backward, sample, airborne, &patterns);
   std::fprintf(stderr, "[2/5] backward exploration: %s\n", s.message.c_str());
   const int recorded = patterns.size();
   if (config.record_high_every > 1) {

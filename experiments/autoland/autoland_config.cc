@@ -157,8 +157,9 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "backward_vh_margin is " << backward_vh_margin << ", expected >= 0 km/h";
   } else if (!(backward_climb_margin >= 0.0 && std::isfinite(backward_climb_margin))) {
     out << "backward_climb_margin is " << backward_climb_margin << ", expected >= 0 km/h";
-  } else if (!one_of(backward_inverse, {"learned", "refined"})) {
-    out << "backward_inverse is '" << backward_inverse << "', expected learned or refined";
+  } else if (!one_of(backward_inverse, {"learned", "refined", "simulator"})) {
+    out << "backward_inverse is '" << backward_inverse
+        << "', expected learned, refined or simulator";
   } else if (refine_iterations < 0 || refine_iterations > 100) {
     out << "refine_iterations is " << refine_iterations << ", expected in [0, 100]";
   } else if (!(refine_tolerance > 0.0 && refine_tolerance < 1.0)) {

@@ -106,7 +106,8 @@ struct AutolandConfig {
   /// zooms": measured worse).
   double backward_climb_margin = 0.0;
   /// learned (P- alone, the paper) | refined (P-'s predecessor refined by Gauss-Newton until the
-  /// same pair's P+ maps it back, vfa::RefinedInverse; docs/autoland.md, session 19).
+  /// same pair's P+ maps it back, vfa::RefinedInverse; docs/autoland.md, session 19) |
+  /// simulator (the simulator's exact inverse, an ablation: P+ stays learned; session 22).
   std::string backward_inverse = "learned";
   int refine_iterations = 3;      ///< backward_inverse=refined: Gauss-Newton iterations (0 = check only).
   /// backward_inverse=refined: accepted round-trip residual per dimension, in widths of the
@@ -359,8 +360,9 @@ struct AutolandConfig {
              "backward predecessors climb at least this much [km/h] slower than the state box's "
              "V_h limit (0 = the box)");
     a->Visit("backward_inverse", &backward_inverse,
-             "backward steps: learned (P- alone) or refined (P- refined until P+ maps the "
-             "predecessor back onto the state, Gauss-Newton)");
+             "backward steps: learned (P- alone), refined (P- refined until P+ maps the "
+             "predecessor back onto the state, Gauss-Newton) or simulator (its exact inverse, "
+             "an ablation)");
     a->Visit("refine_iterations", &refine_iterations,
              "backward_inverse=refined: Gauss-Newton iterations, 0 = only reject predecessors "
              "whose round trip misses");

@@ -436,7 +436,7 @@ TEST(AutolandExplorationTest, TheTrainingTargetRegionIsWhereBackwardTrajectories
   EXPECT_NE(error.find("training_target_region"), std::string::npos) << error;
 }
 
-TEST(AutolandExplorationTest, RefiningTheTrueInverseChangesNothing) {
+TEST(AutolandExplorationTest, RefiningTheTrueInverseChangesNothingAndTheSimulatorInverseLaysTheTruePatterns) {
   // The true P- already round-trips through the true P+ (to far below refine_tolerance), so
   // backward_inverse=refined, with or without iterations, explores exactly the same states.
   AutolandConfig c = Reduced();
@@ -449,10 +449,27 @@ TEST(AutolandExplorationTest, RefiningTheTrueInverseChangesNothing) {
     ASSERT_EQ(refined.size(), learned.size()) << iterations;
     EXPECT_EQ(refined.states, learned.states) << iterations;
   }
+  // backward_inverse=simulator with learned projections (a tiny, poor pair) steps back with the
+  // simulator's exact inverse, so it lays exactly the true model's patterns.
+  AutolandConfig simulator = c;
+  simulator.refine_iterations = 3;
+  simulator.projection = "learned";
+  simulator.projections.samples = 600;
+  simulator.projections.test_samples = 100;
+  simulator.projections.hidden = "6";
+  simulator.projections.epochs = 5;
+  simulator.backward_inverse = "simulator";
+  const LabelledPatterns with_pair = TrainedPatterns(simulator, "inverse_simulator_learned");
+  simulator.backward_inverse = "learned";
+  const LabelledPatterns with_pairs_inverse = TrainedPatterns(simulator, "inverse_pair_learned");
+  ASSERT_EQ(with_pair.size(), learned.size());
+  EXPECT_EQ(with_pair.states, learned.states);
+  EXPECT_NE(with_pairs_inverse.states, learned.states);
   std::string error;
   c.backward_inverse = "exact";
   EXPECT_FALSE(c.IsValid(&error));
-  EXPECT_NE(error.find("backward_inverse is 'exact', expected learned or refined"), std::string::npos)
+  EXPECT_NE(error.find("backward_inverse is 'exact', expected learned, refined or simulator"),
+            std::string::npos)
       << error;
   c.backward_inverse = "refined";
   c.refine_iterations = -1;
