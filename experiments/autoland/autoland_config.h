@@ -295,7 +295,9 @@ struct AutolandConfig {
     a->Visit("integrator", &integrator, "true simulator for evaluation: euler or cvode");
     a->Visit("threads", &threads, "evaluation threads (0 = all cores)");
     a->Visit("baselines", &baselines, "also fly random, constant and reference policies");
-    a->Visit("traces", &traces, "evaluation episodes kept for the trajectory plots and results.json's model_error_along_flights");
+    a->Visit("traces", &traces,
+             "evaluation episodes kept for the trajectory plots and results.json's "
+             "model_error_along_flights");
     a->Visit("projection", &projection, "P+/P- used by the method: learned or true (ablation)");
     a->Visit("projection_data", &projection_data,
              "forward exploration for the learned projections: episodes (along reference-"

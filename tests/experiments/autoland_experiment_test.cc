@@ -395,10 +395,8 @@ TEST(AutolandExperimentTest, ModelErrorAlongFlightsMeasuresTheLearnedPairOnTheTr
   // Every step of the two traced episodes, and only those, is measured.
   int traced_steps = 0;
   for (const char* file : {"/episode_0.csv", "/episode_1.csv"}) {
-    std::ifstream in(dir + file);
-    std::string line;
-    int lines = 0;
-    while (std::getline(in, line)) ++lines;
+    const std::string text = FileText(dir + file);
+    const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
     traced_steps += lines - 2;  // a header, and the last state has no step
   }
   EXPECT_EQ(error["steps"], traced_steps);
