@@ -13,11 +13,23 @@
 #   scripts/results.sh --quick   # the same tables, small budgets (measured: 8 min 15 s after
 #                                # the build, with the CI beside it), written to
 #                                # runs/results-quick/RESULTS.md instead of docs/RESULTS.md
+#   scripts/results.sh --resume  # continues an interrupted run in the same checkout: finished
+#                                # steps are kept (each leaves OUT/steps/NAME with its seconds),
+#                                # an interrupted sweep continues (vfa ablate --resume), any other
+#                                # interrupted step runs again. It refuses when the code differs
+#                                # from the commit the run started at (OUT/commit), so every
+#                                # number in the report comes from one commit.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-quick=0
-if [ "${1:-}" = "--quick" ]; then quick=1; shift; fi
-if [ $# -gt 0 ]; then echo "usage: scripts/results.sh [--quick]" >&2; exit 2; fi
+quick=0 resume=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) quick=1 ;;
+    --resume) resume=1 ;;
+    *) echo "usage: scripts/results.sh [--quick] [--resume]" >&2; exit 2 ;;
+  esac
+  shift
+done
 scripts/install_deps.sh
 jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DVFA_BUILD_TESTS=ON -DVFA_BUILD_BENCHMARKS=ON > /dev/null
@@ -53,40 +65,90 @@ fi
 # that concern the fit itself (shape, structure adaptation, trainer, neuron count).
 fitted=(--set exploration=backward --set epochs=100 --set neurons=300 --set sigma=0.08
         --set max_patterns=5000 --set max_neurons=800)
-rm -rf "$out"
-mkdir -p "$out"
+# The code the numbers come from: everything that is built or run.
+code=(CMakeLists.txt cmake libvfa dynamics solvers experiments benchmarks tests scripts)
+if [ $resume = 1 ]; then
+  if [ ! -f "$out/commit" ]; then
+    echo "results.sh --resume: $out/commit is missing; nothing to resume (run without --resume)" >&2
+    exit 2
+  fi
+  if ! git diff --quiet "$(cat "$out/commit")" -- "${code[@]}"; then
+    echo "results.sh --resume: the code differs from commit $(cat "$out/commit"), where the run" \
+         "in $out started; start again without --resume" >&2
+    exit 2
+  fi
+else
+  if ! git diff --quiet HEAD -- "${code[@]}"; then
+    echo "results.sh: uncommitted changes to the code; commit them first, so that the report" \
+         "names the commit its numbers come from" >&2
+    exit 2
+  fi
+  rm -rf "$out"
+  mkdir -p "$out/steps"
+  git rev-parse HEAD > "$out/commit"
+fi
 begin=$(date +%s)
-step() { echo "== $* ($(( $(date +%s) - begin )) s)" >&2; }
+# step NAME TITLE COMMAND...: runs COMMAND unless an earlier run of this checkout finished it.
+# Its seconds go to $out/steps/NAME, so the report's time is the sum of the steps' own times,
+# however many sessions the run took.
+step() {
+  local name=$1 title=$2; shift 2
+  if [ -f "$out/steps/$name" ]; then
+    echo "== $title: kept from an earlier run ($(cat "$out/steps/$name") s)" >&2
+    return
+  fi
+  echo "== $title ($(( $(date +%s) - begin )) s)" >&2
+  local t0; t0=$(date +%s)
+  "$@"
+  echo $(( $(date +%s) - t0 )) > "$out/steps/$name"
+}
+ablate_resume=()
+if [ $resume = 1 ]; then ablate_resume=(--resume); fi
 
-step "autoland, the paper's headline (section 4.2)"
-"$vfa" autoland --runs "$runs" "${budget[@]}" --out "$out/autoland"
+headline() {
+  rm -rf "$out/autoland"
+  "$vfa" autoland --runs "$runs" "${budget[@]}" --out "$out/autoland"
+}
+step autoland "autoland, the paper's headline (section 4.2)" headline
 P=(--set "projection_dir=$out/autoland/projections")  # the sweeps reuse its trained P+ / P-
-step "path planning (section 4.1)"
-"$vfa" pathplan --trials "$trials" --out "$out/pathplan"
-step "fitter comparison: the issue's smooth 5-D target, and autoland value-function patterns"
-"$vfa" compare-fitters "${fitters[@]}" --out "$out/compare-fitters"
-"$vfa" compare-fitters "${fitters[@]}" "${pattern_points[@]}" --set problem=patterns \
-  --set "patterns_file=$out/autoland/patterns.csv" --out "$out/compare-fitters-autoland"
-step "argmax comparison on the aircraft with the trained value function"
-"$vfa" compare-argmax --load "$out/autoland" "${argmax_budget[@]}" --out "$out/compare-argmax"
-step "Euler vs CVODE: the reference controller on both, and the method's evaluation on both"
-"$vfa" simulate aircraft --integrator euler --runs "$ref_runs" --out "$out/reference-euler"
-"$vfa" simulate aircraft --integrator cvode --runs "$ref_runs" --out "$out/reference-cvode"
-# The per-step cost ratio (Google Benchmark, both integrators side by side in one run) and the
-# one-step and open-loop trajectory differences (the test's "[ finding ]" lines).
-build/bin/dynamics_benchmark --benchmark_filter='BM_AircraftDynamics_' \
-  --benchmark_out="$out/dynamics_benchmark.json" --benchmark_out_format=json > /dev/null
-build/bin/euler_vs_cvode_test > "$out/euler_vs_cvode.txt" ||
-  echo "euler_vs_cvode_test failed (its findings are still in $out/euler_vs_cvode.txt)" >&2
+step pathplan "path planning (section 4.1)" \
+  "$vfa" pathplan --trials "$trials" --out "$out/pathplan"
+compare_fitters() {
+  "$vfa" compare-fitters "${fitters[@]}" --out "$out/compare-fitters"
+  "$vfa" compare-fitters "${fitters[@]}" "${pattern_points[@]}" --set problem=patterns \
+    --set "patterns_file=$out/autoland/patterns.csv" --out "$out/compare-fitters-autoland"
+}
+step compare-fitters \
+  "fitter comparison: the issue's smooth 5-D target, and autoland value-function patterns" \
+  compare_fitters
+step compare-argmax "argmax comparison on the aircraft with the trained value function" \
+  "$vfa" compare-argmax --load "$out/autoland" "${argmax_budget[@]}" --out "$out/compare-argmax"
+euler_vs_cvode() {
+  "$vfa" simulate aircraft --integrator euler --runs "$ref_runs" --out "$out/reference-euler"
+  "$vfa" simulate aircraft --integrator cvode --runs "$ref_runs" --out "$out/reference-cvode"
+  # The per-step cost ratio (Google Benchmark, both integrators side by side in one run) and the
+  # one-step and open-loop trajectory differences (the test's "[ finding ]" lines).
+  build/bin/dynamics_benchmark --benchmark_filter='BM_AircraftDynamics_' \
+    --benchmark_out="$out/dynamics_benchmark.json" --benchmark_out_format=json > /dev/null
+  build/bin/euler_vs_cvode_test > "$out/euler_vs_cvode.txt" ||
+    echo "euler_vs_cvode_test failed (its findings are still in $out/euler_vs_cvode.txt)" >&2
+}
+step euler-vs-cvode "Euler vs CVODE: the reference controller on both, and the step costs" \
+  euler_vs_cvode
 sweep() {  # name, seeds, then the grid (and any fixed --set) arguments
   local name=$1 n=$2; shift 2
-  step "sweep $name"
-  "$vfa" ablate autoland "$@" "${P[@]}" --seeds "$n" --runs "$sweep_runs" --out "$out/abl-$name"
+  step "abl-$name" "sweep $name" "$vfa" ablate autoland "$@" "${P[@]}" --seeds "$n" \
+    --runs "$sweep_runs" --out "$out/abl-$name" "${ablate_resume[@]}"
 }
 # The method as it runs by default, over five training seeds, each evaluated like the headline.
-step "sweep training-seeds"
-"$vfa" ablate autoland --set baselines=false "${budget[@]}" "${P[@]}" --seeds 5 --runs "$runs" \
-  --out "$out/abl-training-seeds"
+step abl-training-seeds "sweep training-seeds" \
+  "$vfa" ablate autoland --set baselines=false "${budget[@]}" "${P[@]}" --seeds 5 \
+  --runs "$runs" --out "$out/abl-training-seeds" "${ablate_resume[@]}"
+# Pairs of projections trained anew (so no projection_dir): pair 1 is the headline's own.
+step abl-projection-seeds "sweep projection-seeds" \
+  "$vfa" ablate autoland --grid projections.seed=2,3,4 --set baselines=false "${budget[@]}" \
+  --seeds "$method_seeds" --runs "$sweep_runs" --out "$out/abl-projection-seeds" \
+  "${ablate_resume[@]}"
 sweep integrator "$method_seeds" --grid integrator=euler,cvode "${budget[@]}"
 sweep projection "$method_seeds" --grid projection=learned,true "${budget[@]}"
 sweep exploration "$method_seeds" --grid exploration=backward,forward,combined,bidirectional "${budget[@]}"
@@ -100,8 +162,8 @@ sweep structure "$seeds" --grid merge=true,false --grid prune=true,false --grid 
 sweep neurons "$seeds" --grid neurons=100,300,600 "${fitted[@]}"
 sweep fitter "$seeds" --grid fitter=irprop+,rprop+,lm "${fitted[@]}"
 sweep qlearning "$seeds" --grid method=q-learning --grid "qlearning.bins=$qbins" "${qepisodes[@]}"
-elapsed=$(( $(date +%s) - begin ))
-step "writing $report"
+elapsed=$(cat "$out"/steps/* | awk '{s += $1} END {print s}')
+echo "== writing $report" >&2
 command="scripts/results.sh$([ $quick = 1 ] && echo ' --quick')"
 python3 scripts/results_report.py "$out" "$report" "$command" "$elapsed"
-echo "wrote $report (${elapsed} s)"
+echo "wrote $report (${elapsed} s of steps)"
