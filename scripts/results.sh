@@ -48,7 +48,8 @@ if [ $quick = 1 ]; then
           --set combined_episodes=50)
   fitters=(--set rprop_epochs=100 --set ceres_iterations=5 --set max_seconds=5
            --set fitters=rprop+,irprop+,rprop-lm,ceres-lm:cgnr)
-  # The small backward exploration gives fewer patterns than the default 10000 (1326 with seed 1 in session 23).
+  # The small backward exploration gives fewer patterns than the default 10000 (1326 with
+  # seed 1 in session 23).
   pattern_points=(--set train_points=800 --set test_points=400)
   argmax_budget=(--set pattern_states=20 --set episode_states=10 --set start_states=10 --set repeats=1)
   qbins=4,6; qepisodes=(--set qlearning.episodes=20000)
