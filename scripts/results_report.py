@@ -161,8 +161,8 @@ def main():
         w(f"**The headline flies one pair of learned projections** (`projections.seed=1`, the pair "
           f"every default since session 12 was chosen on). Pairs trained the same way with "
           f"`projections.seed` {seeds} land {pairs['successes']} / {pairs['runs']} = "
-          f"{pct(pairs['successes'] / pairs['runs'])} of their {pairs['runs'] // len(pairs['rows'])} "
-          "runs each (" + "; ".join(f"seed {s}: {r}" for s, r in pairs["rows"]) +
+          f"{pct(pairs['successes'] / pairs['runs'])} together ("
+          + "; ".join(f"seed {s}: {r}" for s, r in pairs["rows"]) +
           "; section \"a fresh projection pair\" below, and `docs/autoland.md`, \"The projection "
           "draw (session 18)\").\n")
 
