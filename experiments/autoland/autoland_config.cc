@@ -164,6 +164,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "refine_iterations is " << refine_iterations << ", expected in [0, 100]";
   } else if (!(refine_tolerance > 0.0 && refine_tolerance < 1.0)) {
     out << "refine_tolerance is " << refine_tolerance << ", expected in (0, 1) state box widths";
+  } else if (!(backward_noise >= 0.0 && backward_noise <= 0.1)) {
+    out << "backward_noise is " << backward_noise << ", expected in [0, 0.1] backward box widths";
   } else if (!one_of(keep, {"all", "start-region"})) {
     out << "keep is '" << keep << "', expected all or start-region";
   } else if (retries < 0 || backtrack_steps < 0 || max_backtracks < 0) {

@@ -113,6 +113,10 @@ struct AutolandConfig {
   /// backward_inverse=refined: accepted round-trip residual per dimension, in widths of the
   /// task's state box.
   double refine_tolerance = 1e-4;
+  /// Gaussian noise added to every backward predecessor, its standard deviation per dimension
+  /// in widths of the backward box (backward_box); 0 = off, the default (session 23,
+  /// docs/autoland.md, "Noise in the backward steps").
+  double backward_noise = 0.0;
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
   int backtrack_steps = 1;        ///< On a dead end, back up this many states and explore anew.
@@ -371,6 +375,9 @@ struct AutolandConfig {
     a->Visit("refine_tolerance", &refine_tolerance,
              "backward_inverse=refined: accepted round-trip residual, in widths of the task's "
              "state box per dimension");
+    a->Visit("backward_noise", &backward_noise,
+             "standard deviation of Gaussian noise added to every backward predecessor, per "
+             "dimension in widths of the backward box (0 = off)");
     a->Visit("keep", &keep, "backward trajectories kept: all or start-region (those entering it)");
     a->Visit("retries", &retries,
              "new random actions tried when a predecessor is missing or inadmissible");

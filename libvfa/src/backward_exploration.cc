@@ -135,6 +135,8 @@ bool BackwardExploration::Options::IsValid(std::string* error) const {
         << ", expected both >= 1";
   } else if (record_every < 1) {
     out << "record_every is " << record_every << ", expected >= 1";
+  } else if (!(predecessor_noise >= 0.0) || !std::isfinite(predecessor_noise)) {
+    out << "predecessor_noise is " << predecessor_noise << ", expected finite and >= 0";
   } else {
     return true;
   }
@@ -177,6 +179,9 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
                      "BackwardExploration::Run(): action_set column " << c
                          << " lies outside the action bounds");
   }
+  VFA_THROW_UNLESS(o.predecessor_noise == 0.0 || o.state_box.dim() > 0,
+                   "BackwardExploration::Run(): predecessor_noise is " << o.predecessor_noise
+                       << " but there is no state_box to measure it in");
   const bool use_reach = o.reach_region.dim() > 0;
   const bool use_bias = o.bias_region.dim() > 0 && o.bias_probability > 0.0;
   auto admissible = [&](const StepBackResult& result, const Eigen::VectorXd& z, bool* left_box) {
@@ -221,10 +226,24 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
     cell_patterns.assign(static_cast<std::size_t>(grid.cells()), 0);
   }
   Eigen::VectorXd action(dynamics.action_size()), previous(n);
+  Eigen::VectorXd noise_scale;
+  if (o.predecessor_noise > 0.0) {
+    noise_scale = o.predecessor_noise * (o.state_box.upper - o.state_box.lower);
+  }
   for (int t = 0; t < o.num_trajectories; ++t) {
     std::seed_seq seeds{static_cast<std::uint32_t>(o.seed), static_cast<std::uint32_t>(o.seed >> 32),
                         static_cast<std::uint32_t>(t)};
     Rng rng(seeds);
+    // P-, made stochastic by predecessor_noise; without noise it draws nothing, so the random
+    // stream and the patterns are those of the model's own P-.
+    auto step_back = [&](CRef next, CRef a, Eigen::VectorXd* z) {
+      const StepBackResult result = dynamics.StepBack(next, a, z);
+      if (result.ok && noise_scale.size() > 0) {
+        std::normal_distribution<double> normal(0.0, 1.0);
+        for (int i = 0; i < n; ++i) (*z)(i) += noise_scale(i) * normal(rng);
+      }
+      return result;
+    };
     Eigen::VectorXd aim;
     if (o.bias_aim != BiasAim::kRegion && o.bias_region.dim() > 0 && AimsAtPoint(o, t)) {
       Rng aim_rng = TrialRng(o.seed, static_cast<std::uint64_t>(t), 0xa1au);
@@ -309,12 +328,12 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
         for (int c = 0; c < o.bias_candidates; ++c) {
           DrawUniformAction(bounds, o.action_set, &rng, &candidate_action);
           bool unused = false;
-          const StepBackResult result = dynamics.StepBack(state, candidate_action, &candidate);
+          const StepBackResult result = step_back(state, candidate_action, &candidate);
           if (!admissible(result, candidate, &unused)) continue;
           double d = guide_distance(candidate);
           rollout = candidate;
           for (int h = 0; h < o.bias_horizon; ++h) {
-            const StepBackResult further = dynamics.StepBack(rollout, candidate_action, &rollout_next);
+            const StepBackResult further = step_back(rollout, candidate_action, &rollout_next);
             if (!admissible(further, rollout_next, &unused)) break;
             rollout = rollout_next;
             d = std::min(d, guide_distance(rollout));
@@ -335,7 +354,7 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
           DrawUniformAction(bounds, o.action_set, &rng, &action);
           ++summary.retries;
         }
-        const StepBackResult result = dynamics.StepBack(state, action, &previous);
+        const StepBackResult result = step_back(state, action, &previous);
         stepped = admissible(result, previous, &left_box);
       }
       if (!stepped) {

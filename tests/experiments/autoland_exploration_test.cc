@@ -481,6 +481,29 @@ TEST(AutolandExplorationTest, RefiningTheTrueInverseChangesNothingAndTheSimulato
   EXPECT_NE(error.find("refine_tolerance is 0"), std::string::npos) << error;
 }
 
+TEST(AutolandExplorationTest, BackwardNoiseMovesThePatternsOfTheTrueModel) {
+  // With the true model the patterns' steps are exact; backward_noise moves every predecessor,
+  // so the patterns differ, the predecessors stay airborne (the targets, k = 0, are touchdowns),
+  // and the labels stay gamma^k.
+  AutolandConfig c = Reduced();
+  c.runs = 1;
+  const LabelledPatterns exact = TrainedPatterns(c, "noise_off");
+  c.backward_noise = 0.002;
+  const LabelledPatterns noisy = TrainedPatterns(c, "noise_on");
+  ASSERT_GT(noisy.size(), 100);
+  EXPECT_FALSE(noisy.size() == exact.size() && noisy.states == exact.states);
+  for (int j = 0; j < noisy.size(); ++j) {
+    if (noisy.steps(j) > 0) {
+      EXPECT_GT(noisy.states(dynamics::kDh, j), 0.0) << j;
+    }
+    EXPECT_DOUBLE_EQ(noisy.values(j), std::pow(c.gamma, noisy.steps(j))) << j;
+  }
+  std::string error;
+  c.backward_noise = 0.2;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("backward_noise is 0.2, expected in [0, 0.1]"), std::string::npos) << error;
+}
+
 TEST(AutolandExplorationTest, TheMarginsKeepBackwardStatesOffBothVhLimits) {
   AutolandConfig c = Reduced();
   c.runs = 1;

@@ -407,6 +407,46 @@ TEST(BackwardExplorationTest, RecordEveryAndDeterminism) {
   EXPECT_NE(a.states, b.states);
 }
 
+TEST(BackwardExplorationTest, PredecessorNoiseHasItsStandardDeviationInBoxWidths) {
+  // x+ = x + a with one action per trajectory (persistence 1): without noise every step of a
+  // trajectory is the same vector, so with noise the steps' spread about their trajectory's mean
+  // is the noise itself, predecessor_noise times the box's width in each dimension (2 and 0.5).
+  ShiftDynamics dynamics(2, -1.0, 1.0);
+  BackwardExploration::Options options;
+  options.num_trajectories = 20;
+  options.max_steps = 100;
+  options.persistence = 1.0;
+  options.state_box = Box(Eigen::Vector2d(-1000.0, -250.0), Eigen::Vector2d(1000.0, 250.0));
+  options.predecessor_noise = 1e-3;
+  LabelledPatterns p;
+  const auto summary = BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &p);
+  ASSERT_EQ(summary.ended_max_steps, 20);
+  ASSERT_EQ(p.size(), 20 * 101);
+  Eigen::Vector2d sum_squares = Eigen::Vector2d::Zero();
+  int degrees = 0;
+  for (int t = 0; t < 20; ++t) {
+    // The columns of trajectory t are t * 101 ... t * 101 + 100, in step order.
+    const Eigen::MatrixXd states = p.states.middleCols(t * 101, 101);
+    ASSERT_EQ(p.trajectory(t * 101), t);
+    EXPECT_DOUBLE_EQ(p.values(t * 101 + 100), std::pow(options.gamma, 100));
+    const Eigen::MatrixXd steps = states.rightCols(100) - states.leftCols(100);
+    const Eigen::Vector2d mean = steps.rowwise().mean();
+    sum_squares += (steps.colwise() - mean).rowwise().squaredNorm();
+    degrees += 99;
+  }
+  const Eigen::Vector2d spread = (sum_squares / degrees).cwiseSqrt();
+  EXPECT_NEAR(spread(0), 2.0, 0.12);
+  EXPECT_NEAR(spread(1), 0.5, 0.03);
+  // Deterministic with the seed; without noise the steps are exact again.
+  LabelledPatterns again;
+  BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &again);
+  EXPECT_EQ(again.states, p.states);
+  options.predecessor_noise = 0.0;
+  BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &again);
+  const Eigen::MatrixXd exact_steps = again.states.middleCols(1, 100) - again.states.leftCols(100);
+  EXPECT_LT((exact_steps.colwise() - exact_steps.col(0)).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 TEST(BackwardExplorationTest, RejectsBadInput) {
   BackwardExploration::Options options;
   options.gamma = 1.5;
@@ -433,6 +473,20 @@ TEST(BackwardExplorationTest, RejectsBadInput) {
   options.state_box = Box(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1));
   EXPECT_THROW(BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &p),
                std::invalid_argument);
+  options = {};
+  for (double noise : {-0.1, std::nan("")}) {
+    options.predecessor_noise = noise;
+    std::string error;
+    EXPECT_FALSE(options.IsValid(&error)) << noise;
+    EXPECT_NE(error.find("predecessor_noise"), std::string::npos) << error;
+  }
+  options.predecessor_noise = 0.01;  // valid, but there is no state box to measure it in
+  try {
+    BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &p);
+    FAIL() << "expected a throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no state_box"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
