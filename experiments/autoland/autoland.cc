@@ -88,7 +88,7 @@ LabelledPatterns ExploreBackwards(const AutolandConfig& config, const dynamics::
     o.action_set = GridActions(p.backward->action_bounds(), config.value_iteration_actions);
   }
   o.record_every = config.record_every;
-  o.predecessor_noise = config.backward_noise;
+  o.predecessor_noise = BackwardNoise(config);
   o.restart_probability = config.restart_probability;
   o.restart_tournament = config.restart_tournament;
   o.restart_islands = config.restart_islands;

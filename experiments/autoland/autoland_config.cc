@@ -43,6 +43,25 @@ LandingReward ConfiguredLandingReward(const AutolandConfig& config) {
   return landing;
 }
 
+Eigen::VectorXd BackwardNoise(const AutolandConfig& config) {
+  if (config.backward_noise.empty()) return {};
+  const std::vector<std::string> parts = SplitList(config.backward_noise, ',', true);
+  VFA_THROW_UNLESS(parts.size() == 5, "BackwardNoise(): '" << config.backward_noise << "' has "
+                                          << parts.size()
+                                          << " entries, expected d_x,d_h,alpha,V_x,V_h");
+  Eigen::VectorXd paper(5);
+  for (int i = 0; i < 5; ++i) {
+    std::istringstream in(parts[static_cast<std::size_t>(i)]);
+    double value = 0.0;
+    in >> value;
+    VFA_THROW_UNLESS(in && (in >> std::ws).eof() && std::isfinite(value) && value >= 0.0,
+                     "BackwardNoise(): entry '" << parts[static_cast<std::size_t>(i)]
+                                                << "' is not a finite number >= 0");
+    paper(i) = value;
+  }
+  return dynamics::AircraftStateFromPaperUnits(paper);
+}
+
 bool AutolandConfig::IsValid(std::string* error) const {
   std::ostringstream out;
   std::string detail;
@@ -164,8 +183,8 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "refine_iterations is " << refine_iterations << ", expected in [0, 100]";
   } else if (!(refine_tolerance > 0.0 && refine_tolerance < 1.0)) {
     out << "refine_tolerance is " << refine_tolerance << ", expected in (0, 1) state box widths";
-  } else if (!(backward_noise >= 0.0 && backward_noise <= 0.1)) {
-    out << "backward_noise is " << backward_noise << ", expected in [0, 0.1] backward box widths";
+  } else if (!Validates([this] { BackwardNoise(*this); }, &detail)) {
+    out << "backward_noise: " << detail;
   } else if (!one_of(keep, {"all", "start-region"})) {
     out << "keep is '" << keep << "', expected all or start-region";
   } else if (retries < 0 || backtrack_steps < 0 || max_backtracks < 0) {

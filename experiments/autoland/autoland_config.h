@@ -113,10 +113,10 @@ struct AutolandConfig {
   /// backward_inverse=refined: accepted round-trip residual per dimension, in widths of the
   /// task's state box.
   double refine_tolerance = 1e-4;
-  /// Gaussian noise added to every backward predecessor, its standard deviation per dimension
-  /// in widths of the backward box (backward_box); 0 = off, the default (session 23,
-  /// docs/autoland.md, "Noise in the backward steps").
-  double backward_noise = 0.0;
+  /// Gaussian noise added to every backward predecessor: "" (off, the default) or five standard
+  /// deviations "d_x,d_h,alpha,V_x,V_h" in paper units (km, km, deg, km/h, km/h), all >= 0
+  /// (session 23, docs/autoland.md, "Noise in the backward steps").
+  std::string backward_noise;
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
   int backtrack_steps = 1;        ///< On a dead end, back up this many states and explore anew.
@@ -376,8 +376,8 @@ struct AutolandConfig {
              "backward_inverse=refined: accepted round-trip residual, in widths of the task's "
              "state box per dimension");
     a->Visit("backward_noise", &backward_noise,
-             "standard deviation of Gaussian noise added to every backward predecessor, per "
-             "dimension in widths of the backward box (0 = off)");
+             "Gaussian noise on every backward predecessor: '' (off) or its standard "
+             "deviations d_x,d_h,alpha,V_x,V_h in paper units (km, km, deg, km/h, km/h)");
     a->Visit("keep", &keep, "backward trajectories kept: all or start-region (those entering it)");
     a->Visit("retries", &retries,
              "new random actions tried when a predecessor is missing or inadmissible");
@@ -519,6 +519,10 @@ struct AutolandConfig {
   /// else projection_members.
   int ProjectionMembers() const;
 };
+
+/// backward_noise in SI state units (empty if it is ""). @throws std::invalid_argument unless it
+/// is "" or five finite numbers >= 0 separated by commas.
+Eigen::VectorXd BackwardNoise(const AutolandConfig& config);
 
 /// The task with training_target_region, if set, as its target region: what backward
 /// exploration starts in and value iteration rewards (evaluation always uses config.task).

@@ -135,8 +135,9 @@ bool BackwardExploration::Options::IsValid(std::string* error) const {
         << ", expected both >= 1";
   } else if (record_every < 1) {
     out << "record_every is " << record_every << ", expected >= 1";
-  } else if (!(predecessor_noise >= 0.0) || !std::isfinite(predecessor_noise)) {
-    out << "predecessor_noise is " << predecessor_noise << ", expected finite and >= 0";
+  } else if (predecessor_noise.size() > 0 &&
+             !(predecessor_noise.allFinite() && predecessor_noise.minCoeff() >= 0.0)) {
+    out << "predecessor_noise has an entry that is negative or not finite";
   } else {
     return true;
   }
@@ -179,9 +180,9 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
                      "BackwardExploration::Run(): action_set column " << c
                          << " lies outside the action bounds");
   }
-  VFA_THROW_UNLESS(o.predecessor_noise == 0.0 || o.state_box.dim() > 0,
-                   "BackwardExploration::Run(): predecessor_noise is " << o.predecessor_noise
-                       << " but there is no state_box to measure it in");
+  VFA_THROW_UNLESS(o.predecessor_noise.size() == 0 || o.predecessor_noise.size() == n,
+                   "BackwardExploration::Run(): predecessor_noise has "
+                       << o.predecessor_noise.size() << " entries, the dynamics' state has " << n);
   const bool use_reach = o.reach_region.dim() > 0;
   const bool use_bias = o.bias_region.dim() > 0 && o.bias_probability > 0.0;
   auto admissible = [&](const StepBackResult& result, const Eigen::VectorXd& z, bool* left_box) {
@@ -226,21 +227,18 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
     cell_patterns.assign(static_cast<std::size_t>(grid.cells()), 0);
   }
   Eigen::VectorXd action(dynamics.action_size()), previous(n);
-  Eigen::VectorXd noise_scale;
-  if (o.predecessor_noise > 0.0) {
-    noise_scale = o.predecessor_noise * (o.state_box.upper - o.state_box.lower);
-  }
+  const bool noisy = o.predecessor_noise.size() > 0 && o.predecessor_noise.maxCoeff() > 0.0;
   for (int t = 0; t < o.num_trajectories; ++t) {
     std::seed_seq seeds{static_cast<std::uint32_t>(o.seed), static_cast<std::uint32_t>(o.seed >> 32),
                         static_cast<std::uint32_t>(t)};
     Rng rng(seeds);
-    // P-, made stochastic by predecessor_noise; without noise it draws nothing, so the random
-    // stream and the patterns are those of the model's own P-.
+    // P-, made stochastic by predecessor_noise; without noise (or with zeros) it draws nothing,
+    // so the random stream and the patterns are those of the model's own P-.
     auto step_back = [&](CRef next, CRef a, Eigen::VectorXd* z) {
       const StepBackResult result = dynamics.StepBack(next, a, z);
-      if (result.ok && noise_scale.size() > 0) {
+      if (result.ok && noisy) {
         std::normal_distribution<double> normal(0.0, 1.0);
-        for (int i = 0; i < n; ++i) (*z)(i) += noise_scale(i) * normal(rng);
+        for (int i = 0; i < n; ++i) (*z)(i) += o.predecessor_noise(i) * normal(rng);
       }
       return result;
     };

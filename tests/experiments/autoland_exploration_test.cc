@@ -488,7 +488,7 @@ TEST(AutolandExplorationTest, BackwardNoiseMovesThePatternsOfTheTrueModel) {
   AutolandConfig c = Reduced();
   c.runs = 1;
   const LabelledPatterns exact = TrainedPatterns(c, "noise_off");
-  c.backward_noise = 0.002;
+  c.backward_noise = "0.001,0.001,0.1,1,3";  // about pair 1's held-out P- RMSE
   const LabelledPatterns noisy = TrainedPatterns(c, "noise_on");
   ASSERT_GT(noisy.size(), 100);
   EXPECT_FALSE(noisy.size() == exact.size() && noisy.states == exact.states);
@@ -499,9 +499,18 @@ TEST(AutolandExplorationTest, BackwardNoiseMovesThePatternsOfTheTrueModel) {
     EXPECT_DOUBLE_EQ(noisy.values(j), std::pow(c.gamma, noisy.steps(j))) << j;
   }
   std::string error;
-  c.backward_noise = 0.2;
+  const Eigen::VectorXd si = BackwardNoise(c);  // m, m, rad, m/s, m/s
+  EXPECT_DOUBLE_EQ(si(dynamics::kDh), 1.0);
+  EXPECT_DOUBLE_EQ(si(dynamics::kAlpha), 0.1 * M_PI / 180.0);
+  EXPECT_DOUBLE_EQ(si(dynamics::kVh), 3.0 / 3.6);
+  c.backward_noise = "0.001,0.001,0.1,1";
   EXPECT_FALSE(c.IsValid(&error));
-  EXPECT_NE(error.find("backward_noise is 0.2, expected in [0, 0.1]"), std::string::npos) << error;
+  EXPECT_NE(error.find("backward_noise: BackwardNoise(): '0.001,0.001,0.1,1' has 4 entries"),
+            std::string::npos)
+      << error;
+  c.backward_noise = "0.001,0.001,-0.1,1,3";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("entry '-0.1' is not a finite number >= 0"), std::string::npos) << error;
 }
 
 TEST(AutolandExplorationTest, TheMarginsKeepBackwardStatesOffBothVhLimits) {

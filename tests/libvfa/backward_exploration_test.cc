@@ -407,17 +407,17 @@ TEST(BackwardExplorationTest, RecordEveryAndDeterminism) {
   EXPECT_NE(a.states, b.states);
 }
 
-TEST(BackwardExplorationTest, PredecessorNoiseHasItsStandardDeviationInBoxWidths) {
+TEST(BackwardExplorationTest, PredecessorNoiseHasItsStandardDeviationPerDimension) {
   // x+ = x + a with one action per trajectory (persistence 1): without noise every step of a
   // trajectory is the same vector, so with noise the steps' spread about their trajectory's mean
-  // is the noise itself, predecessor_noise times the box's width in each dimension (2 and 0.5).
+  // is the noise itself, its standard deviation in each dimension (2 and 0.5).
   ShiftDynamics dynamics(2, -1.0, 1.0);
   BackwardExploration::Options options;
   options.num_trajectories = 20;
   options.max_steps = 100;
   options.persistence = 1.0;
   options.state_box = Box(Eigen::Vector2d(-1000.0, -250.0), Eigen::Vector2d(1000.0, 250.0));
-  options.predecessor_noise = 1e-3;
+  options.predecessor_noise = Eigen::Vector2d(2.0, 0.5);
   LabelledPatterns p;
   const auto summary = BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &p);
   ASSERT_EQ(summary.ended_max_steps, 20);
@@ -441,10 +441,15 @@ TEST(BackwardExplorationTest, PredecessorNoiseHasItsStandardDeviationInBoxWidths
   LabelledPatterns again;
   BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &again);
   EXPECT_EQ(again.states, p.states);
-  options.predecessor_noise = 0.0;
+  options.predecessor_noise = Eigen::Vector2d::Zero();
   BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &again);
   const Eigen::MatrixXd exact_steps = again.states.middleCols(1, 100) - again.states.leftCols(100);
   EXPECT_LT((exact_steps.colwise() - exact_steps.col(0)).cwiseAbs().maxCoeff(), 1e-9);
+  // Zeros are no noise at all: the same random stream, so the same patterns as without it.
+  LabelledPatterns off;
+  options.predecessor_noise.resize(0);
+  BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &off);
+  EXPECT_EQ(off.states, again.states);
 }
 
 TEST(BackwardExplorationTest, RejectsBadInput) {
@@ -475,17 +480,18 @@ TEST(BackwardExplorationTest, RejectsBadInput) {
                std::invalid_argument);
   options = {};
   for (double noise : {-0.1, std::nan("")}) {
-    options.predecessor_noise = noise;
+    options.predecessor_noise = Eigen::Vector2d(0.1, noise);
     std::string error;
     EXPECT_FALSE(options.IsValid(&error)) << noise;
     EXPECT_NE(error.find("predecessor_noise"), std::string::npos) << error;
   }
-  options.predecessor_noise = 0.01;  // valid, but there is no state box to measure it in
+  options.predecessor_noise = Eigen::Vector3d::Constant(0.1);  // valid, but the state has 2
   try {
     BackwardExploration(options).Run(dynamics, AtOrigin(2), nullptr, &p);
     FAIL() << "expected a throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("no state_box"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("predecessor_noise has 3 entries"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -128,13 +128,13 @@ class BackwardExploration {
     /// effect; Summary::bias_region_top_root_share measures it).
     int restart_islands = 1;
     int record_every = 1;        ///< Keep every k-th state of a trajectory as a pattern (k = 0 kept).
-    /// A stochastic inverse (off by default): every predecessor P- returns, in trajectory steps,
-    /// retries, bias candidates and their rollouts alike, is moved by independent Gaussian noise
-    /// with this standard deviation per dimension, in units of state_box's width in that
-    /// dimension, before it is checked. Needs a state_box when > 0. Why: the exact inverse's
+    /// A stochastic inverse (empty or all zero = off, the default): every predecessor P-
+    /// returns, in trajectory steps, retries, bias candidates and their rollouts alike, is moved
+    /// by independent Gaussian noise with these standard deviations (one per state dimension, in
+    /// the model's state units, all >= 0) before it is checked. Why: the exact inverse's
     /// trajectories form thin tubes, and a learned P-'s errors spread them (docs/autoland.md,
     /// "Noise in the backward steps"); this spreads them by a known amount, for any model.
-    double predecessor_noise = 0.0;
+    Eigen::VectorXd predecessor_noise;
     std::uint64_t seed = 1;
 
     bool IsValid(std::string* error) const;
