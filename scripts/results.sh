@@ -91,7 +91,8 @@ fi
 begin=$(date +%s)
 # step NAME TITLE COMMAND...: runs COMMAND unless an earlier run of this checkout finished it.
 # Its seconds go to $out/steps/NAME, so the report's time is the sum of the steps' own times,
-# however many sessions the run took.
+# however many sessions the run took. An interrupted step leaves its seconds so far in
+# $out/steps/NAME.partial, and its next run adds them, since a resumed sweep keeps its rows.
 step() {
   local name=$1 title=$2; shift 2
   if [ -f "$out/steps/$name" ]; then
@@ -99,9 +100,14 @@ step() {
     return
   fi
   echo "== $title ($(( $(date +%s) - begin )) s)" >&2
-  local t0; t0=$(date +%s)
+  local before=0 t0
+  if [ -f "$out/steps/$name.partial" ]; then before=$(cat "$out/steps/$name.partial"); fi
+  t0=$(date +%s)
+  trap 'echo $(( before + $(date +%s) - t0 )) > "$out/steps/$name.partial"; exit 130' INT TERM
   "$@"
-  echo $(( $(date +%s) - t0 )) > "$out/steps/$name"
+  trap - INT TERM
+  echo $(( before + $(date +%s) - t0 )) > "$out/steps/$name"
+  rm -f "$out/steps/$name.partial"
 }
 ablate_resume=()
 if [ $resume = 1 ]; then ablate_resume=(--resume); fi
@@ -163,7 +169,7 @@ sweep structure "$seeds" --grid merge=true,false --grid prune=true,false --grid 
 sweep neurons "$seeds" --grid neurons=100,300,600 "${fitted[@]}"
 sweep fitter "$seeds" --grid fitter=irprop+,rprop+,lm "${fitted[@]}"
 sweep qlearning "$seeds" --grid method=q-learning --grid "qlearning.bins=$qbins" "${qepisodes[@]}"
-elapsed=$(cat "$out"/steps/* | awk '{s += $1} END {print s}')
+elapsed=$(cat "$out"/steps/* | awk '{s += $1} END {print s}')  # every step finished: no partials
 echo "== writing $report" >&2
 command="scripts/results.sh$([ $quick = 1 ] && echo ' --quick')"
 python3 scripts/results_report.py "$out" "$report" "$command" "$elapsed"
