@@ -54,17 +54,21 @@ def csv_table(path, columns=None, max_rows=40):
     return out
 
 
-def pooled(sweep_dir):
-    """The runs of a sweep with one grid axis: its rows (value, rate text) and pooled counts."""
+def finished_runs(sweep_dir):
+    """The (manifest entry, results.json) of every finished run of a vfa ablate sweep."""
     manifest = os.path.join(sweep_dir, "manifest.json")
     if not os.path.exists(manifest):
-        return None
-    rows, successes, runs = [], 0, 0
+        return
     for run in load(manifest).get("runs", []):
         result = os.path.join(sweep_dir, "runs", run["id"], "results.json")
-        if not os.path.exists(result):
-            continue
-        r = load(result)
+        if os.path.exists(result):
+            yield run, load(result)
+
+
+def pooled(sweep_dir):
+    """The runs of a sweep with one grid axis: its rows (value, rate text) and pooled counts."""
+    rows, successes, runs = [], 0, 0
+    for run, r in finished_runs(sweep_dir):
         value = run["assignment"][0][1] if run.get("assignment") else run["id"]
         rows.append((value, rate(r)))
         successes += r["successes"]
@@ -283,11 +287,8 @@ def main():
         with open(table) as f:
             w(f.read().strip() + "\n")
         if name == "training-seeds":
-            per_seed = []
-            for run in load(p(f"abl-{name}", "manifest.json")).get("runs", []):
-                result = p(f"abl-{name}", "runs", run["id"], "results.json")
-                if os.path.exists(result):
-                    per_seed.append(f"seed {run['seed']}: {rate(load(result))}")
+            per_seed = [f"seed {run['seed']}: {rate(r)}"
+                        for run, r in finished_runs(p(f"abl-{name}"))]
             w("Per training seed: " + "; ".join(per_seed) + ".\n")
     text = "\n".join(lines) + "\n"
     tmp = report + ".tmp"
