@@ -31,8 +31,7 @@ vfa_add_library(core
     src/transition_dataset.cc
     src/types.cc
     src/uniform_grid.cc
-  PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS Threads::Threads)
+  PUBLIC_DEPS Eigen3::Eigen Threads::Threads)
 
 configure_file(include/vfa/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/vfa/version.h @ONLY)
 target_include_directories(vfa_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)

@@ -1,14 +1,11 @@
 #include "vfa/dynamics/room_episodes.h"
 
-#include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
+#include <memory>
 #include <sstream>
-#include <thread>
 #include <utility>
 
 #include "vfa/assert.h"
+#include "vfa/parallel_for.h"
 #include "vfa/random.h"
 #include "vfa/statistics.h"
 
@@ -63,35 +60,20 @@ RoomSummary RunRoomEpisodes(const RoomRunOptions& options, const RoomPolicy& pol
   std::string error;
   VFA_THROW_UNLESS(options.IsValid(&error), "RunRoomEpisodes(): invalid options: " << error);
   std::vector<RoomEpisode> episodes(static_cast<size_t>(options.trials));
-  std::atomic<int> next_trial{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    Room room(options.room);
-    const std::unique_ptr<RoomPolicy> own_policy = policy.Clone();
-    for (int k = next_trial++; k < options.trials; k = next_trial++) {
-      try {
+  struct Worker {
+    Room room;
+    std::unique_ptr<RoomPolicy> policy;
+  };
+  ParallelFor(
+      options.trials, options.num_threads,
+      [&] { return Worker{Room(options.room), policy.Clone()}; },
+      [&](Worker& worker, int k) {
         std::mt19937_64 world_rng = TrialRng(options.seed, k, 0);
         std::mt19937_64 policy_rng = TrialRng(options.seed, k, 1);
-        room.Reset(&world_rng);
-        episodes[static_cast<size_t>(k)] = RunRoomEpisode(&room, own_policy.get(), &world_rng,
-                                                          &policy_rng, k < options.num_traces);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next_trial = options.trials;
-      }
-    }
-  };
-  const int num_threads = std::min(options.num_threads, options.trials);
-  if (num_threads == 1) {
-    work();
-  } else {
-    std::vector<std::thread> threads;
-    for (int t = 0; t < num_threads; ++t) threads.emplace_back(work);
-    for (std::thread& thread : threads) thread.join();
-  }
-  if (failure) std::rethrow_exception(failure);
+        worker.room.Reset(&world_rng);
+        episodes[static_cast<size_t>(k)] = RunRoomEpisode(
+            &worker.room, worker.policy.get(), &world_rng, &policy_rng, k < options.num_traces);
+      });
 
   RoomSummary summary;
   summary.policy = policy.name();

@@ -17,6 +17,7 @@
 #include "common/output.h"
 #include "common/process.h"
 #include "vfa/atomic_file.h"
+#include "vfa/parallel_for.h"
 
 
 namespace vfa::experiments {
@@ -201,33 +202,28 @@ void Sweep(const AblateFlags& flags) {
   std::fprintf(stderr, "ablate %s: %zu runs in this shard, %zu finished, %zu to run on %d jobs\n",
                experiment.name.c_str(), mine.size(), mine.size() - todo.size(), todo.size(),
                flags.jobs);
-  std::atomic<size_t> next{0};
   std::atomic<int> done{0}, failed{0};
   std::mutex print;
-  auto worker = [&] {
-    for (size_t k = next++; k < todo.size(); k = next++) {
-      const PlannedRun& run = todo[k];
-      const fs::path dir = out / "runs" / run.id;
-      EnsureDirectory(dir.string());
-      std::vector<std::string> argv = RunArguments(flags, experiment, run);
-      argv.insert(argv.end(), {"--out", dir.string()});
-      const auto start = std::chrono::steady_clock::now();
-      const int status = RunLogged(argv, (dir / "log.txt").string());
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const bool ok = status == 0 && ReadFinished(experiment.name, dir).has_value();
-      if (!ok) ++failed;
-      std::lock_guard<std::mutex> lock(print);
-      std::fprintf(stderr, "[%d/%zu] %s: %s (%.1f s)%s%s\n", ++done, todo.size(), run.id.c_str(),
-                   ok ? "finished" : "FAILED", seconds, ok ? "" : ": ",
-                   ok ? "" : LastErrorLine((dir / "log.txt").string()).c_str());
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::min<int>(flags.jobs, static_cast<int>(todo.size())); ++j) {
-    threads.emplace_back(worker);
-  }
-  for (std::thread& t : threads) t.join();
+  // Each run is a child process; a thread per job waits on one at a time.
+  ParallelFor(
+      static_cast<int>(todo.size()), flags.jobs, [] { return 0; },
+      [&](int&, int k) {
+        const PlannedRun& run = todo[static_cast<size_t>(k)];
+        const fs::path dir = out / "runs" / run.id;
+        EnsureDirectory(dir.string());
+        std::vector<std::string> argv = RunArguments(flags, experiment, run);
+        argv.insert(argv.end(), {"--out", dir.string()});
+        const auto start = std::chrono::steady_clock::now();
+        const int status = RunLogged(argv, (dir / "log.txt").string());
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const bool ok = status == 0 && ReadFinished(experiment.name, dir).has_value();
+        if (!ok) ++failed;
+        std::lock_guard<std::mutex> lock(print);
+        std::fprintf(stderr, "[%d/%zu] %s: %s (%.1f s)%s%s\n", ++done, todo.size(),
+                     run.id.c_str(), ok ? "finished" : "FAILED", seconds, ok ? "" : ": ",
+                     ok ? "" : LastErrorLine((dir / "log.txt").string()).c_str());
+      });
   WriteTables(experiment, axes, all, out);
   if (failed > 0) {
     throw std::runtime_error("ablate: " + std::to_string(failed.load()) +

@@ -1,11 +1,9 @@
 #include "autoland/autoland_evaluation.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <mutex>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -16,6 +14,7 @@
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/held_action_dynamics.h"
 #include "vfa/local_rbf_network.h"
+#include "vfa/parallel_for.h"
 #include "vfa/pattern_value_iteration.h"
 #include "vfa/projected_value.h"
 #include "vfa/random.h"
@@ -310,36 +309,29 @@ std::vector<dynamics::AutolandEpisode> FlyEpisodes(const Dynamics& truth,
                                                    std::uint64_t seed, int threads, int traces,
                                                    const std::string& label) {
   const int runs = static_cast<int>(starts.size());
-  int workers = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
-  workers = std::max(1, std::min(workers, runs));
+  const int workers =
+      threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<dynamics::AutolandEpisode> episodes(starts.size());
-  std::atomic<int> next{0};
-  std::mutex error_mutex;
-  std::string error;
   ProgressReporter progress(label + " episodes", runs);
-  auto work = [&]() {
-    try {
-      const std::unique_ptr<Dynamics> model = truth.Clone();
-      const std::unique_ptr<dynamics::AircraftController> policy = controller.Clone();
-      for (int k = next++; k < runs; k = next++) {
-        std::seed_seq seeds{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                            0xe1u, static_cast<std::uint32_t>(k)};
-        Rng rng(seeds);
-        episodes[k] = dynamics::RunAutolandEpisode(*model, task, policy.get(), starts[k], &rng,
-                                                   k < traces);
-        progress.Tick();
-      }
-    } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (error.empty()) error = e.what();
-      next = runs;
-    }
+  struct Worker {
+    std::unique_ptr<Dynamics> model;
+    std::unique_ptr<dynamics::AircraftController> policy;
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (!error.empty()) throw std::runtime_error("FlyEpisodes(" + label + "): " + error);
+  try {
+    ParallelFor(
+        runs, workers, [&] { return Worker{truth.Clone(), controller.Clone()}; },
+        [&](Worker& worker, int k) {
+          std::seed_seq seeds{static_cast<std::uint32_t>(seed),
+                              static_cast<std::uint32_t>(seed >> 32), 0xe1u,
+                              static_cast<std::uint32_t>(k)};
+          Rng rng(seeds);
+          episodes[k] = dynamics::RunAutolandEpisode(*worker.model, task, worker.policy.get(),
+                                                     starts[k], &rng, k < traces);
+          progress.Tick();
+        });
+  } catch (const std::exception& e) {
+    throw std::runtime_error("FlyEpisodes(" + label + "): " + e.what());
+  }
   return episodes;
 }
 

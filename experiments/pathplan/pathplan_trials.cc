@@ -1,14 +1,12 @@
 #include "pathplan/pathplan_trials.h"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
+#include <memory>
 #include <sstream>
-#include <thread>
 
 #include "pathplan/grid_turn.h"
 #include "vfa/assert.h"
+#include "vfa/parallel_for.h"
 #include "vfa/random.h"
 #include "vfa/statistics.h"
 
@@ -122,31 +120,16 @@ PathplanSummary RunPathplanTrials(const PathplanRunOptions& options,
   VFA_THROW_UNLESS(options.IsValid(&error), "RunPathplanTrials(): invalid options: " << error);
   const int trials = options.run.trials;
   std::vector<TrialResult> results(static_cast<size_t>(trials));
-  std::atomic<int> next_trial{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    Room room(options.run.room);
-    const std::unique_ptr<dynamics::RoomPolicy> own = policy.Clone();
-    for (int k = next_trial++; k < trials; k = next_trial++) {
-      try {
-        results[static_cast<size_t>(k)] = RunTrial(options, k, &room, own.get());
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next_trial = trials;
-      }
-    }
+  struct Worker {
+    Room room;
+    std::unique_ptr<dynamics::RoomPolicy> policy;
   };
-  const int num_threads = std::min(options.run.num_threads, trials);
-  if (num_threads == 1) {
-    work();
-  } else {
-    std::vector<std::thread> threads;
-    for (int t = 0; t < num_threads; ++t) threads.emplace_back(work);
-    for (std::thread& thread : threads) thread.join();
-  }
-  if (failure) std::rethrow_exception(failure);
+  ParallelFor(
+      trials, options.run.num_threads,
+      [&] { return Worker{Room(options.run.room), policy.Clone()}; },
+      [&](Worker& worker, int k) {
+        results[static_cast<size_t>(k)] = RunTrial(options, k, &worker.room, worker.policy.get());
+      });
 
   PathplanSummary summary;
   summary.policy = policy.name();

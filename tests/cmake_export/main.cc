@@ -29,7 +29,14 @@ int main() {
   const vfa::RbfNetwork loaded = vfa::RbfNetwork::Load(path);
   std::remove(path.c_str());
   const Eigen::VectorXd z = points.col(0);
-  if (!summary.IsUsable() || !(summary.final_rmse < summary.initial_rmse) ||
+  // vfa/parallel_for.h is a template on std::thread: it needs the Threads the package finds.
+  Eigen::VectorXd on_threads(points.cols());
+  vfa::ParallelFor(
+      static_cast<int>(points.cols()), 2, [&] { return network; },
+      [&](const vfa::RbfNetwork& copy, int j) { on_threads(j) = copy.Evaluate(points.col(j)); });
+  Eigen::VectorXd serial(points.cols());
+  network.EvaluateBatch(points, &serial);
+  if (!summary.IsUsable() || !(on_threads - serial).isZero(1e-12) || !(summary.final_rmse < summary.initial_rmse) ||
       loaded.Evaluate(z) != network.Evaluate(z) || network.Gradient(z).size() != 2) {
     std::printf("consumer: FAILED\n");
     return EXIT_FAILURE;

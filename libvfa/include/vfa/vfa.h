@@ -14,6 +14,7 @@
 #include "vfa/least_squares_objective.h"
 #include "vfa/mlp.h"
 #include "vfa/mlp_fit_objective.h"
+#include "vfa/parallel_for.h"
 #include "vfa/pattern_value_iteration.h"
 #include "vfa/projection_network.h"
 #include "vfa/projected_value.h"
