@@ -9,7 +9,7 @@ draw k's judging flights to draw_flights<k>.csv. Per draw, prints
   M  the landings that touch down inside table 1's target region shrunk by 10% of its extent on
      each side of d_x, alpha, V_x and V_h (draw_score=margin, draw_margin=0.1),
   S  the sum over landings of the normalised margin min over those four of
-     min(x - lo, hi - x) / (hi - lo) (not a key of vfa; docs/autoland.md, session 17),
+     min(x - lo, hi - x) / (hi - lo) (not a key of vfa; docs/autoland_sessions.md, session 17),
 and, for each score, the draw it keeps among the first two and among the first three draws (ties
 keep the earlier draw, as SelectDraw does). One JSON line per RUN_DIR.
 """

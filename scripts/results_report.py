@@ -167,7 +167,7 @@ def main():
           f"`projections.seed` {seeds} land {pairs['successes']} / {pairs['runs']} = "
           f"{pct(pairs['successes'] / pairs['runs'])} together ("
           + "; ".join(f"seed {s}: {r}" for s, r in pairs["rows"]) +
-          "; section \"a fresh projection pair\" below, and `docs/autoland.md`, \"The projection "
+          "; section \"a fresh projection pair\" below, and `docs/autoland_sessions.md`, \"The projection "
           "draw (session 18)\").\n")
 
     pp = load(p("pathplan", "results.json"))

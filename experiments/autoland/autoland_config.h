@@ -35,7 +35,7 @@ struct AutolandConfig {
   /// box (the default since session 12): states uniform in the start and target regions' hull,
   /// uniform random actions, no policy | episodes (states along the reference controller's
   /// landings, learn-projections' data; the default before session 12). The issue allows no
-  /// reference controller anywhere in the default pipeline (docs/autoland.md, "Projections
+  /// reference controller anywhere in the default pipeline (docs/autoland_sessions.md, "Projections
   /// without the reference controller, and where the failures start").
   std::string projection_data = "box";
   /// projection_data=box: the box the states are drawn from, lo:hi per state in paper units
@@ -54,7 +54,7 @@ struct AutolandConfig {
   /// data, a scouting backward exploration (the config's, seeded from projections.seed alone)
   /// shows where the backward tubes run, and this many more forward-exploration transitions
   /// from its patterns' states, uniform actions, are added to the box data; the pair is then
-  /// retrained on both (docs/autoland.md, "Forward exploration along the backward tubes").
+  /// retrained on both (docs/autoland_sessions.md, "Forward exploration along the backward tubes").
   int tube_transitions = 0;
   /// tube_transitions > 0: which networks are retrained on box + tube data: inverse (P-, the
   /// one backward exploration steps with) or both.
@@ -102,11 +102,11 @@ struct AutolandConfig {
   /// box itself, the default before session 7; docs/autoland.md).
   double backward_vh_margin = 150.0;
   /// Backward predecessors must climb slower than the box's V_h limit by this many km/h (0 =
-  /// the box itself, the default; docs/autoland.md, "Sink-rate resolution near the ground, and
+  /// the box itself, the default; docs/autoland_sessions.md, "Sink-rate resolution near the ground, and
   /// zooms": measured worse).
   double backward_climb_margin = 0.0;
   /// learned (P- alone, the paper) | refined (P-'s predecessor refined by Gauss-Newton until the
-  /// same pair's P+ maps it back, vfa::RefinedInverse; docs/autoland.md, session 19) |
+  /// same pair's P+ maps it back, vfa::RefinedInverse; docs/autoland_sessions.md, session 19) |
   /// simulator (the simulator's exact inverse, an ablation: P+ stays learned; session 22).
   std::string backward_inverse = "learned";
   int refine_iterations = 3;      ///< backward_inverse=refined: Gauss-Newton iterations (0 = check only).
@@ -115,7 +115,7 @@ struct AutolandConfig {
   double refine_tolerance = 1e-4;
   /// Gaussian noise added to every backward predecessor: "" (off, the default) or five standard
   /// deviations "d_x,d_h,alpha,V_x,V_h" in paper units (km, km, deg, km/h, km/h), all >= 0
-  /// (session 23, docs/autoland.md, "Noise in the backward steps").
+  /// (session 23, docs/autoland_sessions.md, "Noise in the backward steps").
   std::string backward_noise;
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
@@ -134,7 +134,7 @@ struct AutolandConfig {
   /// `point` (a point drawn uniformly in it per trajectory) or `sparse` (of aim_candidates such
   /// points, the one in the cell of an aim_bins grid over the region with the fewest patterns so
   /// far); BackwardExploration::BiasAim. With point or sparse, only a share aim_share of the
-  /// trajectories aims at a point, the others at the region (docs/autoland.md, session 15).
+  /// trajectories aims at a point, the others at the region (docs/autoland_sessions.md, session 15).
   std::string bias_aim = "region";
   double aim_share = 1.0;
   int aim_candidates = 16;
@@ -142,7 +142,7 @@ struct AutolandConfig {
   int record_every = 2;           ///< Keep every k-th backward state as a pattern.
   /// Above record_high_above km of d_h, keep only the states with k % record_high_every == 0
   /// (1 = as record_every): more trajectories for the same number of patterns, thinned only
-  /// where the widths are widest (docs/autoland.md, session 7).
+  /// where the widths are widest (docs/autoland_sessions.md, session 7).
   int record_high_every = 1;
   double record_high_above = 1.0;
 
@@ -162,7 +162,7 @@ struct AutolandConfig {
   /// What the draws make (draws > 1): best (keep the draw whose greedy lands most judging
   /// flights, SelectDraw) or max (keep them all, V(z) = max_k V_k(z), and fly no judging
   /// flights: the greedy switches to whichever draw's value function promises most at each
-  /// step; docs/autoland.md, session 16).
+  /// step; docs/autoland_sessions.md, session 16).
   std::string draw_combine = "best";
   /// How draw_combine=best scores a draw's judging flights: landings (the landings) or margin
   /// (the landings that touch down inside the target region shrunk by draw_margin of its
@@ -190,7 +190,7 @@ struct AutolandConfig {
   /// weighted -V / D so that V there is about 0, as a crash is worth (AddEdgeCorrection). Why: a
   /// d_x width is about 1 km, so the touchdown patterns' V = 1 reaches past the edge, and the
   /// greedy touches down there. 0 = off, the default: 1000 landed as many as without it, the far
-  /// touchdowns stayed (docs/autoland.md, "Projections without the reference controller...").
+  /// touchdowns stayed (docs/autoland_sessions.md, "Projections without the reference controller...").
   int edge_neurons = 0;
   /// The target region training aims at: backward exploration starts in it and value iteration
   /// rewards touchdowns in it; "" (default) = task.target_region. Same format as the task's
@@ -215,7 +215,7 @@ struct AutolandConfig {
   /// height_width_scale, height_width_floor, 1) for its pattern's height h_i [km], so V resolves
   /// altitude near the ground (SetHeightWidths; the network is then diagonal). 1 = off; with
   /// sink_width_floor=1 too, every width is sigma (isotropic, the paper). 0.05, 1 km and
-  /// 0.05 km were chosen on the validation seed (docs/autoland.md, "Altitude resolution near
+  /// 0.05 km were chosen on the validation seed (docs/autoland_sessions.md, "Altitude resolution near
   /// the ground").
   double height_width_floor = 0.05;
   double height_width_scale = 1.0;   ///< [km]
@@ -225,13 +225,13 @@ struct AutolandConfig {
   /// meant to let V tell a touchdown just inside the target region's far d_x edge from one just
   /// beyond it (the d_x width is about 1 km, a third of the region's 3 km). 1 = off, the
   /// default: 0.25 landed fewer on every training seed tried, with harder touchdowns
-  /// (docs/autoland.md, "Projections without the reference controller...").
+  /// (docs/autoland_sessions.md, "Projections without the reference controller...").
   double distance_width_floor = 1.0;
   /// With epochs=0: neuron i's width along V_h shrinks near the ground with the same profile,
   /// sigma * clamp((h_i + height_width_offset) / height_width_scale, sink_width_floor, 1),
   /// so V tells a touchdown at -20 km/h from one at -30 km/h (the V_h width is about 28 km/h,
   /// wider than the target region's 25 km/h). 0.3 (session 14; 1 = off, before) was set before
-  /// it was measured, and kept on validation seed 98 (docs/autoland.md, "Sink-rate resolution
+  /// it was measured, and kept on validation seed 98 (docs/autoland_sessions.md, "Sink-rate resolution
   /// near the ground, and zooms").
   double sink_width_floor = 0.3;
   /// Trainer iterations per round; 0 (default) = no training: one neuron per pattern with

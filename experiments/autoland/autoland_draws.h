@@ -2,7 +2,7 @@
 
 // Option `draws` of `vfa autoland`: train backward exploration and the value function several
 // times with independent seeds and keep the draw whose greedy policy lands most training starts
-// (docs/autoland.md, "Choosing among training draws"). Why: a single draw's greedy either has a
+// (docs/autoland_sessions.md, "Choosing among training draws"). Why: a single draw's greedy either has a
 // failure mode (bulk overshoots) or it does not, and which it is depends on the seed, not on
 // anything the patterns alone reveal.
 

@@ -1,6 +1,6 @@
 #pragma once
 
-// The method's model error where the greedy actually flies (docs/autoland.md, "The true model
+// The method's model error where the greedy actually flies (docs/autoland_sessions.md, "The true model
 // with today's defaults"): held-out errors of P+ and P- are measured on their training
 // distribution, which is not where the evaluation's aircraft go.
 

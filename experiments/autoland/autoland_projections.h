@@ -33,7 +33,7 @@ struct AutolandProjections {
 AutolandProjections MakeProjections(const AutolandConfig& config, const std::string& out_dir,
                                     const std::string& load_dir);
 
-/// tube_transitions (docs/autoland.md, "Forward exploration along the backward tubes"): pair 0's
+/// tube_transitions (docs/autoland_sessions.md, "Forward exploration along the backward tubes"): pair 0's
 /// box data again, plus config.tube_transitions forward-exploration transitions from states
 /// drawn from `tube_states` (the patterns of a scouting backward exploration; seed
 /// projections.seed with a salt of its own), uniform actions; config.tube_refit's networks are

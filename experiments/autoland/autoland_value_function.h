@@ -28,7 +28,7 @@ void AddFailurePatterns(const AutolandConfig& config, const dynamics::AutolandTa
 /// sigma * clamp((h_i + height_width_offset) / height_width_scale, height_width_floor, 1),
 /// h_i the height of its centre (d_h in m; the keys in km). The other widths stay sigma. Why: in the pattern box d_h spans 8 km, so sigma
 /// 0.03 is 240 m of altitude, and near the ground, where the flare takes the last ~100 m, V
-/// cannot tell 100 m from touchdown (docs/autoland.md, "Altitude resolution near the ground").
+/// cannot tell 100 m from touchdown (docs/autoland_sessions.md, "Altitude resolution near the ground").
 /// Options distance_width_floor < 1 and sink_width_floor < 1 shrink the widths along d_x and
 /// V_h the same way, each floored at its own key.
 /// @throws std::invalid_argument unless `network` is a diagonal 5-D network.

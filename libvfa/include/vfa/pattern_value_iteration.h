@@ -5,7 +5,7 @@
 // of its candidate successors is worth most, and a sum of per-pattern Gaussians answers that
 // from whichever trajectories happen to pass nearby, not from what the action leads to.
 // Bellman backups over the greedy policy's own candidate actions and model make the values
-// consistent with the decisions that use them (docs/autoland.md, "Value iteration").
+// consistent with the decisions that use them (docs/autoland_sessions.md, "Value iteration").
 
 #include <functional>
 #include <string>

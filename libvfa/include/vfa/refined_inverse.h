@@ -18,7 +18,7 @@ namespace vfa {
 /// Why: backward exploration walks back with P- alone and the greedy policy follows the value
 /// function through P+. With learned projections the two are separate networks whose errors
 /// differ, so the backward trajectories can be ones P+ does not fly; which P- a pair draws
-/// decides most of the landings (docs/autoland.md, "The projection draw"). Refined this way, every
+/// decides most of the landings (docs/autoland_sessions.md, "The projection draw"). Refined this way, every
 /// backward step is a step of the model the policy plans with.
 ///
 /// The state Jacobian dP+/dz is a forward difference (state_size extra P+ steps per iteration).
