@@ -257,10 +257,11 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     fit_info = {{"source", load_dir}, {"neurons", value_functions.front()->num_neurons()}};
   } else {
     // Stages 2 and 3 with one seed: a training draw (option draws trains several).
-    const TrainDraw train = [&](std::uint64_t seed, const std::string& backward_inverse) {
+    const TrainDraw train = [&](std::uint64_t seed, const DrawRecipe& recipe) {
       AutolandConfig c = config;
       c.seed = seed;
-      c.backward_inverse = backward_inverse;
+      c.backward_inverse = recipe.backward_inverse;
+      c.backward_noise = recipe.backward_noise;
       TrainingDraw draw;
       Clock::time_point t = Clock::now();
       if (c.exploration == "forward") {

@@ -175,6 +175,11 @@ struct AutolandConfig {
   /// with backward_inverse=learned and =refined, and the judge keeps one of the 2 x draws;
   /// session 19, docs/autoland.md). Needs draw_combine=best.
   std::string draw_inverse = "same";
+  /// all (every draw steps back with backward_noise) | odd (draws 0, 2, ... without noise, draws
+  /// 1, 3, ... with backward_noise, so the judge chooses between them; session 25,
+  /// docs/autoland_sessions.md, "The next test's rule (written in session 25 ...)"). odd needs
+  /// backward_noise, draws >= 2, draw_combine=best and draw_inverse=same.
+  std::string draw_noise = "all";
   double draw_margin = 0.1;  ///< draw_score=margin: the share of each extent, in [0, 0.5).
   /// More draws where the judge doubts (session 20; 0, the default, is off): if the best of the
   /// `draws` draws scores below extra_draws_below x draw_runs, draws `draws` to `draws` +
@@ -424,6 +429,9 @@ struct AutolandConfig {
     a->Visit("draw_inverse", &draw_inverse,
              "same (every draw uses backward_inverse) or both (each draw seed once with the "
              "learned and once with the refined P-, the judge keeps one)");
+    a->Visit("draw_noise", &draw_noise,
+             "all (every draw uses backward_noise) or odd (even draws without noise, odd draws "
+             "with backward_noise, the judge keeps one)");
     a->Visit("draw_combine", &draw_combine,
              "draws > 1: best (keep the draw that lands most judging flights) or max (keep all, "
              "V = the maximum of the draws' value functions)");

@@ -13,11 +13,11 @@ namespace vfa::experiments {
 namespace {
 constexpr std::uint32_t kDrawStream = 0xd4a5u;
 
-// Draw k of `seed`: trained with DrawSeed(seed, k) and `inverse`, and records the seed; `method`
+// Draw k of `seed`: trained with DrawSeed(seed, k) and `recipe`, and records the seed; `method`
 // names the caller in the error for a draw without a value function.
 TrainingDraw TrainDrawK(const TrainDraw& train, std::uint64_t seed, int k,
-                        const std::string& inverse, const char* method) {
-  TrainingDraw draw = train(DrawSeed(seed, k), inverse);
+                        const DrawRecipe& recipe, const char* method) {
+  TrainingDraw draw = train(DrawSeed(seed, k), recipe);
   draw.seed = DrawSeed(seed, k);
   VFA_THROW_UNLESS(draw.value_function != nullptr,
                    method << ": draw " << k << " has no value function");
@@ -36,14 +36,15 @@ int DrawCandidates(const AutolandConfig& config) {
   return config.draw_inverse == "both" ? 2 * config.draws : config.draws;
 }
 
-namespace {
-// The backward inverse of candidate k of DrawCandidates(config): with draw_inverse=both the
-// learned P- for the first config.draws, then the refined one.
-std::string CandidateInverse(const AutolandConfig& config, int k) {
-  if (config.draw_inverse != "both") return config.backward_inverse;
-  return k < config.draws ? "learned" : "refined";
+DrawRecipe CandidateRecipe(const AutolandConfig& config, int k) {
+  VFA_THROW_UNLESS(k >= 0, "CandidateRecipe(): draw index is " << k << ", expected >= 0");
+  DrawRecipe recipe{config.backward_inverse, config.backward_noise};
+  if (config.draw_inverse == "both") {
+    recipe.backward_inverse = k < config.draws ? "learned" : "refined";
+  }
+  if (config.draw_noise == "odd" && k % 2 == 0) recipe.backward_noise.clear();
+  return recipe;
 }
-}  // namespace
 
 std::vector<Eigen::VectorXd> DrawSelectionStarts(const dynamics::AutolandTask& task, int runs,
                                                  std::uint64_t seed) {
@@ -90,10 +91,11 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   *flight_seconds = 0.0;
   if (flights != nullptr) flights->clear();
   for (int k = 0; k < candidates; ++k) {
-    const std::string inverse = CandidateInverse(config, k);
+    const DrawRecipe recipe = CandidateRecipe(config, k);
+    const std::string& inverse = recipe.backward_inverse;
     // Extra draws (draw_inverse=same only) continue the draw seeds past config.draws.
     const int seed_index = k < regular ? k % config.draws : k;
-    TrainingDraw draw = TrainDrawK(train, config.seed, seed_index, inverse, "SelectDraw()");
+    TrainingDraw draw = TrainDrawK(train, config.seed, seed_index, recipe, "SelectDraw()");
     if (most == 1) {  // Nothing to choose between: no flights, no report.
       *info = nlohmann::json();
       return draw;
@@ -111,13 +113,15 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
     if (flights != nullptr) flights->push_back(std::move(episodes));
     *flight_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu, %s P-): %d of %d training starts landed "
-                 "on the %s", k + 1, candidates, static_cast<unsigned long long>(draw.seed),
-                 inverse.c_str(), landed, config.draw_runs,
+    std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu, %s P-%s): %d of %d training starts "
+                 "landed on the %s", k + 1, candidates, static_cast<unsigned long long>(draw.seed),
+                 inverse.c_str(), recipe.backward_noise.empty() ? "" : ", backward noise",
+                 landed, config.draw_runs,
                  config.draw_plant == "simulator" ? "simulator" : "learned P+");
     if (margin) std::fprintf(stderr, ", %d with margin %g", score, config.draw_margin);
     std::fprintf(stderr, "\n");
     draws.push_back({{"seed", draw.seed}, {"backward_inverse", inverse},
+                     {"backward_noise", recipe.backward_noise},
                      {"patterns", draw.patterns.size()},
                      {"neurons", draw.value_function->num_neurons()}, {"landed", landed},
                      {"score", score}, {"outcomes", stats["outcomes"]}});
@@ -151,8 +155,8 @@ std::vector<std::shared_ptr<const RbfNetwork>> TrainAllDraws(const AutolandConfi
   std::vector<std::shared_ptr<const RbfNetwork>> value_functions;
   nlohmann::json draws = nlohmann::json::array();
   for (int k = 0; k < config.draws; ++k) {
-    TrainingDraw draw =
-        TrainDrawK(train, config.seed, k, config.backward_inverse, "TrainAllDraws()");
+    TrainingDraw draw = TrainDrawK(train, config.seed, k, CandidateRecipe(config, k),
+                                   "TrainAllDraws()");
     std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu): %d patterns, %d neurons\n", k + 1,
                  config.draws, static_cast<unsigned long long>(draw.seed), draw.patterns.size(),
                  draw.value_function->num_neurons());

@@ -33,14 +33,26 @@ struct TrainingDraw {
   nlohmann::json combined_info;  ///< Null unless exploration=combined.
 };
 
+/// What may differ between the draws besides the seed: the backward inverse (draw_inverse) and
+/// the noise on the backward steps (draw_noise).
+struct DrawRecipe {
+  std::string backward_inverse;  ///< In place of config.backward_inverse.
+  std::string backward_noise;    ///< In place of config.backward_noise.
+};
+
 /// Trains one draw: the whole of stages 2 and 3 as `config` describes them, with `seed` in place
-/// of config.seed and `backward_inverse` in place of config.backward_inverse.
-using TrainDraw =
-    std::function<TrainingDraw(std::uint64_t seed, const std::string& backward_inverse)>;
+/// of config.seed and `recipe` in place of the config's keys it names.
+using TrainDraw = std::function<TrainingDraw(std::uint64_t seed, const DrawRecipe& recipe)>;
 
 /// The draws SelectDraw judges: config.draws, or with draw_inverse=both twice as many (each draw
 /// seed once with the learned P- and once refined).
 int DrawCandidates(const AutolandConfig& config);
+
+/// The recipe of candidate k of SelectDraw: with draw_inverse=both the learned P- for k <
+/// config.draws and the refined one after, else config.backward_inverse; with draw_noise=odd no
+/// noise for even k and config.backward_noise for odd k, else config.backward_noise.
+/// @throws std::invalid_argument if k < 0.
+DrawRecipe CandidateRecipe(const AutolandConfig& config, int k);
 
 /// The training seed of draw k: `seed` itself for k = 0 (so draws = 1 is the single training of
 /// before), else the first 64-bit draw of TrialRng(seed, k, 0xd4a5). `vfa autoland --set
@@ -63,14 +75,13 @@ int LandingsWithMargin(const dynamics::AutolandTask& task,
 /// `forward`, P+) lands most of the config.draw_runs DrawSelectionStarts(config.seed) flown on
 /// `plant` (the learned P+ or the simulator: draw_plant), or with draw_score=margin most of
 /// them LandingsWithMargin(draw_margin); ties go to the earlier draw. Draw k has the seed
-/// DrawSeed(config.seed, k % config.draws) and, with draw_inverse=both, the learned P- for
-/// k < config.draws and the refined one after (else config.backward_inverse). With
+/// DrawSeed(config.seed, k % config.draws) and the CandidateRecipe(config, k). With
 /// config.extra_draws > 0, if the best of those scores below config.extra_draws_below x
 /// draw_runs, draws DrawCandidates(config) .. + extra_draws - 1 (seeds DrawSeed(config.seed, k))
 /// are trained and judged too (*info "extra_draws" says how many). With one candidate and no
 /// extra draws it trains draw 0 and flies nothing. Only the best draw so far is kept in memory.
-/// *info gets, per draw, its seed, backward inverse, patterns, neurons, landings, score and
-/// outcomes, the score's name and the chosen index (null with one candidate); *flight_seconds the
+/// *info gets, per draw, its seed, backward inverse and noise, patterns, neurons, landings, score
+/// and outcomes, the score's name and the chosen index (null with one candidate); *flight_seconds the
 /// judging flights' wall time, kept out of *info so that it stays the same for the same seed.
 /// If `flights` is not null it gets every draw's judging flights, draw k's at index k (empty
 /// with draws = 1), so that other ways of scoring them can be studied (draw_flights<k>.csv).

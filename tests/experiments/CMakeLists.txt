@@ -134,6 +134,7 @@ set_tests_properties(cli_pathplan_rejects_bad_prediction PROPERTIES LABELS smoke
 
 # vfa autoland (docs/autoland.md).
 vfa_add_test(autoland_experiment_test DEPS vfa_experiments LABEL smoke)
+vfa_add_test(autoland_draws_test DEPS vfa_experiments LABEL smoke)
 # method=q-learning (docs/q_learning.md).
 vfa_add_test(autoland_qlearning_test DEPS vfa_experiments LABEL smoke)
 add_test(NAME cli_autoland_qlearning_smoke

@@ -1,8 +1,11 @@
 #pragma once
 
 // The default autoland pipeline with smaller budgets, on the true projections so that tests of
-// what the defaults land stay fast (shared by autoland_experiment_test and
-// autoland_exploration_test).
+// what the defaults land stay fast, and the tests' output directories (shared by the autoland
+// experiment, draws and exploration tests).
+
+#include <filesystem>
+#include <string>
 
 #include "autoland/autoland_config.h"
 
@@ -22,6 +25,15 @@ inline AutolandConfig ReducedDefaults(int trajectories, int runs) {
   c.traces = 0;
   c.draws = 1;  // One training: the draws' selection has its own test, and 2 x 200 flights are slow.
   return c;
+}
+
+/// An empty path for a test's output, vfa_autoland_test_<name> under the system's temporary
+/// directory (removed if it exists); each test uses names of its own.
+inline std::string AutolandTestDir(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("vfa_autoland_test_" + name);
+  std::filesystem::remove_all(dir);
+  return dir.string();
 }
 
 }  // namespace vfa::experiments
