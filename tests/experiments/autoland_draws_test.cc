@@ -22,8 +22,6 @@
 namespace vfa::experiments {
 namespace {
 
-std::string TempDir(const std::string& name) { return AutolandTestDir(name); }
-
 TEST(AutolandDrawsTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
   // The default pipeline (one neuron per pattern, value iteration) on the true projections with
   // 600 backward trajectories in 3 islands: few landings, but not the same for every draw.
@@ -31,7 +29,7 @@ TEST(AutolandDrawsTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
   AutolandConfig config = ReducedDefaults(600, 6);
   config.draws = 3;
   config.draw_runs = 20;
-  const std::string dir = TempDir("draws");
+  const std::string dir = AutolandTestDir("draws");
   const nlohmann::json r = RunAutoland(config, dir, "");
   const nlohmann::json& selection = r["draw_selection"];
   ASSERT_EQ(selection["draws"].size(), 3u) << selection.dump();
@@ -80,7 +78,7 @@ TEST(AutolandDrawsTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
   AutolandConfig alone = config;
   alone.draws = 1;
   alone.seed = selection["draws"][best]["seed"].get<std::uint64_t>();
-  const std::string dir2 = TempDir("draw_alone");
+  const std::string dir2 = AutolandTestDir("draw_alone");
   const nlohmann::json single = RunAutoland(alone, dir2, "");
   EXPECT_FALSE(single.contains("draw_selection"));
   EXPECT_EQ(single["backward_exploration"], r["backward_exploration"]);
@@ -99,11 +97,11 @@ TEST(AutolandDrawsTest, ExtraDrawsTrainOnlyWhenTheBestDrawScoresBelowTheShare) {
   config.draw_runs = 20;
   config.extra_draws = 1;
   config.extra_draws_below = 0.95;  // 19 of 20: the better of draws 0 and 1 lands fewer
-  const std::string dir = TempDir("extra_draws");
+  const std::string dir = AutolandTestDir("extra_draws");
   const nlohmann::json r = RunAutoland(config, dir, "");
   AutolandConfig enough = config;
   enough.extra_draws_below = 0.5;  // 10 of 20: draw 0 reaches it, so no extra draw
-  const nlohmann::json e = RunAutoland(enough, TempDir("extra_draws_enough"), "");
+  const nlohmann::json e = RunAutoland(enough, AutolandTestDir("extra_draws_enough"), "");
   const nlohmann::json& selection = r["draw_selection"];
   ASSERT_EQ(selection["draws"].size(), 3u) << selection.dump();
   ASSERT_EQ(e["draw_selection"]["draws"].size(), 2u) << e["draw_selection"].dump();
@@ -126,7 +124,7 @@ TEST(AutolandDrawsTest, ExtraDrawsTrainOnlyWhenTheBestDrawScoresBelowTheShare) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
   }
   std::filesystem::remove_all(dir);
-  std::filesystem::remove_all(TempDir("extra_draws_enough"));
+  std::filesystem::remove_all(AutolandTestDir("extra_draws_enough"));
 }
 
 TEST(AutolandDrawsTest, DrawInverseBothJudgesEachSeedWithTheLearnedAndTheRefinedInverse) {
@@ -136,7 +134,7 @@ TEST(AutolandDrawsTest, DrawInverseBothJudgesEachSeedWithTheLearnedAndTheRefined
   AutolandConfig config = ReducedDefaults(300, 4);
   config.draw_inverse = "both";
   config.draw_runs = 10;
-  const std::string dir = TempDir("draw_inverse");
+  const std::string dir = AutolandTestDir("draw_inverse");
   const nlohmann::json r = RunAutoland(config, dir, "");
   const nlohmann::json& selection = r["draw_selection"];
   ASSERT_EQ(selection["draws"].size(), 2u) << selection.dump();
@@ -172,7 +170,7 @@ TEST(AutolandDrawsTest, DrawCombineMaxKeepsEveryDrawAndLoadReadsThemAll) {
   AutolandConfig config = ReducedDefaults(300, 6);
   config.draws = 2;
   config.draw_combine = "max";
-  const std::string dir = TempDir("draws_max");
+  const std::string dir = AutolandTestDir("draws_max");
   const nlohmann::json r = RunAutoland(config, dir, "");
   const nlohmann::json& draws = r["draw_selection"];
   ASSERT_EQ(draws["draws"].size(), 2u) << draws.dump();
@@ -191,17 +189,17 @@ TEST(AutolandDrawsTest, DrawCombineMaxKeepsEveryDrawAndLoadReadsThemAll) {
   AutolandConfig alone = config;
   alone.draws = 1;
   alone.seed = DrawSeed(config.seed, 1);
-  const std::string dir1 = TempDir("draws_max_1");
+  const std::string dir1 = AutolandTestDir("draws_max_1");
   const nlohmann::json single = RunAutoland(alone, dir1, "");
   EXPECT_EQ(RbfNetwork::Load(dir1 + "/value_function.txt").parameters(), v1.parameters());
-  const std::string dir2 = TempDir("draws_max_load");
+  const std::string dir2 = AutolandTestDir("draws_max_load");
   const nlohmann::json loaded = RunAutoland(config, dir2, dir);
   for (const char* key : {"success_rate", "outcomes", "mean_steps", "touchdown", "neurons"}) {
     EXPECT_EQ(loaded[key], r[key]) << key;
   }
   // Without draw 1's file, --load says which file is missing.
   std::filesystem::remove(dir + "/" + DrawValueFunctionFile(1));
-  EXPECT_THAT([&] { RunAutoland(config, TempDir("draws_max_bad"), dir); },
+  EXPECT_THAT([&] { RunAutoland(config, AutolandTestDir("draws_max_bad"), dir); },
               ::testing::ThrowsMessage<std::runtime_error>(
                   ::testing::HasSubstr(DrawValueFunctionFile(1))));
   for (const std::string& d : {dir, dir1, dir2}) std::filesystem::remove_all(d);
@@ -260,7 +258,7 @@ TEST(AutolandDrawsTest, DrawNoiseOddTrainsTheEvenDrawsWithoutNoiseAndTheOddOnesW
     AutolandConfig c = config;
     c.backward_noise = noise;
     c.draw_noise = draw_noise;
-    const std::string dir = TempDir("draw_noise_" + draw_noise + (noise.empty() ? "_off" : ""));
+    const std::string dir = AutolandTestDir("draw_noise_" + draw_noise + (noise.empty() ? "_off" : ""));
     const nlohmann::json r = RunAutoland(c, dir, "");
     std::filesystem::remove_all(dir);
     return r["draw_selection"]["draws"];
@@ -280,12 +278,10 @@ TEST(AutolandDrawsTest, DrawNoiseOddTrainsTheEvenDrawsWithoutNoiseAndTheOddOnesW
   // The noise reaches the draws it is meant for: it changes their patterns.
   EXPECT_NE(all[0]["patterns"], off[0]["patterns"]);
   EXPECT_NE(all[1]["patterns"], off[1]["patterns"]);
-  const DrawRecipe even_recipe = CandidateRecipe([&] {
-    AutolandConfig c = config;
-    c.backward_noise = level;
-    c.draw_noise = "odd";
-    return c;
-  }(), 2);
+  AutolandConfig odd_config = config;
+  odd_config.backward_noise = level;
+  odd_config.draw_noise = "odd";
+  const DrawRecipe even_recipe = CandidateRecipe(odd_config, 2);
   EXPECT_EQ(even_recipe.backward_noise, "");
   EXPECT_EQ(even_recipe.backward_inverse, config.backward_inverse);
   EXPECT_THROW(CandidateRecipe(config, -1), std::invalid_argument);

@@ -16,10 +16,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "autoland/autoland_draws.h"
 #include "autoland/autoland_evaluation.h"
 #include "autoland_reduced_defaults.h"
-#include "vfa/dynamics/aircraft_model.h"
 #include "vfa/rbf_network.h"
 
 namespace vfa::experiments {
@@ -56,11 +54,9 @@ AutolandConfig TinyLearnedPairs() {
   return config;
 }
 
-std::string TempDir(const std::string& name) { return AutolandTestDir(name); }
-
 TEST(AutolandExperimentTest, RunsEndToEndAndLoadReproducesTheResults) {
   const AutolandConfig config = SmallConfig();
-  const std::string dir = TempDir("run");
+  const std::string dir = AutolandTestDir("run");
   const nlohmann::json r = RunAutoland(config, dir, "");
   for (const char* key : {"success_rate", "successes", "runs", "ci95_low", "ci95_high", "outcomes",
                           "mean_steps", "baselines", "backward_exploration", "value_function"}) {
@@ -106,7 +102,7 @@ TEST(AutolandExperimentTest, RunsEndToEndAndLoadReproducesTheResults) {
   AutolandConfig again = config;
   again.baselines = false;
   again.threads = 1;
-  const std::string dir2 = TempDir("load");
+  const std::string dir2 = AutolandTestDir("load");
   const nlohmann::json loaded = RunAutoland(again, dir2, dir);
   for (const char* key : {"success_rate", "outcomes", "mean_steps", "touchdown"}) {
     EXPECT_EQ(loaded[key], r[key]) << key;
@@ -134,7 +130,7 @@ std::string FileText(const std::string& path) {
 TEST(AutolandExperimentTest, ProjectionMembersAreTheMeanOfPairsTrainedWithConsecutiveSeeds) {
   AutolandConfig config = TinyLearnedPairs();
   config.projection_members = 2;
-  const std::string dir = TempDir("members");
+  const std::string dir = AutolandTestDir("members");
   const nlohmann::json r = RunAutoland(config, dir, "");
   ASSERT_EQ(r["projections"]["members"].size(), 2u) << r["projections"].dump();
   const std::vector<std::string> files = AutolandOutputFiles(config, r, false);
@@ -147,7 +143,7 @@ TEST(AutolandExperimentTest, ProjectionMembersAreTheMeanOfPairsTrainedWithConsec
   AutolandConfig second = config;
   second.projection_members = 1;
   second.projections.seed = config.projections.seed + 1;
-  const std::string dir1 = TempDir("members_second");
+  const std::string dir1 = AutolandTestDir("members_second");
   const nlohmann::json one = RunAutoland(second, dir1, "");
   EXPECT_EQ(FileText(dir + "/p_plus_1.txt"), FileText(dir1 + "/p_plus.txt"));
   EXPECT_EQ(FileText(dir + "/p_minus_1.txt"), FileText(dir1 + "/p_minus.txt"));
@@ -159,11 +155,11 @@ TEST(AutolandExperimentTest, ProjectionMembersAreTheMeanOfPairsTrainedWithConsec
   named.projection_members = 1;
   named.projection_dir = dir + "/projections:" + dir + "/projections_1";
   ASSERT_EQ(named.ProjectionMembers(), 2);
-  const std::string dir2 = TempDir("members_named");
+  const std::string dir2 = AutolandTestDir("members_named");
   const nlohmann::json again = RunAutoland(named, dir2, "");
   EXPECT_EQ(again["backward_exploration"], r["backward_exploration"]);
   EXPECT_EQ(again["outcomes"], r["outcomes"]);
-  const std::string dir3 = TempDir("members_load");
+  const std::string dir3 = AutolandTestDir("members_load");
   const nlohmann::json loaded = RunAutoland(config, dir3, dir);
   EXPECT_EQ(loaded["outcomes"], r["outcomes"]);
   EXPECT_EQ(loaded["touchdown"], r["touchdown"]);
@@ -176,10 +172,10 @@ TEST(AutolandExperimentTest, OnePairTrainsTheSameNetworksOnOneThreadAsOnTwo) {
   // and so the same run.
   AutolandConfig config = TinyLearnedPairs();
   config.threads = 2;
-  const std::string dir2 = TempDir("pair_threads2");
+  const std::string dir2 = AutolandTestDir("pair_threads2");
   const nlohmann::json two = RunAutoland(config, dir2, "");
   config.threads = 1;
-  const std::string dir1 = TempDir("pair_threads1");
+  const std::string dir1 = AutolandTestDir("pair_threads1");
   const nlohmann::json one = RunAutoland(config, dir1, "");
   for (const char* file : {"/p_plus.txt", "/p_minus.txt"}) {
     ASSERT_FALSE(FileText(dir2 + file).empty()) << file;
@@ -199,7 +195,7 @@ TEST(AutolandExperimentTest, OnePairTrainsTheSameNetworksOnOneThreadAsOnTwo) {
 TEST(AutolandExperimentTest, ModelErrorAlongFlightsMeasuresTheLearnedPairOnTheTracedEpisodes) {
   AutolandConfig config = TinyLearnedPairs();
   config.traces = 2;
-  const std::string dir = TempDir("model_error");
+  const std::string dir = AutolandTestDir("model_error");
   const nlohmann::json r = RunAutoland(config, dir, "");
   ASSERT_TRUE(r.contains("model_error_along_flights")) << r.dump();
   ASSERT_EQ(r["outcomes"]["non-finite"], 0);
@@ -227,7 +223,7 @@ TEST(AutolandExperimentTest, ModelErrorAlongFlightsMeasuresTheLearnedPairOnTheTr
   EXPECT_GT(first["median_abs"][4].get<double>(), 0.0);
   // Without traces there is nothing to measure, and the true model (SmallConfig) is not measured.
   config.traces = 0;
-  const std::string untraced = TempDir("model_error_untraced");
+  const std::string untraced = AutolandTestDir("model_error_untraced");
   EXPECT_FALSE(RunAutoland(config, untraced, "").contains("model_error_along_flights"));
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(untraced);
@@ -236,7 +232,7 @@ TEST(AutolandExperimentTest, ModelErrorAlongFlightsMeasuresTheLearnedPairOnTheTr
 TEST(AutolandExperimentTest, TubeDataRetrainThePairOnBoxAndScoutedTubeTransitions) {
   AutolandConfig config = TinyLearnedPairs();
   config.tube_transitions = 300;
-  const std::string dir = TempDir("tube");
+  const std::string dir = AutolandTestDir("tube");
   const nlohmann::json r = RunAutoland(config, dir, "");
   const nlohmann::json& tube = r["projections"]["tube_data"];
   EXPECT_EQ(tube["tube_transitions"], 300) << tube.dump();
@@ -248,7 +244,7 @@ TEST(AutolandExperimentTest, TubeDataRetrainThePairOnBoxAndScoutedTubeTransition
   // The scout is seeded from projections.seed alone: another training seed, the same P-.
   AutolandConfig other_seed = config;
   other_seed.seed = 17;
-  const std::string dir1 = TempDir("tube_seed");
+  const std::string dir1 = AutolandTestDir("tube_seed");
   RunAutoland(other_seed, dir1, "");
   EXPECT_EQ(FileText(dir1 + "/p_minus.txt"), FileText(dir + "/p_minus.txt"));
   // The saved pair is what the run flew: loaded as projection_dir without tube data, and with
@@ -256,26 +252,26 @@ TEST(AutolandExperimentTest, TubeDataRetrainThePairOnBoxAndScoutedTubeTransition
   AutolandConfig named = config;
   named.tube_transitions = 0;
   named.projection_dir = dir;
-  const std::string dir2 = TempDir("tube_named");
+  const std::string dir2 = AutolandTestDir("tube_named");
   const nlohmann::json again = RunAutoland(named, dir2, "");
   EXPECT_EQ(again["backward_exploration"], r["backward_exploration"]);
   EXPECT_EQ(again["outcomes"], r["outcomes"]);
-  const nlohmann::json loaded = RunAutoland(config, TempDir("tube_load"), dir);
+  const nlohmann::json loaded = RunAutoland(config, AutolandTestDir("tube_load"), dir);
   EXPECT_EQ(loaded["outcomes"], r["outcomes"]);
   EXPECT_EQ(loaded["touchdown"], r["touchdown"]);
   // Without tube data the box pair explores differently.
   AutolandConfig box_only = config;
   box_only.tube_transitions = 0;
-  const nlohmann::json box = RunAutoland(box_only, TempDir("tube_box"), "");
+  const nlohmann::json box = RunAutoland(box_only, AutolandTestDir("tube_box"), "");
   EXPECT_NE(box["backward_exploration"], r["backward_exploration"]);
   // tube_refit=both retrains P+ too.
   AutolandConfig both = config;
   both.tube_refit = "both";
-  const std::string dir3 = TempDir("tube_both");
+  const std::string dir3 = AutolandTestDir("tube_both");
   RunAutoland(both, dir3, "");
   EXPECT_NE(FileText(dir3 + "/p_plus.txt"), FileText(dir3 + "/projections/p_plus.txt"));
   EXPECT_EQ(FileText(dir3 + "/p_minus.txt"), FileText(dir + "/p_minus.txt"));
-  for (const std::string& d : {dir, dir1, dir2, dir3, TempDir("tube_load"), TempDir("tube_box")}) {
+  for (const std::string& d : {dir, dir1, dir2, dir3, AutolandTestDir("tube_load"), AutolandTestDir("tube_box")}) {
     std::filesystem::remove_all(d);
   }
 }
@@ -387,7 +383,7 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   c.epochs = 0;  // else the normalized average is refused first
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("greedy_backup=bellman needs value_average=sum"), std::string::npos) << error;
-  EXPECT_THROW(RunAutoland(c, TempDir("bad"), ""), std::invalid_argument);
+  EXPECT_THROW(RunAutoland(c, AutolandTestDir("bad"), ""), std::invalid_argument);
 }
 
 }  // namespace

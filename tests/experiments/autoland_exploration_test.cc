@@ -238,16 +238,9 @@ AutolandConfig Reduced() {
   return c;
 }
 
-std::string TempDir(const std::string& name) {
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / ("vfa_autoland_exploration_" + name)).string();
-  std::filesystem::remove_all(dir);
-  return dir;
-}
-
 // The patterns.csv of `c` run end to end in a scratch directory (removed again).
 LabelledPatterns TrainedPatterns(const AutolandConfig& c, const std::string& name) {
-  const std::string dir = TempDir(name);
+  const std::string dir = AutolandTestDir("exploration_" + name);
   RunAutoland(c, dir, "");
   LabelledPatterns p = ReadPatternsCsv(dir + "/patterns.csv");
   std::filesystem::remove_all(dir);
@@ -259,7 +252,7 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   AutolandConfig c = Reduced();
   c.exploration = "forward";
   c.forward_episodes = 16;
-  const std::string dir = TempDir("forward");
+  const std::string dir = AutolandTestDir("exploration_forward");
   const nlohmann::json f = RunAutoland(c, dir, "");
   EXPECT_EQ(f["exploration"], "forward");
   EXPECT_EQ(f["backward_exploration"]["episodes"].get<int>(), 16);
@@ -272,7 +265,7 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   c.exploration = "combined";
   c.combined_rounds = 2;
   c.combined_episodes = 6;
-  const std::string dir2 = TempDir("combined");
+  const std::string dir2 = AutolandTestDir("exploration_combined");
   const nlohmann::json r = RunAutoland(c, dir2, "");
   ASSERT_TRUE(r.contains("combined_exploration"));
   const nlohmann::json& rounds = r["combined_exploration"]["rounds"];
@@ -308,7 +301,7 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   c = Reduced();
   c.exploration = "bidirectional";
   c.forward_trajectories = 20;
-  const std::string dir3 = TempDir("bidirectional");
+  const std::string dir3 = AutolandTestDir("exploration_bidirectional");
   const nlohmann::json b = RunAutoland(c, dir3, "");
   const nlohmann::json& bi = b["backward_exploration"]["bidirectional"];
   EXPECT_EQ(bi["trajectories"].get<int>(), 20);
@@ -321,7 +314,7 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   c.shape = "diagonal";
   c.insert = false;
   c.rounds = 2;
-  const std::string dir4 = TempDir("diagonal");
+  const std::string dir4 = AutolandTestDir("exploration_diagonal");
   const nlohmann::json d = RunAutoland(c, dir4, "");
   EXPECT_EQ(d["value_function"]["inserted"].get<int>(), 0);
   EXPECT_EQ(RbfNetwork::Load(dir4 + "/value_function.txt").shape(), RbfNetwork::Shape::kDiagonal);
@@ -571,7 +564,7 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   // sink_width_floor=0.3, the default since session 14: 24 and 4 of 30 (narrower V_h widths
   // leave gaps between this test's few patterns; on validation seed 98 they land more).
   AutolandConfig c = ReducedDefaults(1200, 30);
-  const std::string dir = TempDir("default_pipeline");
+  const std::string dir = AutolandTestDir("exploration_default_pipeline");
   const nlohmann::json r = RunAutoland(c, dir, "");
   std::fprintf(stderr, "default pipeline: %d of 30 landed\n", r["successes"].get<int>());
   EXPECT_GE(r["successes"].get<int>(), 20) << r["outcomes"].dump();
