@@ -177,8 +177,10 @@ struct AutolandConfig {
   std::string draw_inverse = "same";
   /// all (every draw steps back with backward_noise) | odd (draws 0, 2, ... without noise, draws
   /// 1, 3, ... with backward_noise, so the judge chooses between them; session 25,
-  /// docs/autoland_sessions.md, "The next test's rule (written in session 25 ...)"). odd needs
-  /// backward_noise, draws >= 2, draw_combine=best and draw_inverse=same.
+  /// docs/autoland_sessions.md, "The next test's rule (written in session 25 ...)") | both (each
+  /// draw seed once without noise and once with it, the noiseless ones first, so the judge keeps
+  /// a noisy draw only if it beats every noiseless one; session 26). odd and both need
+  /// backward_noise, draw_combine=best, draw_inverse=same and extra_draws=0; odd needs draws >= 2.
   std::string draw_noise = "all";
   double draw_margin = 0.1;  ///< draw_score=margin: the share of each extent, in [0, 0.5).
   /// More draws where the judge doubts (session 20; 0, the default, is off): if the best of the
@@ -430,8 +432,9 @@ struct AutolandConfig {
              "same (every draw uses backward_inverse) or both (each draw seed once with the "
              "learned and once with the refined P-, the judge keeps one)");
     a->Visit("draw_noise", &draw_noise,
-             "all (every draw uses backward_noise) or odd (even draws without noise, odd draws "
-             "with backward_noise, the judge keeps one)");
+             "all (every draw uses backward_noise), odd (even draws without noise, odd draws "
+             "with backward_noise) or both (each draw seed without and with backward_noise); "
+             "with odd and both the judge keeps one");
     a->Visit("draw_combine", &draw_combine,
              "draws > 1: best (keep the draw that lands most judging flights) or max (keep all, "
              "V = the maximum of the draws' value functions)");

@@ -33,7 +33,8 @@ std::uint64_t DrawSeed(std::uint64_t seed, int k) {
 }
 
 int DrawCandidates(const AutolandConfig& config) {
-  return config.draw_inverse == "both" ? 2 * config.draws : config.draws;
+  const bool twice = config.draw_inverse == "both" || config.draw_noise == "both";
+  return twice ? 2 * config.draws : config.draws;
 }
 
 DrawRecipe CandidateRecipe(const AutolandConfig& config, int k) {
@@ -43,6 +44,7 @@ DrawRecipe CandidateRecipe(const AutolandConfig& config, int k) {
     recipe.backward_inverse = k < config.draws ? "learned" : "refined";
   }
   if (config.draw_noise == "odd" && k % 2 == 0) recipe.backward_noise.clear();
+  if (config.draw_noise == "both" && k < config.draws) recipe.backward_noise.clear();
   return recipe;
 }
 

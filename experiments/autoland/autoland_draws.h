@@ -44,13 +44,15 @@ struct DrawRecipe {
 /// of config.seed and `recipe` in place of the config's keys it names.
 using TrainDraw = std::function<TrainingDraw(std::uint64_t seed, const DrawRecipe& recipe)>;
 
-/// The draws SelectDraw judges: config.draws, or with draw_inverse=both twice as many (each draw
-/// seed once with the learned P- and once refined).
+/// The draws SelectDraw judges: config.draws, or with draw_inverse=both or draw_noise=both twice
+/// as many (each draw seed once with the learned P- and once refined, or once without noise and
+/// once with it).
 int DrawCandidates(const AutolandConfig& config);
 
 /// The recipe of candidate k of SelectDraw: with draw_inverse=both the learned P- for k <
 /// config.draws and the refined one after, else config.backward_inverse; with draw_noise=odd no
-/// noise for even k and config.backward_noise for odd k, else config.backward_noise.
+/// noise for even k and config.backward_noise for odd k, with draw_noise=both no noise for k <
+/// config.draws and config.backward_noise after, else config.backward_noise.
 /// @throws std::invalid_argument if k < 0.
 DrawRecipe CandidateRecipe(const AutolandConfig& config, int k);
 

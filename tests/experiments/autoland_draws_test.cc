@@ -246,14 +246,16 @@ TEST(AutolandDrawsTest, LandingsWithMarginCountOnlyTouchdownsClearOfTheRegionsEd
   EXPECT_THROW(LandingsWithMargin(task, episodes, -0.1), std::invalid_argument);
 }
 
-TEST(AutolandDrawsTest, DrawNoiseOddTrainsTheEvenDrawsWithoutNoiseAndTheOddOnesWithIt) {
-  // Two draws on the true projections, three ways: no noise, noise on every draw, noise on the
-  // odd draw only. draw_noise=odd's draw 0 is the noiseless run's draw 0 and its draw 1 the noisy
-  // run's draw 1, so the judge chooses between a draw without noise and one with it.
+TEST(AutolandDrawsTest, DrawNoiseOddAndBothMixDrawsWithoutNoiseAndWithIt) {
+  // Two draws on the true projections, four ways: no noise, noise on every draw, noise on the
+  // odd draw only, and each draw seed both ways. draw_noise=odd's draw 0 is the noiseless run's
+  // draw 0 and its draw 1 the noisy run's draw 1; draw_noise=both's four candidates are the
+  // noiseless run's two draws and then the noisy run's two, so the judge chooses among them.
   const std::string level = "0.001,0.001,0.1,1,3";
   AutolandConfig config = ReducedDefaults(300, 4);
   config.draws = 2;
   config.draw_runs = 10;
+  int both_chosen = -1;
   auto selection = [&](const std::string& noise, const std::string& draw_noise) {
     AutolandConfig c = config;
     c.backward_noise = noise;
@@ -261,6 +263,7 @@ TEST(AutolandDrawsTest, DrawNoiseOddTrainsTheEvenDrawsWithoutNoiseAndTheOddOnesW
     const std::string dir = AutolandTestDir("draw_noise_" + draw_noise + (noise.empty() ? "_off" : ""));
     const nlohmann::json r = RunAutoland(c, dir, "");
     std::filesystem::remove_all(dir);
+    if (draw_noise == "both") both_chosen = r["draw_selection"]["chosen"].get<int>();
     return r["draw_selection"]["draws"];
   };
   const nlohmann::json off = selection("", "all");
@@ -275,6 +278,18 @@ TEST(AutolandDrawsTest, DrawNoiseOddTrainsTheEvenDrawsWithoutNoiseAndTheOddOnesW
     EXPECT_EQ(odd[0][key], off[0][key]) << key;
     EXPECT_EQ(odd[1][key], all[1][key]) << key;
   }
+  const nlohmann::json both = selection(level, "both");
+  ASSERT_EQ(both.size(), 4u) << both.dump();
+  int best = 0;
+  for (int k = 0; k < 4; ++k) {
+    const nlohmann::json& same = k < 2 ? off[k] : all[k - 2];
+    for (const char* key : {"seed", "backward_noise", "patterns", "neurons", "landed"}) {
+      EXPECT_EQ(both[k][key], same[key]) << "candidate " << k << ", " << key;
+    }
+    if (both[k]["score"].get<int>() > both[best]["score"].get<int>()) best = k;
+  }
+  // The judge keeps the first of the best, so a noisy draw only wins by beating both noiseless.
+  EXPECT_EQ(both_chosen, best);
   // The noise reaches the draws it is meant for: it changes their patterns.
   EXPECT_NE(all[0]["patterns"], off[0]["patterns"]);
   EXPECT_NE(all[1]["patterns"], off[1]["patterns"]);
@@ -289,7 +304,7 @@ TEST(AutolandDrawsTest, DrawNoiseOddTrainsTheEvenDrawsWithoutNoiseAndTheOddOnesW
   AutolandConfig bad = config;
   bad.draw_noise = "even";
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_THAT(error, testing::HasSubstr("draw_noise is 'even', expected all or odd"));
+  EXPECT_THAT(error, testing::HasSubstr("draw_noise is 'even', expected all, odd or both"));
   bad.draw_noise = "odd";  // and no backward_noise
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_THAT(error, testing::HasSubstr("draw_noise=odd needs backward_noise, draws >= 2"));
@@ -299,6 +314,21 @@ TEST(AutolandDrawsTest, DrawNoiseOddTrainsTheEvenDrawsWithoutNoiseAndTheOddOnesW
   EXPECT_THAT(error, testing::HasSubstr("draw_noise=odd needs backward_noise, draws >= 2"));
   bad.draws = 2;
   EXPECT_TRUE(bad.IsValid(&error)) << error;
+  AutolandConfig both_config = odd_config;
+  both_config.draw_noise = "both";
+  EXPECT_EQ(DrawCandidates(both_config), 4);
+  EXPECT_EQ(CandidateRecipe(both_config, 1).backward_noise, "");
+  EXPECT_EQ(CandidateRecipe(both_config, 2).backward_noise, level);
+  both_config.draws = 1;  // one seed, judged both ways
+  EXPECT_TRUE(both_config.IsValid(&error)) << error;
+  EXPECT_EQ(DrawCandidates(both_config), 2);
+  both_config.extra_draws = 2;
+  EXPECT_FALSE(both_config.IsValid(&error));
+  EXPECT_THAT(error, testing::HasSubstr("draw_noise=both needs backward_noise, draw_combine=best"));
+  both_config.extra_draws = 0;
+  both_config.backward_noise.clear();
+  EXPECT_FALSE(both_config.IsValid(&error));
+  EXPECT_THAT(error, testing::HasSubstr("draw_noise=both needs backward_noise"));
 }
 
 }  // namespace
