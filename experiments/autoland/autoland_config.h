@@ -180,7 +180,8 @@ struct AutolandConfig {
   /// docs/autoland_sessions.md, "The next test's rule (written in session 25 ...)") | both (each
   /// draw seed once without noise and once with it, the noiseless ones first, so the judge keeps
   /// a noisy draw only if it beats every noiseless one; session 26). odd and both need
-  /// backward_noise, draw_combine=best, draw_inverse=same and extra_draws=0; odd needs draws >= 2.
+  /// backward_noise, draw_combine=best and draw_inverse=same; odd needs draws >= 2, both
+  /// extra_draws=0.
   std::string draw_noise = "all";
   double draw_margin = 0.1;  ///< draw_score=margin: the share of each extent, in [0, 0.5).
   /// More draws where the judge doubts (session 20; 0, the default, is off): if the best of the
