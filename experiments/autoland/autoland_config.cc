@@ -136,16 +136,17 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "draw_inverse is '" << draw_inverse << "', expected same or both";
   } else if (draw_inverse == "both" && draw_combine == "max") {
     out << "draw_inverse=both needs draw_combine=best (the judge chooses the P-)";
-  } else if (!one_of(draw_noise, {"all", "odd", "both"})) {
-    out << "draw_noise is '" << draw_noise << "', expected all, odd or both";
+  } else if (!one_of(draw_noise, {"all", "odd", "both", "doubt"})) {
+    out << "draw_noise is '" << draw_noise << "', expected all, odd, both or doubt";
   } else if (draw_noise == "odd" && (backward_noise.empty() || draws < 2 ||
                                      draw_combine != "best" || draw_inverse != "same")) {
     out << "draw_noise=odd needs backward_noise, draws >= 2, draw_combine=best and "
            "draw_inverse=same";
-  } else if (draw_noise == "both" && (backward_noise.empty() || draw_combine != "best" ||
-                                      draw_inverse != "same" || extra_draws != 0)) {
-    out << "draw_noise=both needs backward_noise, draw_combine=best, draw_inverse=same and "
-           "extra_draws=0";
+  } else if (one_of(draw_noise, {"both", "doubt"}) &&
+             (backward_noise.empty() || draw_combine != "best" || draw_inverse != "same" ||
+              extra_draws != 0)) {
+    out << "draw_noise=" << draw_noise << " needs backward_noise, draw_combine=best, "
+           "draw_inverse=same and extra_draws=0";
   } else if (!one_of(draw_score, {"landings", "margin"})) {
     out << "draw_score is '" << draw_score << "', expected landings or margin";
   } else if (!(draw_margin >= 0.0 && draw_margin < 0.5)) {

@@ -179,9 +179,11 @@ struct AutolandConfig {
   /// 1, 3, ... with backward_noise, so the judge chooses between them; session 25,
   /// docs/autoland_sessions.md, "The next test's rule (written in session 25 ...)") | both (each
   /// draw seed once without noise and once with it, the noiseless ones first, so the judge keeps
-  /// a noisy draw only if it beats every noiseless one; session 26). odd and both need
-  /// backward_noise, draw_combine=best and draw_inverse=same; odd needs draws >= 2, both
-  /// extra_draws=0.
+  /// a noisy draw only if it beats every noiseless one; session 26) | doubt (as both, but the
+  /// noisy half trains only if the best noiseless draw scores below extra_draws_below x
+  /// draw_runs, so a run the judge trusts costs nothing more; session 27). odd, both and doubt
+  /// need backward_noise, draw_combine=best and draw_inverse=same; odd needs draws >= 2, both
+  /// and doubt extra_draws=0.
   std::string draw_noise = "all";
   double draw_margin = 0.1;  ///< draw_score=margin: the share of each extent, in [0, 0.5).
   /// More draws where the judge doubts (session 20; 0, the default, is off): if the best of the
@@ -189,7 +191,8 @@ struct AutolandConfig {
   /// extra_draws - 1 (DrawSeed) are trained and judged too, and the best of them all is kept.
   /// draw_combine=best and draw_inverse=same only.
   int extra_draws = 0;
-  double extra_draws_below = 0.95;  ///< extra_draws > 0: the share of draw_runs, in (0, 1].
+  /// extra_draws > 0 or draw_noise=doubt: the share of draw_runs, in (0, 1].
+  double extra_draws_below = 0.95;
 
   // Stage 3: the value function.
   int failure_patterns = 0;       ///< Touchdowns outside the target region labelled V = 0.
@@ -434,8 +437,9 @@ struct AutolandConfig {
              "learned and once with the refined P-, the judge keeps one)");
     a->Visit("draw_noise", &draw_noise,
              "all (every draw uses backward_noise), odd (even draws without noise, odd draws "
-             "with backward_noise) or both (each draw seed without and with backward_noise); "
-             "with odd and both the judge keeps one");
+             "with backward_noise), both (each draw seed without and with backward_noise) or "
+             "doubt (as both, the noisy half only if the best noiseless draw scores below "
+             "extra_draws_below); with odd, both and doubt the judge keeps one");
     a->Visit("draw_combine", &draw_combine,
              "draws > 1: best (keep the draw that lands most judging flights) or max (keep all, "
              "V = the maximum of the draws' value functions)");
@@ -448,7 +452,8 @@ struct AutolandConfig {
              "draws also trained and judged when the best of the draws scores below "
              "extra_draws_below x draw_runs (0 = never)");
     a->Visit("extra_draws_below", &extra_draws_below,
-             "extra_draws > 0: the judging score, as a share of draw_runs, below which they train");
+             "extra_draws > 0 or draw_noise=doubt: the judging score, as a share of draw_runs, "
+             "below which they train");
     a->Visit("training_target_region", &training_target_region,
              "target region of backward exploration and value iteration's reward, as "
              "task.target_region (\"\" = task.target_region; evaluation always uses the task's)");

@@ -32,6 +32,10 @@ std::uint64_t DrawSeed(std::uint64_t seed, int k) {
   return rng();
 }
 
+int DoubtedCandidates(const AutolandConfig& config) {
+  return config.draw_noise == "doubt" ? config.draws : config.extra_draws;
+}
+
 int DrawCandidates(const AutolandConfig& config) {
   const bool twice = config.draw_inverse == "both" || config.draw_noise == "both";
   return twice ? 2 * config.draws : config.draws;
@@ -44,7 +48,8 @@ DrawRecipe CandidateRecipe(const AutolandConfig& config, int k) {
     recipe.backward_inverse = k < config.draws ? "learned" : "refined";
   }
   if (config.draw_noise == "odd" && k % 2 == 0) recipe.backward_noise.clear();
-  if (config.draw_noise == "both" && k < config.draws) recipe.backward_noise.clear();
+  const bool noiseless_first = config.draw_noise == "both" || config.draw_noise == "doubt";
+  if (noiseless_first && k < config.draws) recipe.backward_noise.clear();
   return recipe;
 }
 
@@ -81,7 +86,8 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
                    "SelectDraw(): draws is " << config.draws << " and draw_runs "
                                              << config.draw_runs << ", expected >= 1");
   const int regular = DrawCandidates(config);
-  const int most = regular + config.extra_draws;
+  const int doubted = DoubtedCandidates(config);
+  const int most = regular + doubted;
   int candidates = regular;
   const std::vector<Eigen::VectorXd> starts =
       most > 1 ? DrawSelectionStarts(task, config.draw_runs, config.seed)
@@ -95,8 +101,10 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
   for (int k = 0; k < candidates; ++k) {
     const DrawRecipe recipe = CandidateRecipe(config, k);
     const std::string& inverse = recipe.backward_inverse;
-    // Extra draws (draw_inverse=same only) continue the draw seeds past config.draws.
-    const int seed_index = k < regular ? k % config.draws : k;
+    // Extra draws (draw_inverse=same only) continue the draw seeds past config.draws;
+    // draw_noise=doubt's noisy candidates reuse them.
+    const bool reused = k < regular || config.draw_noise == "doubt";
+    const int seed_index = reused ? k % config.draws : k;
     TrainingDraw draw = TrainDrawK(train, config.seed, seed_index, recipe, "SelectDraw()");
     if (most == 1) {  // Nothing to choose between: no flights, no report.
       *info = nlohmann::json();
@@ -132,8 +140,8 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
       best_index = k;
       best = std::move(draw);
     }
-    // After the last regular draw: the extra ones, all of them, if the judge doubts the best.
-    if (k + 1 == regular && config.extra_draws > 0 &&
+    // After the last regular draw: the doubted ones, all of them, if the judge doubts the best.
+    if (k + 1 == regular && doubted > 0 &&
         best_score < config.extra_draws_below * config.draw_runs) {
       candidates = most;
     }
@@ -143,7 +151,7 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
            {"score", margin ? "margin" : "landings"},
            {"runs", config.draw_runs},
            {"plant", config.draw_plant}};
-  if (config.extra_draws > 0) (*info)["extra_draws"] = candidates - regular;
+  if (doubted > 0) (*info)["extra_draws"] = candidates - regular;
   return best;
 }
 

@@ -49,10 +49,16 @@ using TrainDraw = std::function<TrainingDraw(std::uint64_t seed, const DrawRecip
 /// once with it).
 int DrawCandidates(const AutolandConfig& config);
 
+/// The candidates SelectDraw adds when the best of DrawCandidates(config) scores below
+/// config.extra_draws_below x draw_runs: config.extra_draws new draw seeds, or with
+/// draw_noise=doubt the config.draws seeds again with config.backward_noise.
+int DoubtedCandidates(const AutolandConfig& config);
+
 /// The recipe of candidate k of SelectDraw: with draw_inverse=both the learned P- for k <
 /// config.draws and the refined one after, else config.backward_inverse; with draw_noise=odd no
 /// noise for even k and config.backward_noise for odd k, with draw_noise=both no noise for k <
-/// config.draws and config.backward_noise after, else config.backward_noise.
+/// config.draws and config.backward_noise after (so also draw_noise=doubt), else
+/// config.backward_noise.
 /// @throws std::invalid_argument if k < 0.
 DrawRecipe CandidateRecipe(const AutolandConfig& config, int k);
 
@@ -78,10 +84,11 @@ int LandingsWithMargin(const dynamics::AutolandTask& task,
 /// `plant` (the learned P+ or the simulator: draw_plant), or with draw_score=margin most of
 /// them LandingsWithMargin(draw_margin); ties go to the earlier draw. Draw k has the seed
 /// DrawSeed(config.seed, k % config.draws) and the CandidateRecipe(config, k). With
-/// config.extra_draws > 0, if the best of those scores below config.extra_draws_below x
-/// draw_runs, draws DrawCandidates(config) .. + extra_draws - 1 (seeds DrawSeed(config.seed, k))
-/// are trained and judged too (*info "extra_draws" says how many). With one candidate and no
-/// extra draws it trains draw 0 and flies nothing. Only the best draw so far is kept in memory.
+/// DoubtedCandidates(config) > 0, if the best of those scores below config.extra_draws_below x
+/// draw_runs, candidates DrawCandidates(config) .. + DoubtedCandidates(config) - 1 are trained
+/// and judged too (*info "extra_draws" says how many): with extra_draws the seeds
+/// DrawSeed(config.seed, k), with draw_noise=doubt the regular seeds again, with noise. With one
+/// candidate and nothing doubted it trains draw 0 and flies nothing. Only the best draw so far is kept in memory.
 /// *info gets, per draw, its seed, backward inverse and noise, patterns, neurons, landings, score
 /// and outcomes, the score's name and the chosen index (null with one candidate); *flight_seconds the
 /// judging flights' wall time, kept out of *info so that it stays the same for the same seed.

@@ -89,9 +89,10 @@ TEST(AutolandDrawsTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
   std::filesystem::remove_all(dir2);
 }
 
-TEST(AutolandDrawsTest, ExtraDrawsTrainOnlyWhenTheBestDrawScoresBelowTheShare) {
+TEST(AutolandDrawsTest, ExtraDrawsAndDoubtTrainOnlyWhenTheBestDrawScoresBelowTheShare) {
   // 2000 backward trajectories on the true projections. Measured: draws 0, 1 and 2 land 10, 3
-  // and 11 of 20 training starts.
+  // and 11 of 20 training starts. The same two regular draws decide whether draw_noise=doubt
+  // trains its noisy candidates.
   AutolandConfig config = ReducedDefaults(2000, 6);
   config.draws = 2;
   config.draw_runs = 20;
@@ -125,6 +126,41 @@ TEST(AutolandDrawsTest, ExtraDrawsTrainOnlyWhenTheBestDrawScoresBelowTheShare) {
   }
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(AutolandTestDir("extra_draws_enough"));
+
+  // draw_noise=doubt: where the judge doubts (10 < 19 of 20), the two seeds again with noise,
+  // which are draw_noise=both's candidates; where it does not (10 is not below 10), exactly the
+  // noiseless run, so a trusted run costs nothing more.
+  const std::string level = "0.001,0.001,0.1,1,3";
+  AutolandConfig doubt = config;
+  doubt.extra_draws = 0;
+  doubt.backward_noise = level;
+  doubt.draw_noise = "doubt";
+  const nlohmann::json d = RunAutoland(doubt, AutolandTestDir("draw_noise_doubt"), "");
+  AutolandConfig trusted = doubt;
+  trusted.extra_draws_below = 0.5;
+  const nlohmann::json t = RunAutoland(trusted, AutolandTestDir("draw_noise_trusted"), "");
+  const nlohmann::json& doubted = d["draw_selection"];
+  ASSERT_EQ(doubted["draws"].size(), 4u) << doubted.dump();
+  EXPECT_EQ(doubted["extra_draws"], 2);
+  int best = 0;
+  for (int k = 0; k < 4; ++k) {
+    const nlohmann::json& draw = doubted["draws"][k];
+    EXPECT_EQ(draw["seed"].get<std::uint64_t>(), DrawSeed(config.seed, k % 2)) << k;
+    EXPECT_EQ(draw["backward_noise"], k < 2 ? "" : level) << k;
+    if (k < 2) {
+      EXPECT_EQ(draw, selection["draws"][k]) << k;
+    }
+    if (draw["score"].get<int>() > doubted["draws"][best]["score"].get<int>()) best = k;
+  }
+  EXPECT_NE(doubted["draws"][2]["patterns"], doubted["draws"][0]["patterns"]);
+  EXPECT_EQ(doubted["chosen"], best);  // the first of the best
+  const nlohmann::json& kept = t["draw_selection"];
+  EXPECT_EQ(kept["extra_draws"], 0);
+  EXPECT_EQ(kept["draws"], e["draw_selection"]["draws"]);
+  EXPECT_EQ(kept["chosen"], 0);
+  EXPECT_EQ(t["outcomes"], e["outcomes"]);
+  std::filesystem::remove_all(AutolandTestDir("draw_noise_doubt"));
+  std::filesystem::remove_all(AutolandTestDir("draw_noise_trusted"));
 }
 
 TEST(AutolandDrawsTest, DrawInverseBothJudgesEachSeedWithTheLearnedAndTheRefinedInverse) {
@@ -251,6 +287,7 @@ TEST(AutolandDrawsTest, DrawNoiseOddAndBothMixDrawsWithoutNoiseAndWithIt) {
   // odd draw only, and each draw seed both ways. draw_noise=odd's draw 0 is the noiseless run's
   // draw 0 and its draw 1 the noisy run's draw 1; draw_noise=both's four candidates are the
   // noiseless run's two draws and then the noisy run's two, so the judge chooses among them.
+  // (draw_noise=doubt's runs are in the extra draws' test, whose draws land some starts.)
   const std::string level = "0.001,0.001,0.1,1,3";
   AutolandConfig config = ReducedDefaults(300, 4);
   config.draws = 2;
@@ -304,7 +341,7 @@ TEST(AutolandDrawsTest, DrawNoiseOddAndBothMixDrawsWithoutNoiseAndWithIt) {
   AutolandConfig bad = config;
   bad.draw_noise = "even";
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_THAT(error, testing::HasSubstr("draw_noise is 'even', expected all, odd or both"));
+  EXPECT_THAT(error, testing::HasSubstr("draw_noise is 'even', expected all, odd, both or doubt"));
   bad.draw_noise = "odd";  // and no backward_noise
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_THAT(error, testing::HasSubstr("draw_noise=odd needs backward_noise, draws >= 2"));
@@ -329,6 +366,16 @@ TEST(AutolandDrawsTest, DrawNoiseOddAndBothMixDrawsWithoutNoiseAndWithIt) {
   both_config.backward_noise.clear();
   EXPECT_FALSE(both_config.IsValid(&error));
   EXPECT_THAT(error, testing::HasSubstr("draw_noise=both needs backward_noise"));
+  AutolandConfig doubt_config = odd_config;
+  doubt_config.draw_noise = "doubt";
+  EXPECT_EQ(DrawCandidates(doubt_config), 2);
+  EXPECT_EQ(DoubtedCandidates(doubt_config), 2);
+  EXPECT_EQ(DoubtedCandidates(both_config), 0);
+  EXPECT_EQ(CandidateRecipe(doubt_config, 1).backward_noise, "");
+  EXPECT_EQ(CandidateRecipe(doubt_config, 2).backward_noise, level);
+  doubt_config.extra_draws = 1;
+  EXPECT_FALSE(doubt_config.IsValid(&error));
+  EXPECT_THAT(error, testing::HasSubstr("draw_noise=doubt needs backward_noise, draw_combine=best"));
 }
 
 }  // namespace
