@@ -88,7 +88,8 @@ int LandingsWithMargin(const dynamics::AutolandTask& task,
 /// draw_runs, candidates DrawCandidates(config) .. + DoubtedCandidates(config) - 1 are trained
 /// and judged too (*info "extra_draws" says how many): with extra_draws the seeds
 /// DrawSeed(config.seed, k), with draw_noise=doubt the regular seeds again, with noise. With one
-/// candidate and nothing doubted it trains draw 0 and flies nothing. Only the best draw so far is kept in memory.
+/// candidate and nothing doubted it trains draw 0 and flies nothing. Only the best draw so far
+/// is kept in memory.
 /// *info gets, per draw, its seed, backward inverse and noise, patterns, neurons, landings, score
 /// and outcomes, the score's name and the chosen index (null with one candidate); *flight_seconds the
 /// judging flights' wall time, kept out of *info so that it stays the same for the same seed.
