@@ -94,7 +94,7 @@ vfa::PatternValueIteration::Options Options(int sweeps) {
   o.max_sweeps = sweeps;
   o.tolerance = 0.0;
   o.cutoff_sigmas = kCutoff;
-  o.normalized = false;
+  o.reading.kind = vfa::ValueReading::Kind::kSum;
   o.clip_sigmas = kClip;
   o.threads = 1;
   return o;

@@ -31,6 +31,7 @@ vfa_add_library(core
     src/transition_dataset.cc
     src/types.cc
     src/uniform_grid.cc
+    src/value_reading.cc
   PUBLIC_DEPS Eigen3::Eigen Threads::Threads)
 
 configure_file(include/vfa/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/vfa/version.h @ONLY)

@@ -402,9 +402,11 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
               (Eigen::VectorXd(3) << 0.0, 600.0, -50.0).finished()};
     titles = {slice_title("slice", slices[0]), slice_title("slice", slices[1])};
   }
-  WriteValueSlices(out_dir + "/value_slices.svg", *value_functions.front(), slices, titles);
+  WriteValueSlices(out_dir + "/value_slices.svg", *value_functions.front(), config.value_reading(),
+                   slices, titles);
   WriteTrajectoryPlots(out_dir, episodes, patterns.size() > 0 ? &patterns : nullptr);
-  results["figures"] = WritePngFigures(out_dir, *value_functions.front(), slices, titles,
+  results["figures"] = WritePngFigures(out_dir, *value_functions.front(), config.value_reading(),
+                                       slices, titles,
                                        config.traces > 0 && !episodes.empty());
   seconds["total"] = Seconds(begin);
   results["seconds"] = seconds;

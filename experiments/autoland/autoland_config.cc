@@ -233,11 +233,15 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "max_patterns, neurons, rounds and max_neurons must be >= 1, epochs >= 0";
   } else if (!one_of(value_weights, {"label", "density"})) {
     out << "value_weights is '" << value_weights << "', expected label or density";
-  } else if (!one_of(value_average, {"sum", "normalized"}) || !(value_floor > 0)) {
-    out << "value_average is '" << value_average << "', expected sum or normalized, and "
-        << "value_floor must be > 0";
-  } else if (value_average == "normalized" && (epochs != 0 || value_weights != "label")) {
-    out << "value_average=normalized needs epochs=0 and value_weights=label";
+  } else if (!one_of(value_average, {"sum", "normalized", "geometric"}) || !(value_floor > 0)) {
+    out << "value_average is '" << value_average << "', expected sum, normalized or geometric, "
+        << "and value_floor must be > 0";
+  } else if (!(value_density_exponent >= 0 && std::isfinite(value_density_exponent)) ||
+             !(value_log_floor > 0 && value_log_floor < 1)) {
+    out << "value_density_exponent is " << value_density_exponent << " and value_log_floor "
+        << value_log_floor << ", expected >= 0 and in (0, 1)";
+  } else if (value_average != "sum" && (epochs != 0 || value_weights != "label")) {
+    out << "value_average=" << value_average << " needs epochs=0 and value_weights=label";
   } else if (greedy_hold < 1) {
     out << "greedy_hold is " << greedy_hold << ", expected >= 1";
   } else if (!one_of(greedy_backup, {"value", "bellman", "veto"})) {
@@ -297,6 +301,15 @@ bool AutolandConfig::IsValid(std::string* error) const {
   }
   if (error != nullptr) *error = out.str();
   return false;
+}
+
+ValueReading AutolandConfig::value_reading() const {
+  ValueReading reading;
+  reading.kind = ValueReadingKind(value_average);
+  reading.density_floor = value_floor;
+  reading.density_exponent = value_density_exponent;
+  reading.log_floor = value_log_floor;
+  return reading;
 }
 
 std::vector<std::string> AutolandConfig::ProjectionDirs() const {

@@ -13,6 +13,7 @@
 #include "common/prefixed_archive.h"
 #include "projections/learn_projections.h"
 #include "vfa/dynamics/autoland.h"
+#include "vfa/value_reading.h"
 
 namespace vfa::experiments {
 
@@ -260,16 +261,23 @@ struct AutolandConfig {
   int value_iteration = 12;
   int value_iteration_actions = 40;  ///< Grid candidates of the backups (the greedy's grid-40).
   double value_iteration_cutoff = 3.0;  ///< Neighbours within this many widths enter a backup.
-  /// value_average=sum: a backup is worth at most the best value within this many widths
+  /// value_average=sum or geometric: a backup is worth at most the best value within this many
+  /// widths
   /// (PatternValueIteration::Options::clip_sigmas; 0 = no clip).
   double value_iteration_clip = 2.0;
-  /// How V is read off the neurons: `sum` (V = sum_i w_i g_i, the paper's network) or
-  /// `normalized` (V = sum_i w_i g_i / max(value_floor, sum_i g_i), an average of the pattern
-  /// values where they crowd, the plain sum where they are sparse; vfa::PatternValueIteration).
+  /// How V is read off the neurons (vfa::ValueReading): `sum` (V = sum_i w_i g_i, the paper's
+  /// network), `normalized` (V = sum_i w_i g_i / max(value_floor, sum_i g_i), an average of
+  /// the pattern values where they crowd, the plain sum where they are sparse) or `geometric`
+  /// (gamma to the Gaussian-weighted mean of the steps to go, times the density relative to
+  /// the patterns' to the power value_density_exponent; session 29, docs/autoland.md).
   std::string value_average = "sum";
   double value_floor = 1.0;       ///< value_average=normalized: density where averaging starts.
-  /// The density floor GreedyController takes: value_floor if normalized, else 0 (a plain sum).
-  double greedy_density_floor() const { return value_average == "normalized" ? value_floor : 0.0; }
+  /// value_average=geometric: how much of the density V keeps (1: the sum's exchange of a
+  /// step against density; 0: the steps to go alone).
+  double value_density_exponent = 1.0;
+  double value_log_floor = 1e-6;  ///< value_average=geometric: the least value in the logarithm.
+  /// The reading of value_average and its parameters.
+  ValueReading value_reading() const;
   int rounds = 3;                 ///< Train / merge / prune / insert rounds.
   double insert_sigma = 0.05;
   int max_neurons = 800;
@@ -502,15 +510,21 @@ struct AutolandConfig {
     a->Visit("value_iteration_actions", &value_iteration_actions,
              "value_iteration: grid candidates per backup");
     a->Visit("value_iteration_clip", &value_iteration_clip,
-             "value_iteration with value_average=sum: backups clipped to the best value within "
-             "this many widths (0 = no clip)");
+             "value_iteration with value_average=sum or geometric: backups clipped to the best "
+             "value within this many widths (0 = no clip)");
     a->Visit("value_iteration_cutoff", &value_iteration_cutoff,
              "value_iteration: neurons within this many widths of the successors enter a backup");
     a->Visit("value_average", &value_average,
-             "V from the neurons: sum (the paper) or normalized (sum_i w_i g_i / "
-             "max(value_floor, sum_i g_i))");
+             "V from the neurons: sum (the paper), normalized (sum_i w_i g_i / "
+             "max(value_floor, sum_i g_i)) or geometric (gamma^(mean steps to go) times the "
+             "relative density^value_density_exponent)");
     a->Visit("value_floor", &value_floor,
              "value_average=normalized: the neuron density from which V is an average");
+    a->Visit("value_density_exponent", &value_density_exponent,
+             "value_average=geometric: the power of the relative density in V (1 = the sum's "
+             "exchange of a step against density, 0 = none)");
+    a->Visit("value_log_floor", &value_log_floor,
+             "value_average=geometric: values below this count as it in the logarithm");
     a->Visit("rounds", &rounds, "train/merge/prune/insert rounds");
     a->Visit("insert_sigma", &insert_sigma, "width of inserted neurons");
     a->Visit("max_neurons", &max_neurons, "never insert beyond this many neurons");

@@ -25,11 +25,12 @@ namespace vfa::experiments {
 
 namespace {
 
-// q(a) = N(P+(z, a)) / max(floor, D(P+(z, a))) from the two projected networks.
-class NormalizedProjectedValue final : public ActionValue {
+// q(a) = reading(N(P+(z, a)), D(P+(z, a))) from the two projected networks.
+class ReadProjectedValue final : public ActionValue {
  public:
-  NormalizedProjectedValue(const ActionValue& numerator, const ActionValue& density, double floor)
-      : numerator_(numerator), density_(density), floor_(floor) {}
+  ReadProjectedValue(const ActionValue& numerator, const ActionValue& density,
+                     const ValueReading& reading)
+      : numerator_(numerator), density_(density), reading_(reading) {}
   const Box& action_bounds() const override { return numerator_.action_bounds(); }
 
  private:
@@ -37,7 +38,10 @@ class NormalizedProjectedValue final : public ActionValue {
     Eigen::VectorXd mass;
     numerator_.Values(actions, values);
     density_.Values(actions, &mass);
-    *values = values->cwiseQuotient(mass.cwiseMax(floor_));
+    for (Eigen::Index j = 0; j < values->size(); ++j) {
+      // A failed step stays kUndefined.
+      if (std::isfinite((*values)(j))) (*values)(j) = reading_.Value((*values)(j), mass(j));
+    }
   }
   bool DoHasGradient() const override { return numerator_.has_gradient(); }
   bool DoValueAndGradient(CRef action, double* value, Eigen::VectorXd* gradient) const override {
@@ -46,18 +50,12 @@ class NormalizedProjectedValue final : public ActionValue {
     if (!numerator_.ValueAndGradient(action, &n, &gn) || !density_.ValueAndGradient(action, &d, &gd)) {
       return false;
     }
-    if (d <= floor_) {
-      *value = n / floor_;
-      *gradient = gn / floor_;
-    } else {
-      *value = n / d;
-      *gradient = (gn * d - n * gd) / (d * d);
-    }
+    reading_.ValueAndGradient(n, d, gn, gd, value, gradient);
     return true;
   }
   const ActionValue& numerator_;
   const ActionValue& density_;
-  double floor_;
+  ValueReading reading_;
 };
 
 // q(a) = max_k q_k(a): the greedy over several value functions (draw_combine=max). The
@@ -109,27 +107,27 @@ void CheckStateDimension(const char* method, const RbfNetwork& value_function,
 
 GreedyController::GreedyController(std::shared_ptr<const Dynamics> projection,
                                    std::shared_ptr<const RbfNetwork> value_function,
-                                   std::string argmax, int local_neurons, double density_floor)
+                                   std::string argmax, int local_neurons, ValueReading reading)
     : AircraftController(projection ? projection->action_bounds() : Box()),
       projection_(std::move(projection)),
       value_functions_{std::move(value_function)},
-      density_floor_(density_floor),
+      reading_(reading),
       argmax_name_(std::move(argmax)),
       local_neurons_(local_neurons) {
   const RbfNetwork* first = value_functions_.front().get();
   VFA_THROW_UNLESS(projection_ != nullptr && first != nullptr,
                    "GreedyController(): null projection or value function");
-  VFA_THROW_UNLESS(density_floor_ >= 0.0 && std::isfinite(density_floor_),
-                   "GreedyController(): density_floor is " << density_floor_ << ", expected >= 0");
-  if (density_floor_ > 0.0) density_ = std::make_shared<RbfNetwork>(DensityNetwork(*first));
+  std::string error;
+  VFA_THROW_UNLESS(reading_.IsValid(&error), "GreedyController(): reading: " << error);
+  if (reading_.needs_density()) density_ = std::make_shared<RbfNetwork>(DensityNetwork(*first));
   CheckStateDimension("GreedyController()", *first, *projection_);
   argmax_ = solvers::MakeActionMaximizer(argmax_name_);
 }
 
 void GreedyController::set_terminal(TerminalTest terminal, double gamma) {
-  VFA_THROW_UNLESS(!terminal || density_floor_ == 0.0,
-                   "GreedyController::set_terminal(): not available with a density floor "
-                   "(value_average=normalized)");
+  VFA_THROW_UNLESS(!terminal || !reading_.needs_density(),
+                   "GreedyController::set_terminal(): available only for the plain sum "
+                   "(value_average=sum)");
   VFA_THROW_UNLESS(gamma > 0.0 && gamma <= 1.0,
                    "GreedyController::set_terminal(): gamma is " << gamma << ", expected in (0, 1]");
   terminal_ = std::move(terminal);
@@ -138,8 +136,8 @@ void GreedyController::set_terminal(TerminalTest terminal, double gamma) {
 
 void GreedyController::AddValueFunction(std::shared_ptr<const RbfNetwork> value_function) {
   VFA_THROW_UNLESS(value_function != nullptr, "GreedyController::AddValueFunction(): null network");
-  VFA_THROW_UNLESS(density_floor_ == 0.0, "GreedyController::AddValueFunction(): not available "
-                                          "with a density floor (value_average=normalized)");
+  VFA_THROW_UNLESS(!reading_.needs_density(), "GreedyController::AddValueFunction(): available "
+                                              "only for the plain sum (value_average=sum)");
   CheckStateDimension("GreedyController::AddValueFunction()", *value_function, *projection_);
   value_functions_.push_back(std::move(value_function));
 }
@@ -154,7 +152,7 @@ std::unique_ptr<dynamics::AircraftController> GreedyController::Clone() const {
                                                  value_functions_.front(), argmax_name_,
                                                  local_neurons_);
   copy->density_ = density_;  // shared, not rebuilt per clone
-  copy->density_floor_ = density_floor_;
+  copy->reading_ = reading_;
   copy->terminal_ = terminal_;
   copy->gamma_ = gamma_;
   copy->value_functions_ = value_functions_;
@@ -185,21 +183,21 @@ void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::Vector
     if (has_region && large(value_functions_[k])) qs.back()->set_local(&locals[k], region);
     members.push_back(qs.back().get());
   }
-  // The floored average (one value function only: AddValueFunction refuses a density floor).
+  // A reading of N and D (one value function only: AddValueFunction refuses it).
   RbfNetwork local_density(projection_->state_size());
   std::unique_ptr<ProjectedValue> mass;
-  std::unique_ptr<NormalizedProjectedValue> normalized;
+  std::unique_ptr<ReadProjectedValue> read_value;
   if (density_ != nullptr) {
     mass = std::make_unique<ProjectedValue>(*projection_, *density_, state);
     if (has_region && large(value_functions_.front())) {
       local_density = LocalRbfNetwork(*density_, region);
       mass->set_local(&local_density, region);
     }
-    normalized = std::make_unique<NormalizedProjectedValue>(*qs.front(), *mass, density_floor_);
+    read_value = std::make_unique<ReadProjectedValue>(*qs.front(), *mass, reading_);
   }
   std::unique_ptr<MaxActionValue> maximum;
   if (members.size() > 1) maximum = std::make_unique<MaxActionValue>(members);
-  const ActionValue& value = normalized ? static_cast<const ActionValue&>(*normalized)
+  const ActionValue& value = read_value ? static_cast<const ActionValue&>(*read_value)
                              : maximum  ? static_cast<const ActionValue&>(*maximum)
                                         : *qs.front();
   const ActionChoice choice = argmax_->Maximize(value, has_previous_ ? &previous_ : nullptr);
@@ -262,7 +260,7 @@ std::unique_ptr<GreedyController> MakeGreedy(const AutolandConfig& config,
   }
   auto greedy = std::make_unique<GreedyController>(std::move(forward), std::move(value_function),
                                                    config.argmax, config.local_neurons,
-                                                   config.greedy_density_floor());
+                                                   config.value_reading());
   if (config.greedy_backup == "bellman") {
     greedy->set_terminal(TaskEndings(task, ConfiguredLandingReward(config)),
                          std::pow(config.gamma, config.greedy_hold));

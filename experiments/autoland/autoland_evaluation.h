@@ -19,6 +19,7 @@
 #include "vfa/dynamics/autoland.h"
 #include "vfa/dynamics/autoland_episodes.h"
 #include "vfa/rbf_network.h"
+#include "vfa/value_reading.h"
 
 namespace vfa::experiments {
 
@@ -32,22 +33,29 @@ class GreedyController final : public dynamics::AircraftController {
   /// LocalRbfNetwork over a box around the successors of the action bounds' corners and centre
   /// (twice their spread; successors outside it use the whole network), which gives the same
   /// values to ~1e-14 and is much faster for value functions of many narrow neurons.
-  /// With `density_floor` > 0 the value is the floored average
-  /// value_function(z) / max(density_floor, D(z)), D = DensityNetwork(value_function) (the
-  /// `value_average=normalized` reading of vfa::PatternValueIteration), else value_function(z).
+  /// V is read off value_function as `reading` says (vfa::ValueReading, with D =
+  /// DensityNetwork(value_function) unless it is a plain sum), as vfa::PatternValueIteration
+  /// backed its values up.
+  /// @throws std::invalid_argument also if the reading is invalid.
   GreedyController(std::shared_ptr<const Dynamics> projection,
                    std::shared_ptr<const RbfNetwork> value_function, std::string argmax,
-                   int local_neurons = 0, double density_floor = 0.0);
+                   int local_neurons = 0, ValueReading reading = SumReading());
+  /// The plain sum V = value_function(z).
+  static ValueReading SumReading() {
+    ValueReading sum;
+    sum.kind = ValueReading::Kind::kSum;
+    return sum;
+  }
   std::string name() const override { return "greedy"; }
   /// Decides by the one-step Bellman backup (ProjectedValue::set_terminal: reward at an ending,
   /// else gamma V) instead of V(P+(z, a)); an empty `terminal` restores eq. 3.
-  /// @throws std::invalid_argument with a density floor (the floored average is not backed up
-  /// this way) or unless 0 < gamma <= 1.
+  /// @throws std::invalid_argument unless the reading is the sum (the others are not backed up
+  /// this way) and 0 < gamma <= 1.
   void set_terminal(TerminalTest terminal, double gamma);
   /// Adds a value function: q(a) is then the maximum over all of them of V_k(P+(z, a)) (or of
   /// their backups with set_terminal), and its gradient that of the largest (draw_combine=max).
   /// @throws std::invalid_argument on a null network, a dimension that is not the state's, or a
-  /// density floor (the floored average has no maximum of this kind).
+  /// reading other than the sum (draw_combine=max is defined for the sum only).
   void AddValueFunction(std::shared_ptr<const RbfNetwork> value_function);
   int num_value_functions() const { return static_cast<int>(value_functions_.size()); }
   void Reset() override;
@@ -60,8 +68,8 @@ class GreedyController final : public dynamics::AircraftController {
   std::shared_ptr<const Dynamics> projection_;  // Clone()d per controller (thread safety).
   // The constructor's first, then AddValueFunction's.
   std::vector<std::shared_ptr<const RbfNetwork>> value_functions_;
-  std::shared_ptr<const RbfNetwork> density_;  // Null unless density_floor_ > 0.
-  double density_floor_ = 0.0;
+  std::shared_ptr<const RbfNetwork> density_;  // Null for the plain sum.
+  ValueReading reading_;
   std::string argmax_name_;
   int local_neurons_ = 0;
   TerminalTest terminal_;
@@ -102,8 +110,8 @@ TerminalTest TaskEndings(const dynamics::AutolandTask& task, LandingReward landi
 TerminalTest TaskFailures(const dynamics::AutolandTask& task);
 
 /// The greedy policy of the configuration: P+ `forward` (HeldActionDynamics over it if
-/// greedy_hold > 1), V `value_function`, keys argmax, local_neurons, value_average (the density
-/// floor) and greedy_backup (bellman: TaskEndings(task) and gamma^greedy_hold; veto:
+/// greedy_hold > 1), V `value_function`, keys argmax, local_neurons, value_average (the reading)
+/// and greedy_backup (bellman: TaskEndings(task) and gamma^greedy_hold; veto:
 /// TaskFailures(task)).
 /// @throws std::invalid_argument if the configuration is invalid, and as GreedyController.
 std::unique_ptr<GreedyController> MakeGreedy(const AutolandConfig& config,

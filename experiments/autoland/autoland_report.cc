@@ -71,8 +71,27 @@ void WriteEpisodeFiles(const std::string& dir,
   }
 }
 
+namespace {
+
+// V, read as the value iteration backed it up, at (d_x, d_h) points in km (row 0, 1) with
+// (alpha, V_x, V_h) from `fixed` (paper units).
+Eigen::VectorXd ValuesAt(const RbfNetwork& value_function, const ValueReading& reading,
+                         const Eigen::MatrixXd& distances_km, const Eigen::VectorXd& fixed) {
+  Eigen::MatrixXd states(5, distances_km.cols());
+  for (Eigen::Index j = 0; j < distances_km.cols(); ++j) {
+    Eigen::VectorXd paper(5);
+    paper << distances_km(0, j), distances_km(1, j), fixed(0), fixed(1), fixed(2);
+    states.col(j) = dynamics::AircraftStateFromPaperUnits(paper);
+  }
+  Eigen::VectorXd values;
+  reading.EvaluateBatch(value_function, states, &values);
+  return values;
+}
+
+}  // namespace
+
 void WriteValueSlices(const std::string& path, const RbfNetwork& value_function,
-                      const std::vector<Eigen::VectorXd>& fixed,
+                      const ValueReading& reading, const std::vector<Eigen::VectorXd>& fixed,
                       const std::vector<std::string>& titles) {
   constexpr int kCells = 60;
   const double x0 = 0.0, x1 = 32.0, y0 = 0.0, y1 = 9.0;  // km: the start region and below.
@@ -81,13 +100,16 @@ void WriteValueSlices(const std::string& path, const RbfNetwork& value_function,
     Heatmap map;
     map.title = s < titles.size() ? titles[s] : "";
     map.values.resize(kCells, kCells);
+    Eigen::MatrixXd points(2, kCells * kCells);
     for (int i = 0; i < kCells; ++i) {    // rows: d_h
       for (int j = 0; j < kCells; ++j) {  // cols: d_x
-        Eigen::VectorXd paper(5);
-        paper << x0 + (j + 0.5) * (x1 - x0) / kCells, y0 + (i + 0.5) * (y1 - y0) / kCells,
-            fixed[s](0), fixed[s](1), fixed[s](2);
-        map.values(i, j) = value_function.Evaluate(dynamics::AircraftStateFromPaperUnits(paper));
+        points.col(i * kCells + j) << x0 + (j + 0.5) * (x1 - x0) / kCells,
+            y0 + (i + 0.5) * (y1 - y0) / kCells;
       }
+    }
+    const Eigen::VectorXd values = ValuesAt(value_function, reading, points, fixed[s]);
+    for (int i = 0; i < kCells; ++i) {
+      for (int j = 0; j < kCells; ++j) map.values(i, j) = values(i * kCells + j);
     }
     maps.push_back(std::move(map));
   }
@@ -161,6 +183,7 @@ void WriteTrajectoryPlots(const std::string& dir,
 }
 
 nlohmann::json WritePngFigures(const std::string& dir, const RbfNetwork& value_function,
+                               const ValueReading& reading,
                                const std::vector<Eigen::VectorXd>& fixed,
                                const std::vector<std::string>& titles, bool have_trace) {
   nlohmann::json written = nlohmann::json::array();
@@ -171,13 +194,18 @@ nlohmann::json WritePngFigures(const std::string& dir, const RbfNetwork& value_f
   std::ostringstream data;
   data.precision(6);
   for (std::size_t s = 0; s < fixed.size(); ++s) {
+    Eigen::MatrixXd points(2, (kCells + 1) * (kCells + 1));
     for (int j = 0; j <= kCells; ++j) {
       for (int i = 0; i <= kCells; ++i) {
-        Eigen::VectorXd paper(5);
-        paper << x0 + j * (x1 - x0) / kCells, y0 + i * (y1 - y0) / kCells, fixed[s](0),
-            fixed[s](1), fixed[s](2);
-        data << paper(0) << ' ' << paper(1) << ' '
-             << value_function.Evaluate(dynamics::AircraftStateFromPaperUnits(paper)) << '\n';
+        points.col(j * (kCells + 1) + i) << x0 + j * (x1 - x0) / kCells,
+            y0 + i * (y1 - y0) / kCells;
+      }
+    }
+    const Eigen::VectorXd values = ValuesAt(value_function, reading, points, fixed[s]);
+    for (int j = 0; j <= kCells; ++j) {
+      for (int i = 0; i <= kCells; ++i) {
+        const Eigen::Index at = j * (kCells + 1) + i;
+        data << points(0, at) << ' ' << points(1, at) << ' ' << values(at) << '\n';
       }
       data << '\n';
     }

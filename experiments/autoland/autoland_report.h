@@ -11,6 +11,7 @@
 #include "vfa/backward_exploration.h"
 #include "vfa/dynamics/autoland_episodes.h"
 #include "vfa/rbf_network.h"
+#include "vfa/value_reading.h"
 
 namespace vfa::experiments {
 
@@ -33,9 +34,10 @@ void WriteEpisodeFiles(const std::string& dir,
                        int traces);
 
 /// value_slices.svg: V over (d_x, d_h) with (alpha, V_x, V_h) fixed at each row of `fixed`
-/// (paper units), like the paper's figure 5. `titles` name the slices.
+/// (paper units), like the paper's figure 5, V read off `value_function` by `reading`. `titles`
+/// name the slices.
 void WriteValueSlices(const std::string& path, const RbfNetwork& value_function,
-                      const std::vector<Eigen::VectorXd>& fixed,
+                      const ValueReading& reading, const std::vector<Eigen::VectorXd>& fixed,
                       const std::vector<std::string>& titles);
 
 /// trajectories.svg (d_h over d_x) and landing_states.svg / landing_actions.svg (the first
@@ -50,6 +52,7 @@ void WriteTrajectoryPlots(const std::string& dir,
 /// episode's state and actions over time, from episode_0.csv). Returns the PNGs written, or the
 /// reason they were not (gnuplot missing or failing) in "error"; never throws for gnuplot.
 nlohmann::json WritePngFigures(const std::string& dir, const RbfNetwork& value_function,
+                               const ValueReading& reading,
                                const std::vector<Eigen::VectorXd>& fixed,
                                const std::vector<std::string>& titles, bool have_trace);
 

@@ -187,8 +187,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     vi.threads = config.threads;
     vi.cutoff_sigmas = config.value_iteration_cutoff;
     vi.clip_sigmas = config.value_iteration_clip;
-    vi.normalized = config.value_average == "normalized";
-    vi.density_floor = config.value_floor;
+    vi.reading = config.value_reading();
     const Eigen::MatrixXd actions =
         GridActions(forward->action_bounds(), config.value_iteration_actions);
     const TerminalTest terminal = TaskEndings(task, ConfiguredLandingReward(config));
@@ -212,6 +211,9 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     // With w_i = y_i / D_i a crowd of patterns with equal labels sums to about that label
     // instead of growing with their number.
     network.set_weights(targets.cwiseQuotient(NeuronDensity(network, points)));
+  } else if (config.epochs == 0 && config.value_reading().needs_density()) {
+    // The labels as they are, in the weights of the reading.
+    network.set_weights(config.value_reading().Weights(targets, NeuronDensity(network, points)));
   }
   if (config.epochs == 0) {
     // No training: the neurons on the patterns are the value function (theta_i = 0, w_i = the
@@ -221,11 +223,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
       AddEdgeCorrection(config, task, points, levels, &network, &edge_info);
     }
     Eigen::VectorXd values;
-    network.EvaluateBatch(points, &values);
-    if (config.greedy_density_floor() > 0.0) {
-      values = values.cwiseQuotient(
-          NeuronDensity(network, points).cwiseMax(config.greedy_density_floor()));
-    }
+    config.value_reading().EvaluateBatch(network, points, &values);
     const double rmse = std::sqrt((values - targets).squaredNorm() / std::max(1, count));
     std::fprintf(stderr, "[3/5] value function: %d neurons on %d patterns, no training, RMSE %g\n",
                  network.num_neurons(), count, rmse);
@@ -235,6 +233,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
              {"initial_neurons", network.num_neurons()}, {"neurons", network.num_neurons()},
              {"initial_rmse", rmse}, {"final_rmse", rmse}, {"epochs", 0},
              {"value_weights", config.value_weights},
+             {"value_average", config.value_average},
              {"report", "neurons on patterns, no training"}};
     if (!iteration_info.is_null()) (*info)["value_iteration"] = iteration_info;
     if (!edge_info.is_null()) (*info)["edge_correction"] = edge_info;

@@ -62,8 +62,9 @@ bool PatternValueIteration::Options::IsValid(std::string* error) const {
     out << "threads is " << threads << ", expected >= 0";
   } else if (!(clip_sigmas >= 0.0 && std::isfinite(clip_sigmas))) {
     out << "clip_sigmas is " << clip_sigmas << ", expected >= 0";
-  } else if (!(density_floor > 0.0 && std::isfinite(density_floor))) {
-    out << "density_floor is " << density_floor << ", expected > 0";
+  } else {
+    std::string reason;
+    if (!reading.IsValid(&reason)) out << "reading: " << reason;
   }
   if (error != nullptr) *error = out.str();
   return out.tellp() == 0;
@@ -259,13 +260,14 @@ PatternValueIteration::Summary PatternValueIteration::Run(
   for (const auto& list : candidates) total_candidates += list.size();
   summary.mean_candidates = static_cast<double>(total_candidates) / n;
 
-  const bool normalized = options_.normalized;
-  // Only the density-weighted sum needs D at the patterns (one O(n^2) pass).
+  const ValueReading& reading = options_.reading;
+  const bool normalized = reading.kind == ValueReading::Kind::kNormalized;
+  // Only the sum and the geometric reading need D at the patterns (one O(n^2) pass).
   const Eigen::VectorXd density =
       normalized ? Eigen::VectorXd::Ones(n) : NeuronDensity(*network, states);
   Eigen::VectorXd& v = *values;
   v = v.cwiseMax(0.0).cwiseMin(1.0);
-  Eigen::VectorXd weight = v.cwiseQuotient(density);
+  Eigen::VectorXd weight = reading.Weights(v, density);
   // Patterns grouped by level, lowest first (ties in index order).
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -278,10 +280,9 @@ PatternValueIteration::Summary PatternValueIteration::Run(
   struct Workspace {
     // Column-major, `total` rows: c has d columns, p s_size; std::vector keeps its capacity.
     std::vector<double> c, p, w, unit, value;
-    Eigen::RowVectorXd q, mass;
+    Eigen::RowVectorXd q, mass, top;  // top: the clip's largest nearby value
     double inside = 0.0;  // neurons in the successors' backups, summed
   };
-  const double floor = options_.density_floor;
   const bool clip = !normalized && options_.clip_sigmas > 0.0;
   const double clip_gaussian = clip ? std::exp(-0.5 * options_.clip_sigmas * options_.clip_sigmas)
                                     : std::numeric_limits<double>::infinity();
@@ -293,6 +294,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
     const int count = static_cast<int>(list.size());
     ws->q.setZero(m);
     ws->mass.setZero(m);
+    ws->top.setZero(m);
     if (count == 0) return;
     const int total = (count + kPacket - 1) / kPacket * kPacket;
     ws->c.assign(static_cast<std::size_t>(total) * d, 0.0);
@@ -306,7 +308,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
       for (int k = 0; k < s_size; ++k) {
         ws->p[static_cast<std::size_t>(k) * total + l] = precisions(k, i);
       }
-      ws->w[l] = normalized ? v(i) : weight(i);
+      ws->w[l] = weight(i);
       ws->unit[l] = 1.0;
       ws->value[l] = v(i);
     }
@@ -327,7 +329,8 @@ PatternValueIteration::Summary PatternValueIteration::Run(
                                  ws->value.data(), total, begin, end - begin, d, s_size != 1, u,
                                  half_cut2, clip_gaussian, &ws->q(a), &ws->mass(a), &inside,
                                  &top);
-      if (clip) ws->q(a) = std::min(ws->q(a), top);
+      ws->top(a) = top;
+      if (clip && reading.kind == ValueReading::Kind::kSum) ws->q(a) = std::min(ws->q(a), top);
       ws->inside += inside;
     }
   };
@@ -351,10 +354,14 @@ PatternValueIteration::Summary PatternValueIteration::Run(
           double best = 0.0;
           for (int a = 0; a < m; ++a) {
             const Eigen::Index c = static_cast<Eigen::Index>(j) * m + a;
-            const double norm = normalized ? std::max(floor, w.mass(a)) : 1.0;
+            // The clip bounds N for the sum (there N is V), V for the geometric reading.
+            double read = reading.Value(w.q(a), w.mass(a));
+            if (clip && reading.kind == ValueReading::Kind::kGeometric) {
+              read = std::min(read, w.top(a));
+            }
             const double q = failed[c]                 ? 0.0
                              : !std::isnan(reward(c)) ? reward(c)
-                                                      : options_.gamma * w.q(a) / norm;
+                                                      : options_.gamma * read;
             best = std::max(best, q);
           }
           backed[j] = std::min(best, 1.0);
@@ -364,7 +371,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
       for (int k = start; k < stop; ++k) {
         const int j = order[k];
         v(j) = backed[j];
-        weight(j) = v(j) / density(j);
+        weight(j) = reading.Weight(v(j), density(j));
       }
       for (double c : thread_change) max_change = std::max(max_change, c);
       start = stop;
@@ -384,7 +391,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
     }
   }
   summary.mean_value_after = v.mean();
-  network->set_weights(normalized ? v : weight);
+  network->set_weights(weight);
   return summary;
 }
 

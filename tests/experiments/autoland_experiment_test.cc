@@ -384,6 +384,23 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("greedy_backup=bellman needs value_average=sum"), std::string::npos) << error;
   EXPECT_THROW(RunAutoland(c, AutolandTestDir("bad"), ""), std::invalid_argument);
+  c = SmallConfig();
+  c.value_average = "geometric";
+  c.epochs = 10;  // a trained network is read as a sum
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("value_average=geometric needs epochs=0"), std::string::npos) << error;
+  c.epochs = 0;
+  c.value_density_exponent = -0.5;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("value_density_exponent is -0.5"), std::string::npos) << error;
+  c.value_density_exponent = 0.5;
+  c.value_log_floor = 1.0;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("value_log_floor 1"), std::string::npos) << error;
+  c.value_log_floor = 1e-6;
+  c.value_average = "mean";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("value_average is 'mean'"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/dynamics/autoland.h"
 #include "vfa/held_action_dynamics.h"
+#include "vfa/pattern_value_iteration.h"
 #include "vfa/rbf_network.h"
 
 namespace vfa::experiments {
@@ -60,7 +61,7 @@ TEST(AutolandGreedyTest, TheTerminalTestDecidesInEveryCloneAndIsRefusedWithADens
   greedy.set_terminal(nullptr, 1.0);
   greedy.Clone()->Act(start, &rng, &action);
   EXPECT_EQ(calls->load(), 36);
-  GreedyController floored(model, OneNeuronValue(start), "grid-40", 0, 1.0);
+  GreedyController floored(model, OneNeuronValue(start), "grid-40", 0, ValueReading());
   EXPECT_THAT([&] { floored.set_terminal([](CRef, double*) { return false; }, 0.9); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("GreedyController::set_terminal()")));
 }
@@ -143,9 +144,61 @@ TEST(AutolandGreedyTest, SeveralValueFunctionsDecideByTheirMaximumAlsoInClones) 
               ThrowsMessage<std::invalid_argument>(HasSubstr("AddValueFunction(): null")));
   EXPECT_THAT([&] { greedy.AddValueFunction(std::make_shared<RbfNetwork>(4)); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("has dimension 4")));
-  GreedyController floored(model, OneNeuronValue(task.SampleStart(&rng)), "grid-40", 0, 1.0);
+  GreedyController floored(model, OneNeuronValue(task.SampleStart(&rng)), "grid-40", 0,
+                           ValueReading());
   EXPECT_THAT([&] { floored.AddValueFunction(OneNeuronValue(task.SampleStart(&rng))); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("density floor")));
+              ThrowsMessage<std::invalid_argument>(HasSubstr("only for the plain sum")));
+}
+
+// With a reading other than the sum, each decision is the grid candidate of the largest
+// reading.Value(N(P+(z, a)), D(P+(z, a))), computed here from the network and its density
+// network; the geometric reading and the plain sum choose differently somewhere.
+TEST(AutolandGreedyTest, TheGreedyReadsVAsTheReadingSaysAlsoInClones) {
+  const dynamics::AutolandTask task;
+  std::mt19937_64 rng(8);
+  std::shared_ptr<const Dynamics> model(dynamics::MakeAircraftDynamics("euler"));
+  const Box start = task.options().start_region;
+  const Eigen::VectorXd width = start.upper - start.lower;
+  auto v = std::make_shared<RbfNetwork>(5);
+  v->set_input_scaling(Box(start.lower - width, start.upper + width));
+  for (int i = 0; i < 6; ++i) {
+    v->AddNeuron(v->ToFeatureSpace(task.SampleStart(&rng)), Eigen::VectorXd::Constant(1, 0.25),
+                 std::log(0.3 + 0.1 * i), 0.0);
+  }
+  ValueReading geometric;
+  geometric.kind = ValueReading::Kind::kGeometric;
+  geometric.density_exponent = 0.5;
+  const RbfNetwork density = DensityNetwork(*v);
+  const Eigen::MatrixXd grid = GridActions(model->action_bounds(), 40);
+  GreedyController greedy(model, v, "grid-40", 0, geometric), sum(model, v, "grid-40");
+  int differ = 0;
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd z = task.SampleStart(&rng);
+    double best = -1.0;
+    Eigen::VectorXd expected;
+    for (int a = 0; a < grid.cols(); ++a) {
+      Eigen::VectorXd next;
+      model->Step(z, grid.col(a), &next);
+      const double d = density.Evaluate(next);
+      const double value = std::exp(v->Evaluate(next) / d) * std::sqrt(d);
+      if (value > best) {
+        best = value;
+        expected = grid.col(a);
+      }
+    }
+    Eigen::VectorXd action, plain;
+    greedy.Clone()->Act(z, &rng, &action);  // a fresh clone: no previous action
+    EXPECT_LT((action - expected).norm(), 1e-12) << "start " << k;
+    sum.Clone()->Act(z, &rng, &plain);
+    differ += (plain - action).norm() > 1e-12;
+  }
+  EXPECT_GT(differ, 0);
+  EXPECT_THAT([&] { greedy.set_terminal([](CRef, double*) { return false; }, 0.9); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("only for the plain sum")));
+  ValueReading bad = geometric;
+  bad.density_exponent = -1.0;
+  EXPECT_THAT([&] { GreedyController(model, v, "grid-40", 0, bad); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("density_exponent")));
 }
 
 // A touchdown state (d_h < 0) in SI units from paper units: km, deg, km/h.

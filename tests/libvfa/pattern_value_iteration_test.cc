@@ -63,7 +63,7 @@ TEST(PatternValueIterationTest, SeparatedPatternsGetGammaToTheStepsToGo) {
   // Neurons 0.111 apart with width 0.01: each pattern sees only itself, so V(k) = gamma^(k-1).
   Problem p = MakeLine(0.01);
   PatternValueIteration::Options options;
-  options.normalized = false;
+  options.reading.kind = ValueReading::Kind::kSum;
   options.gamma = 0.9;
   options.max_sweeps = 20;
   options.tolerance = 1e-12;
@@ -125,7 +125,8 @@ TEST(PatternValueIterationTest, OverlappingNeuronsDiagonalEqualsIsotropicAndThre
     double best = 0.0;
     for (double a : {-1.0, 0.0, 1.0}) {
       const Eigen::VectorXd x = Eigen::VectorXd::Constant(1, j + 1.0 + a);
-      const double v = iso.network.Evaluate(x) / std::max(options.density_floor, density.Evaluate(x));
+      const double v =
+          iso.network.Evaluate(x) / std::max(options.reading.density_floor, density.Evaluate(x));
       best = std::max(best, x(0) > 10.5 ? 0.0 : 0.95 * v);
     }
     EXPECT_NEAR(iso_values(j), std::min(best, 1.0), 1e-9) << "x = " << j + 1;
@@ -176,62 +177,142 @@ double ReferenceBackup(const Dynamics& model, const RbfNetwork& network,
   return best;
 }
 
-// Ellipsoidal neurons with a width per neuron and dimension (the diagonal kernel): one Jacobi
-// sweep (every pattern on one level) with the clipped
-// density-weighted sum equals the backup computed here from the network itself.
-TEST(PatternValueIterationTest, DiagonalWidthsPerNeuronGiveTheBackupOfTheNetwork) {
-  const int n = 12;
-  Eigen::MatrixXd states(2, n);
-  Eigen::VectorXd start(n);
-  for (int j = 0; j < n; ++j) {
-    states.col(j) << 1.0 + j, 0.3 * (j % 3);
-    start(j) = 0.1 * (j % 7);
-  }
-  RbfNetwork network(2, RbfNetwork::Shape::kDiagonal);
-  network.set_input_scaling(Box(Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(12.0, 0.6)));
-  for (int j = 0; j < n; ++j) {
-    network.AddNeuron(network.ToFeatureSpace(states.col(j)),
-                      Eigen::Vector2d(0.05 + 0.02 * (j % 4), 0.2 + 0.15 * (j % 3)), 0.0, 0.0);
-  }
-  Eigen::MatrixXd actions(1, 3);
-  actions << -1.0, 0.0, 1.0;
-  auto ending = [](CRef z, double* reward) {
+// Twelve ellipsoidal neurons with a width per neuron and dimension (the diagonal kernel) on
+// states in the plane, their start values, and the goal x <= 0.5 worth 1.
+struct EllipsoidCloud {
+  static constexpr int n = 12;
+  Eigen::MatrixXd states{2, n};
+  Eigen::VectorXd start{n};
+  RbfNetwork network{2, RbfNetwork::Shape::kDiagonal};
+  Eigen::MatrixXd actions{1, 3};
+  TerminalTest ending = [](CRef z, double* reward) {
     if (z(0) > 0.5) return false;
     *reward = 1.0;
     return true;
   };
-  PatternValueIteration::Options options;
-  options.normalized = false;
-  options.clip_sigmas = 2.0;
-  options.gamma = 0.9;
-  options.max_sweeps = 1;
-  options.cutoff_sigmas = 12.0;  // no truncation
-  Eigen::VectorXd values = start;
-  RbfNetwork backed_up = network;
-  PatternValueIteration(options).Run(Plane(), actions, ending, states, std::vector<int>(n, 0),
-                                     &values, &backed_up);
+  EllipsoidCloud() {
+    for (int j = 0; j < n; ++j) {
+      states.col(j) << 1.0 + j, 0.3 * (j % 3);
+      start(j) = 0.1 * (j % 7);
+    }
+    network.set_input_scaling(Box(Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(12.0, 0.6)));
+    for (int j = 0; j < n; ++j) {
+      network.AddNeuron(network.ToFeatureSpace(states.col(j)),
+                        Eigen::Vector2d(0.05 + 0.02 * (j % 4), 0.2 + 0.15 * (j % 3)), 0.0, 0.0);
+    }
+    actions << -1.0, 0.0, 1.0;
+  }
+  // The largest start value among the neurons whose Gaussian at u is >= exp(-2) (clip 2).
+  double Top(const Eigen::VectorXd& u) const {
+    double top = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double e = ((u - network.center(i)).array() / network.sigma(i).array()).square().sum();
+      if (std::exp(-0.5 * e) >= std::exp(-2.0)) top = std::max(top, start(i));
+    }
+    return top;
+  }
+  // One Jacobi sweep (every pattern on one level) with clip 2 and no truncation.
+  Eigen::VectorXd Sweep(const ValueReading& reading, RbfNetwork* backed_up) const {
+    PatternValueIteration::Options options;
+    options.reading = reading;
+    options.clip_sigmas = 2.0;
+    options.gamma = 0.9;
+    options.max_sweeps = 1;
+    options.cutoff_sigmas = 12.0;
+    Eigen::VectorXd values = start;
+    *backed_up = network;
+    PatternValueIteration(options).Run(Plane(), actions, ending, states, std::vector<int>(n, 0),
+                                       &values, backed_up);
+    return values;
+  }
+};
+
+// One Jacobi sweep with the clipped density-weighted sum equals the backup computed here from
+// the network itself.
+TEST(PatternValueIterationTest, DiagonalWidthsPerNeuronGiveTheBackupOfTheNetwork) {
+  const EllipsoidCloud cloud;
+  const int n = cloud.n;
+  ValueReading sum;
+  sum.kind = ValueReading::Kind::kSum;
+  RbfNetwork backed_up(2);
+  const Eigen::VectorXd values = cloud.Sweep(sum, &backed_up);
   // The reference: w = V / D on the start values, read at each successor, clipped at the best
   // start value among the neurons whose Gaussian there is >= exp(-2).
-  const Eigen::VectorXd density = NeuronDensity(network, states);
-  RbfNetwork weighted = network;
-  weighted.set_weights(start.cwiseQuotient(density));
+  const Eigen::VectorXd density = NeuronDensity(cloud.network, cloud.states);
+  RbfNetwork weighted = cloud.network;
+  weighted.set_weights(cloud.start.cwiseQuotient(density));
   for (int j = 0; j < n; ++j) {
     const double best = ReferenceBackup(
-        Plane(), network, actions, ending, states.col(j),
+        Plane(), cloud.network, cloud.actions, cloud.ending, cloud.states.col(j),
         [&](const Eigen::VectorXd& next, const Eigen::VectorXd& u) {
-          double top = 0.0;
-          for (int i = 0; i < n; ++i) {
-            const double e =
-                ((u - network.center(i)).array() / network.sigma(i).array()).square().sum();
-            if (std::exp(-0.5 * e) >= std::exp(-2.0)) top = std::max(top, start(i));
-          }
-          return 0.9 * std::min(weighted.Evaluate(next), top);
+          return 0.9 * std::min(weighted.Evaluate(next), cloud.Top(u));
         });
     EXPECT_NEAR(values(j), std::min(best, 1.0), 1e-12) << "pattern " << j;
   }
   EXPECT_NEAR(values(0), 1.0, 1e-12);  // x = 1 steps onto the goal
   // The weights written back are the backed-up values over the density.
   for (int j = 0; j < n; ++j) EXPECT_NEAR(backed_up.weight(j), values(j) / density(j), 1e-12);
+}
+
+// The geometric reading: w_i = ln max(V_i, floor) - beta ln D_i, and a successor is worth
+// exp(N / D) D^beta (clipped like the sum), with N and D summed here neuron by neuron. Start
+// values of 0 (every seventh pattern) meet the log floor.
+TEST(PatternValueIterationTest, GeometricReadingGivesTheBackupOfItsFormula) {
+  const EllipsoidCloud cloud;
+  const int n = cloud.n;
+  ValueReading geometric;
+  geometric.kind = ValueReading::Kind::kGeometric;
+  geometric.density_exponent = 0.4;
+  geometric.log_floor = 1e-3;
+  RbfNetwork backed_up(2);
+  const Eigen::VectorXd values = cloud.Sweep(geometric, &backed_up);
+  const Eigen::VectorXd density = NeuronDensity(cloud.network, cloud.states);
+  Eigen::VectorXd w(n);
+  for (int i = 0; i < n; ++i) {
+    w(i) = std::log(std::max(cloud.start(i), 1e-3)) - 0.4 * std::log(density(i));
+  }
+  for (int j = 0; j < n; ++j) {
+    const double best = ReferenceBackup(
+        Plane(), cloud.network, cloud.actions, cloud.ending, cloud.states.col(j),
+        [&](const Eigen::VectorXd& /*next*/, const Eigen::VectorXd& u) {
+          double numerator = 0.0, mass = 0.0;
+          for (int i = 0; i < n; ++i) {
+            const double e =
+                ((u - cloud.network.center(i)).array() / cloud.network.sigma(i).array())
+                    .square()
+                    .sum();
+            numerator += w(i) * std::exp(-0.5 * e);
+            mass += std::exp(-0.5 * e);
+          }
+          const double v = std::exp(numerator / mass) * std::pow(mass, 0.4);
+          return 0.9 * std::min(v, cloud.Top(u));
+        });
+    EXPECT_NEAR(values(j), std::min(best, 1.0), 1e-12) << "pattern " << j;
+  }
+  EXPECT_NEAR(values(0), 1.0, 1e-12);
+  for (int j = 0; j < n; ++j) {
+    EXPECT_NEAR(backed_up.weight(j),
+                std::log(std::max(values(j), 1e-3)) - 0.4 * std::log(density(j)), 1e-12);
+  }
+}
+
+// Separated neurons (each pattern sees only itself): the geometric reading backs up gamma^k
+// exactly, as the sum does, and its weights are k ln gamma.
+TEST(PatternValueIterationTest, GeometricReadingOfSeparatedPatternsIsGammaToTheSteps) {
+  Problem p = MakeLine(0.01);
+  for (int j = 0; j < 10; ++j) p.levels[j] = j;
+  PatternValueIteration::Options options;
+  options.reading.kind = ValueReading::Kind::kGeometric;
+  options.reading.density_exponent = 0.5;
+  options.gamma = 0.9;
+  options.max_sweeps = 1;
+  Eigen::VectorXd values = Eigen::VectorXd::Zero(10);
+  PatternValueIteration(options).Run(Line(), p.actions, LineEnding, p.states, p.levels, &values,
+                                     &p.network);
+  for (int j = 0; j < 10; ++j) {
+    EXPECT_NEAR(values(j), std::pow(0.9, j), 1e-12) << "x = " << j + 1;
+    EXPECT_NEAR(p.network.weight(j), j * std::log(0.9), 1e-9);
+  }
 }
 
 // The cutoff is per successor: a neuron enters a successor's backup only if it lies within
@@ -264,7 +345,7 @@ TEST(PatternValueIterationTest, EachSuccessorSumsTheNeuronsWithinItsOwnCutoff) {
       network.AddNeuron(network.ToFeatureSpace(states.col(j)), sigma, 0.0, 0.0);
     }
     PatternValueIteration::Options options;
-    options.normalized = false;
+    options.reading.kind = ValueReading::Kind::kSum;
     options.gamma = 0.9;
     options.max_sweeps = 1;
     options.cutoff_sigmas = 1.5;
@@ -305,7 +386,7 @@ TEST(PatternValueIterationTest, ClippingStopsTheDensityWeightedSumFromInflating)
   // what any successor can deliver (gamma times the goal's reward); clipped to the best value
   // within 2 widths, no non-ending pattern exceeds gamma.
   PatternValueIteration::Options options;
-  options.normalized = false;
+  options.reading.kind = ValueReading::Kind::kSum;
   options.gamma = 0.95;
   options.max_sweeps = 60;
   Problem plain = MakeLine(0.15), clipped = MakeLine(0.15);
@@ -338,7 +419,7 @@ class LineWithAWall final : public Dynamics {
 TEST(PatternValueIterationTest, FailedStepsAreWorthNothingAndCounted) {
   Problem p = MakeLine(0.01);
   PatternValueIteration::Options options;
-  options.normalized = false;
+  options.reading.kind = ValueReading::Kind::kSum;
   options.gamma = 0.9;
   options.max_sweeps = 20;
   Eigen::VectorXd values = Eigen::VectorXd::Zero(10);

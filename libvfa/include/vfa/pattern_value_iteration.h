@@ -16,6 +16,7 @@
 #include "vfa/dynamics.h"
 #include "vfa/rbf_network.h"
 #include "vfa/types.h"
+#include "vfa/value_reading.h"
 
 namespace vfa {
 
@@ -31,9 +32,10 @@ RbfNetwork DensityNetwork(const RbfNetwork& network);
 ///   V_j <- max_a  { r(z')              if z' = P+(z_j, a) ends the episode (`terminal`),
 ///                   gamma * V(z')      otherwise },
 /// over a fixed action set (the greedy policy's candidates), where V(z) is read off the pattern
-/// values V_i as Options::normalized says: either the floored average over the neurons'
-/// Gaussians (default), or the sum with w_i = V_i / D_i (NeuronDensity at the neuron's own
-/// state). Either way V at a pattern is about its value however many patterns surround it, and
+/// values V_i as Options::reading says: the floored average over the neurons' Gaussians
+/// (default), the sum with w_i = V_i / D_i (NeuronDensity at the neuron's own state), or the
+/// geometric mean times the relative density. Each way V at a pattern is about its value
+/// however many patterns surround it, and
 /// V falls to 0 away from every pattern (unknown states are worth nothing). Values are clamped
 /// to [0, 1]. A pattern that is an ending itself (`terminal` of its
 /// own state) keeps the ending's reward.
@@ -58,22 +60,23 @@ class PatternValueIteration {
     /// of its backup (their terms are below exp(-cutoff^2 / 2) of their weight: 3.7e-6 at 5).
     double cutoff_sigmas = 5.0;
     int threads = 1;            ///< 0 = hardware concurrency.
-    /// How V is read off the pattern values V_i. false: V(z) = sum_i (V_i / D_i) g_i(z), the
-    /// density-weighted sum (not an averager: where neurons overlap unevenly its gain exceeds 1,
-    /// gamma < 1 no longer contracts and the values inflate sweep after sweep). true (default):
-    /// V(z) = sum_i V_i g_i(z) / max(density_floor, sum_i g_i(z)): the average of the pattern
-    /// values where neurons crowd (D >= density_floor), the plain Gaussian sum, decaying to 0,
-    /// where they are sparse. Its weights sum to at most 1, so each sweep is a
-    /// gamma-contraction, and, unlike an average with a prior, it loses nothing along a dense
-    /// tube of patterns (a factor D / (D + c) per step would compound over 200 steps).
-    bool normalized = true;
-    double density_floor = 1.0;  ///< Where the average starts (1: a lone neuron's centre).
-    /// Density-weighted sum only: a successor is worth at most the largest value of the
-    /// patterns within clip_sigmas widths of it (0 = no clip). Stops the sum's inflation where
-    /// neurons overlap unevenly: no backup exceeds gamma times a value that exists nearby.
+    /// How V is read off the pattern values V_i (vfa::ValueReading). kSum: V(z) = sum_i (V_i /
+    /// D_i) g_i(z), the density-weighted sum (not an averager: where neurons overlap unevenly
+    /// its gain exceeds 1, gamma < 1 no longer contracts and the values inflate sweep after
+    /// sweep). kNormalized (default): V(z) = sum_i V_i g_i(z) / max(density_floor, sum_i
+    /// g_i(z)): the average of the pattern values where neurons crowd (D >= density_floor), the
+    /// plain Gaussian sum, decaying to 0, where they are sparse. Its weights sum to at most 1,
+    /// so each sweep is a gamma-contraction, and, unlike an average with a prior, it loses
+    /// nothing along a dense tube of patterns (a factor D / (D + c) per step would compound over
+    /// 200 steps). kGeometric: the geometric mean of the values times the relative density to a
+    /// power; like the sum it can exceed the values nearby where D does.
+    ValueReading reading;
+    /// kSum and kGeometric: a successor is worth at most the largest value of the patterns
+    /// within clip_sigmas widths of it (0 = no clip). Stops the inflation where neurons overlap
+    /// unevenly: no backup exceeds gamma times a value that exists nearby.
     double clip_sigmas = 0.0;
     /// False (with the reason in *error, if non-null) unless gamma in (0, 1], max_sweeps >= 1,
-    /// tolerance >= 0, cutoff_sigmas > 0, threads >= 0 and density_floor > 0.
+    /// tolerance >= 0, cutoff_sigmas > 0, threads >= 0 and the reading is valid.
     bool IsValid(std::string* error) const;
   };
 
@@ -106,9 +109,9 @@ class PatternValueIteration {
 
   /// Backs up `values` (size n, one per column of `states`, the start values) with the model
   /// `forward` (P+, Clone()d per thread) over `actions` (action dim x m, inside its bounds), and
-  /// writes the weights into `network` (w_i = V_i if normalized: then V(z) is network(z) /
-  /// max(density_floor, DensityNetwork(network)(z)); else w_i = V_i / D_i and V is the network
-  /// itself), whose neuron i must sit on states.col(i)
+  /// writes the weights of the reading into `network` (ValueReading::Weights; V(z) is then
+  /// reading.Value(network(z), DensityNetwork(network)(z))), whose neuron i must sit on
+  /// states.col(i)
   /// (n neurons, no thresholds: e.g. PlaceNeuronsOnPatterns with every pattern). `terminal` is
   /// called from several threads.
   /// @throws std::invalid_argument on size mismatches, null pointers, non-finite input, a

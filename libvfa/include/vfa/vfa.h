@@ -16,6 +16,7 @@
 #include "vfa/mlp_fit_objective.h"
 #include "vfa/parallel_for.h"
 #include "vfa/pattern_value_iteration.h"
+#include "vfa/value_reading.h"
 #include "vfa/projection_network.h"
 #include "vfa/projected_value.h"
 #include "vfa/q_learning.h"
