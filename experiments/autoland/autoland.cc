@@ -402,11 +402,10 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
               (Eigen::VectorXd(3) << 0.0, 600.0, -50.0).finished()};
     titles = {slice_title("slice", slices[0]), slice_title("slice", slices[1])};
   }
-  WriteValueSlices(out_dir + "/value_slices.svg", *value_functions.front(), config.value_reading(),
-                   slices, titles);
+  const ValueReading reading = config.value_reading();
+  WriteValueSlices(out_dir + "/value_slices.svg", *value_functions.front(), reading, slices, titles);
   WriteTrajectoryPlots(out_dir, episodes, patterns.size() > 0 ? &patterns : nullptr);
-  results["figures"] = WritePngFigures(out_dir, *value_functions.front(), config.value_reading(),
-                                       slices, titles,
+  results["figures"] = WritePngFigures(out_dir, *value_functions.front(), reading, slices, titles,
                                        config.traces > 0 && !episodes.empty());
   seconds["total"] = Seconds(begin);
   results["seconds"] = seconds;

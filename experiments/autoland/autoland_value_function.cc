@@ -167,6 +167,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     levels[j] = all.steps(index[j]);
   }
   // The untrained network is diagonal when a width follows the height profile (a floor < 1).
+  const ValueReading reading = config.value_reading();
   const auto floors = HeightProfileFloors(config);
   const bool height_widths =
       config.epochs == 0 &&
@@ -187,7 +188,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     vi.threads = config.threads;
     vi.cutoff_sigmas = config.value_iteration_cutoff;
     vi.clip_sigmas = config.value_iteration_clip;
-    vi.reading = config.value_reading();
+    vi.reading = reading;
     const Eigen::MatrixXd actions =
         GridActions(forward->action_bounds(), config.value_iteration_actions);
     const TerminalTest terminal = TaskEndings(task, ConfiguredLandingReward(config));
@@ -211,9 +212,9 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     // With w_i = y_i / D_i a crowd of patterns with equal labels sums to about that label
     // instead of growing with their number.
     network.set_weights(targets.cwiseQuotient(NeuronDensity(network, points)));
-  } else if (config.epochs == 0 && config.value_reading().needs_density()) {
+  } else if (config.epochs == 0 && reading.needs_density()) {
     // The labels as they are, in the weights of the reading.
-    network.set_weights(config.value_reading().Weights(targets, NeuronDensity(network, points)));
+    network.set_weights(reading.Weights(targets, NeuronDensity(network, points)));
   }
   if (config.epochs == 0) {
     // No training: the neurons on the patterns are the value function (theta_i = 0, w_i = the
@@ -223,7 +224,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
       AddEdgeCorrection(config, task, points, levels, &network, &edge_info);
     }
     Eigen::VectorXd values;
-    config.value_reading().EvaluateBatch(network, points, &values);
+    reading.EvaluateBatch(network, points, &values);
     const double rmse = std::sqrt((values - targets).squaredNorm() / std::max(1, count));
     std::fprintf(stderr, "[3/5] value function: %d neurons on %d patterns, no training, RMSE %g\n",
                  network.num_neurons(), count, rmse);

@@ -330,7 +330,6 @@ PatternValueIteration::Summary PatternValueIteration::Run(
                                  half_cut2, clip_gaussian, &ws->q(a), &ws->mass(a), &inside,
                                  &top);
       ws->top(a) = top;
-      if (clip && reading.kind == ValueReading::Kind::kSum) ws->q(a) = std::min(ws->q(a), top);
       ws->inside += inside;
     }
   };
@@ -354,11 +353,8 @@ PatternValueIteration::Summary PatternValueIteration::Run(
           double best = 0.0;
           for (int a = 0; a < m; ++a) {
             const Eigen::Index c = static_cast<Eigen::Index>(j) * m + a;
-            // The clip bounds N for the sum (there N is V), V for the geometric reading.
             double read = reading.Value(w.q(a), w.mass(a));
-            if (clip && reading.kind == ValueReading::Kind::kGeometric) {
-              read = std::min(read, w.top(a));
-            }
+            if (clip) read = std::min(read, w.top(a));
             const double q = failed[c]                 ? 0.0
                              : !std::isnan(reward(c)) ? reward(c)
                                                       : options_.gamma * read;
