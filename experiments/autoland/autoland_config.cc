@@ -126,6 +126,12 @@ bool AutolandConfig::IsValid(std::string* error) const {
     out << "combined_epsilon is " << combined_epsilon << ", expected in [0, 1]";
   } else if (!one_of(combined_plant, {"learned", "simulator"})) {
     out << "combined_plant is '" << combined_plant << "', expected learned or simulator";
+  } else if (!one_of(combined_starts, {"uniform", "thin"})) {
+    out << "combined_starts is '" << combined_starts << "', expected uniform or thin";
+  } else if (combined_start_pool < 1 || combined_start_pool > 1000) {
+    out << "combined_start_pool is " << combined_start_pool << ", expected 1 to 1000";
+  } else if (!(combined_fill >= 0 && std::isfinite(combined_fill))) {
+    out << "combined_fill is " << combined_fill << ", expected >= 0 (0 = off)";
   } else if (draws < 1 || draw_runs < 1) {
     out << "draws is " << draws << " and draw_runs " << draw_runs << ", expected >= 1";
   } else if (!one_of(draw_plant, {"learned", "simulator"})) {

@@ -82,6 +82,19 @@ struct AutolandConfig {
   /// (`integrator`), from training starts: more interaction with the plant, as the paper's
   /// forward exploration has (docs/autoland.md).
   std::string combined_plant = "learned";
+  /// exploration=combined: where the greedy episodes start. uniform: training starts as drawn.
+  /// thin: of combined_start_pool x combined_episodes training starts per round, the
+  /// combined_episodes where the round's value function has the fewest neurons (the least
+  /// NeuronDensity), since the failures start where the backward patterns are thin
+  /// (docs/autoland.md, "Why it fails").
+  std::string combined_starts = "uniform";
+  int combined_start_pool = 5;    ///< combined_starts=thin: candidate starts per episode.
+  /// exploration=combined: a labelled state becomes a pattern only where the round's value
+  /// function has less than this NeuronDensity (about that many neurons' worth of overlap), so
+  /// the greedy's own paths fill thin places and do not pile up on the dense tubes (session 7's
+  /// inflation). 0: every labelled state (no filter). The density is the one before the round;
+  /// states of different episodes of a round may stack in the same thin place.
+  double combined_fill = 0.0;
   /// Backward trajectories (restarts from target states). 8000 since session 13 (4000 since
   /// session 7, 2000 before): with the box projection data the start region's corners near and
   /// fast starts fly from are covered only by the larger populations (docs/autoland.md).
@@ -364,6 +377,14 @@ struct AutolandConfig {
     a->Visit("combined_plant", &combined_plant,
              "exploration=combined: the greedy episodes fly on the learned P+ (learned) or on "
              "the true simulator (simulator, from training starts)");
+    a->Visit("combined_starts", &combined_starts,
+             "exploration=combined: uniform (training starts as drawn) or thin (the starts of "
+             "least neuron density among combined_start_pool times as many)");
+    a->Visit("combined_start_pool", &combined_start_pool,
+             "combined_starts=thin: candidate training starts per greedy episode");
+    a->Visit("combined_fill", &combined_fill,
+             "exploration=combined: a labelled state becomes a pattern only where the round's "
+             "value function has less neuron density than this (0 = every labelled state)");
     a->Visit("trajectories", &trajectories, "backward trajectories from target states");
     a->Visit("max_steps_back", &max_steps_back, "K: longest backward trajectory");
     a->Visit("gamma", &gamma, "discount of eq. 2 (V = gamma^k)");

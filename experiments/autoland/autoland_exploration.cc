@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <unordered_map>
 #include <cstdio>
 #include <random>
@@ -12,6 +13,7 @@
 #include "autoland/autoland_evaluation.h"
 #include "vfa/assert.h"
 #include "vfa/dynamics/aircraft_model.h"
+#include "vfa/pattern_value_iteration.h"
 #include "vfa/random.h"
 
 namespace vfa::experiments {
@@ -88,12 +90,46 @@ LabelledPatterns ThinHighPatterns(const LabelledPatterns& patterns, double heigh
       kept.push_back(j);
     }
   }
+  return SubsetPatterns(patterns, kept);
+}
+
+LabelledPatterns SubsetPatterns(const LabelledPatterns& patterns, const std::vector<int>& kept) {
+  for (int j : kept) {
+    VFA_THROW_UNLESS(j >= 0 && j < patterns.size(),
+                     "SubsetPatterns(): index " << j << " of " << patterns.size() << " patterns");
+  }
   LabelledPatterns out;
   out.states = patterns.states(Eigen::all, kept);
   out.values = patterns.values(kept);
   out.steps = patterns.steps(kept);
   out.trajectory = patterns.trajectory(kept);
   return out;
+}
+
+std::vector<int> LeastDensePoints(const RbfNetwork& network, const Eigen::MatrixXd& points,
+                                  int count) {
+  VFA_THROW_UNLESS(count >= 0 && count <= points.cols(),
+                   "LeastDensePoints(): count is " << count << ", expected 0 to "
+                                                   << points.cols());
+  const Eigen::VectorXd density = NeuronDensity(network, points);
+  std::vector<int> order(points.cols());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return density(a) < density(b); });
+  order.resize(count);
+  return order;
+}
+
+LabelledPatterns PatternsWhereThin(const LabelledPatterns& patterns, const RbfNetwork& network,
+                                   double fill) {
+  VFA_THROW_UNLESS(fill > 0.0, "PatternsWhereThin(): fill is " << fill << ", expected > 0");
+  if (patterns.size() == 0) return patterns;
+  const Eigen::VectorXd density = NeuronDensity(network, patterns.states);
+  std::vector<int> kept;
+  for (int j = 0; j < patterns.size(); ++j) {
+    if (density(j) < fill) kept.push_back(j);
+  }
+  return SubsetPatterns(patterns, kept);
 }
 
 void AppendPatterns(const LabelledPatterns& more, LabelledPatterns* patterns) {
@@ -176,10 +212,20 @@ nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::
                    "CombineExploration(): null argument");
   nlohmann::json rounds = nlohmann::json::array();
   const int n = config.combined_episodes;
+  const bool thin_starts = config.combined_starts == "thin";
+  const int drawn = thin_starts ? n * config.combined_start_pool : n;  // Starts drawn per round.
   const std::vector<Eigen::VectorXd> all_starts =
-      TrainingStarts(task, n * config.combined_rounds, config.seed);
+      TrainingStarts(task, drawn * config.combined_rounds, config.seed);
   for (int r = 0; r < config.combined_rounds; ++r) {
-    const std::vector<Eigen::VectorXd> starts(all_starts.begin() + r * n, all_starts.begin() + (r + 1) * n);
+    std::vector<Eigen::VectorXd> starts(all_starts.begin() + r * drawn,
+                                        all_starts.begin() + (r + 1) * drawn);
+    if (thin_starts) {
+      Eigen::MatrixXd points(starts.front().size(), drawn);
+      for (int k = 0; k < drawn; ++k) points.col(k) = starts[k];
+      std::vector<Eigen::VectorXd> thinnest;
+      for (int k : LeastDensePoints(**value_function, points, n)) thinnest.push_back(starts[k]);
+      starts = std::move(thinnest);
+    }
     const EpsilonController policy(
         MakeGreedy(config, task, forward, *value_function),
         config.combined_epsilon);
@@ -191,20 +237,28 @@ nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::
     const int failed_level = config.combined_label == "visited"
                                  ? (patterns->size() > 0 ? patterns->steps.maxCoeff() + 1 : 0)
                                  : -1;
-    const LabelledPatterns landed =
+    const LabelledPatterns labelled =
         LabelLandedEpisodes(episodes, config.gamma, config.record_every, offset, failed_level);
+    const LabelledPatterns landed =
+        config.combined_fill > 0.0
+            ? PatternsWhereThin(labelled, **value_function, config.combined_fill)
+            : labelled;
     const nlohmann::json stats = EpisodeStatistics(episodes);
-    std::fprintf(stderr, "[2/5] combined round %d: %d of %d greedy episodes on the %s landed, %d new patterns\n",
+    std::fprintf(stderr, "[2/5] combined round %d: %d of %d greedy episodes on the %s landed, "
+                 "%d new patterns of %d labelled\n",
                  r + 1, stats["successes"].get<int>(), n,
-                 config.combined_plant == "simulator" ? "simulator" : "learned P+", landed.size());
+                 config.combined_plant == "simulator" ? "simulator" : "learned P+", landed.size(),
+                 labelled.size());
     rounds.push_back({{"round", r + 1}, {"episodes", n}, {"landed", stats["successes"]},
-                      {"outcomes", stats["outcomes"]}, {"new_patterns", landed.size()}});
+                      {"outcomes", stats["outcomes"]}, {"labelled", labelled.size()},
+                      {"new_patterns", landed.size()}});
     if (landed.size() == 0) continue;
     AppendPatterns(landed, patterns);
     *value_function = std::make_shared<RbfNetwork>(fit(*patterns, fit_info));
   }
   return {{"rounds", rounds}, {"epsilon", config.combined_epsilon}, {"plant", config.combined_plant},
-          {"label", config.combined_label}, {"patterns", patterns->size()}};
+          {"label", config.combined_label}, {"starts", config.combined_starts},
+          {"fill", config.combined_fill}, {"patterns", patterns->size()}};
 }
 
 TimeReversed::TimeReversed(std::shared_ptr<const Dynamics> model)

@@ -52,6 +52,21 @@ LabelledPatterns LabelLandedEpisodes(const std::vector<dynamics::AutolandEpisode
 /// std::invalid_argument if every < 1 or the state size is not 5.
 LabelledPatterns ThinHighPatterns(const LabelledPatterns& patterns, double height, int every);
 
+/// The patterns whose indices are `kept`, in that order. @throws std::invalid_argument on an
+/// index outside the patterns.
+LabelledPatterns SubsetPatterns(const LabelledPatterns& patterns, const std::vector<int>& kept);
+
+/// The indices of the `count` points (columns) where `network`'s neurons are least dense
+/// (NeuronDensity), in increasing density, ties in index order (combined_starts=thin).
+/// @throws std::invalid_argument unless 0 <= count <= the number of points.
+std::vector<int> LeastDensePoints(const RbfNetwork& network, const Eigen::MatrixXd& points,
+                                  int count);
+
+/// The patterns at whose states `network`'s NeuronDensity is below `fill`, in order
+/// (combined_fill). @throws std::invalid_argument unless fill > 0.
+LabelledPatterns PatternsWhereThin(const LabelledPatterns& patterns, const RbfNetwork& network,
+                                   double fill);
+
 /// Appends `more` to `patterns` (sizes must agree unless one is empty).
 void AppendPatterns(const LabelledPatterns& more, LabelledPatterns* patterns);
 
@@ -77,8 +92,10 @@ using ValueFit = std::function<RbfNetwork(const LabelledPatterns&, nlohmann::jso
 
 /// exploration=combined, after the backward patterns were fitted: config.combined_rounds rounds
 /// of config.combined_episodes epsilon-greedy episodes (the greedy planning with `forward`, P+)
-/// flown on `plant` (P+ itself, or the simulator: combined_plant) from fresh training starts;
-/// the episodes' states (config.combined_label) are added to *patterns and *value_function is
+/// flown on `plant` (P+ itself, or the simulator: combined_plant) from fresh training starts
+/// (all of them, or the least dense under the round's value function: combined_starts); the
+/// episodes' states (config.combined_label; with combined_fill, only where the round's value
+/// function is thin) are added to *patterns and *value_function is
 /// refitted with `fit` after every round that added any. Returns the rounds' statistics.
 nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::AutolandTask& task,
                                   const std::shared_ptr<const Dynamics>& forward,

@@ -155,6 +155,7 @@ add_test(NAME cli_ablate_autoland_qlearning_bins
 set_tests_properties(cli_ablate_autoland_qlearning_bins PROPERTIES LABELS smoke
                      PASS_REGULAR_EXPRESSION "qlearning.bins.*\n3,.*\n4,")
 vfa_add_test(autoland_exploration_test DEPS vfa_experiments LABEL smoke)
+vfa_add_test(autoland_combined_test DEPS vfa_experiments LABEL smoke)
 add_test(NAME cli_autoland_smoke
          COMMAND vfa_cli autoland --runs 6 --set projections.samples=400 --set projections.test_samples=100
                  --set projections.epochs=20 --set projections.rollout_episodes=2 --set trajectories=100

@@ -1,0 +1,145 @@
+// Combined exploration's fill (docs/autoland.md, exploration=combined): the greedy episodes start
+// where the value function's neurons are thin (combined_starts=thin) and add patterns only where
+// it is thin (combined_fill), the pieces against densities computed by hand and end to end.
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "autoland/autoland.h"
+#include "autoland/autoland_exploration.h"
+#include "autoland_reduced_defaults.h"
+#include "vfa/rbf_network.h"
+
+namespace vfa::experiments {
+namespace {
+
+// Neurons at 0 and 0.1 and one at 1 (width 0.2, 1-D): the density at x is the sum of their
+// Gaussians, whatever the weights.
+RbfNetwork ThreeNeurons() {
+  RbfNetwork network(1);
+  for (double c : {0.0, 0.1, 1.0}) {
+    network.AddNeuron(Eigen::VectorXd::Constant(1, c), Eigen::VectorXd::Constant(1, 0.2), 0.7, 0.0);
+  }
+  return network;
+}
+
+double HandDensity(double x) {
+  double d = 0.0;
+  for (double c : {0.0, 0.1, 1.0}) d += std::exp(-(x - c) * (x - c) / (2 * 0.2 * 0.2));
+  return d;
+}
+
+TEST(AutolandCombinedTest, LeastDensePointsOrdersByTheNeuronsDensity) {
+  const RbfNetwork network = ThreeNeurons();
+  Eigen::MatrixXd points(1, 5);
+  points << 0.05, 0.6, 1.0, 2.0, 0.6;  // Two equal densities (0.6) keep index order.
+  ASSERT_LT(HandDensity(2.0), HandDensity(0.6));
+  ASSERT_LT(HandDensity(0.6), HandDensity(1.0));
+  ASSERT_LT(HandDensity(1.0), HandDensity(0.05));
+  EXPECT_EQ(LeastDensePoints(network, points, 5), (std::vector<int>{3, 1, 4, 2, 0}));
+  EXPECT_EQ(LeastDensePoints(network, points, 2), (std::vector<int>{3, 1}));
+  EXPECT_TRUE(LeastDensePoints(network, points, 0).empty());
+  EXPECT_THROW(LeastDensePoints(network, points, 6), std::invalid_argument);
+  EXPECT_THROW(LeastDensePoints(network, points, -1), std::invalid_argument);
+}
+
+TEST(AutolandCombinedTest, PatternsWhereThinKeepsTheStatesBelowTheFill) {
+  const RbfNetwork network = ThreeNeurons();
+  LabelledPatterns p;
+  const std::vector<double> at = {0.05, 0.5, 1.0, 3.0, 0.3};
+  const int n = static_cast<int>(at.size());
+  p.states.resize(1, n);
+  p.values.resize(n);
+  p.steps.resize(n);
+  p.trajectory.resize(n);
+  for (int j = 0; j < n; ++j) {
+    p.states(0, j) = at[j];
+    p.values(j) = std::pow(0.9, j);
+    p.steps(j) = j;
+    p.trajectory(j) = 10 + j;
+  }
+  const double fill = 0.9;
+  std::vector<int> expected;
+  for (int j = 0; j < n; ++j) {
+    if (HandDensity(at[j]) < fill) expected.push_back(j);
+  }
+  ASSERT_EQ(expected.size(), 2u);  // 0.5 and 3.0: the case must keep some and drop some.
+  const LabelledPatterns thin = PatternsWhereThin(p, network, fill);
+  ASSERT_EQ(thin.size(), 2);
+  for (int i = 0; i < thin.size(); ++i) {
+    const int j = expected[i];
+    EXPECT_EQ(thin.states(0, i), p.states(0, j));
+    EXPECT_EQ(thin.values(i), p.values(j));
+    EXPECT_EQ(thin.steps(i), p.steps(j));
+    EXPECT_EQ(thin.trajectory(i), p.trajectory(j));
+  }
+  EXPECT_EQ(PatternsWhereThin(p, network, 1e300).size(), n);
+  EXPECT_EQ(PatternsWhereThin(LabelledPatterns(), network, fill).size(), 0);
+  EXPECT_THROW(PatternsWhereThin(p, network, 0.0), std::invalid_argument);
+  EXPECT_THROW(SubsetPatterns(p, {0, n}), std::invalid_argument);
+  EXPECT_EQ(SubsetPatterns(p, {4, 0}).trajectory, Eigen::Vector2i(14, 10));
+}
+
+TEST(AutolandCombinedTest, TheFillOnlyFiltersAndThinStartsFly) {
+  AutolandConfig c = ReducedDefaults(1200, 2);
+  c.exploration = "combined";
+  c.combined_rounds = 1;
+  c.combined_episodes = 6;
+  c.combined_epsilon = 0.0;
+  const std::string dir = AutolandTestDir("combined_fill");
+  const nlohmann::json plain = RunAutoland(c, dir, "");
+  // A fill no density reaches keeps every labelled state: the same run, bit for bit.
+  c.combined_fill = 1e300;
+  const nlohmann::json everything = RunAutoland(c, dir, "");
+  const nlohmann::json& round = plain["combined_exploration"]["rounds"][0];
+  ASSERT_GT(round["labelled"].get<int>(), 0) << "no greedy episode landed: the case tests nothing";
+  EXPECT_EQ(round["new_patterns"], round["labelled"]);
+  EXPECT_EQ(everything["combined_exploration"]["rounds"], plain["combined_exploration"]["rounds"]);
+  EXPECT_EQ(everything["successes"], plain["successes"]);
+  EXPECT_EQ(everything["outcomes"], plain["outcomes"]);
+  // A fill of one neuron's worth drops the states on the backward tubes.
+  c.combined_fill = 1.0;
+  const nlohmann::json filled = RunAutoland(c, dir, "");
+  const nlohmann::json& kept = filled["combined_exploration"]["rounds"][0];
+  EXPECT_EQ(kept["labelled"], round["labelled"]);
+  EXPECT_LT(kept["new_patterns"].get<int>(), kept["labelled"].get<int>());
+  EXPECT_EQ(filled["combined_exploration"]["patterns"].get<int>(),
+            filled["backward_exploration"]["patterns"].get<int>() + kept["new_patterns"].get<int>());
+  // Thin starts: other episodes from the same training stream.
+  c.combined_fill = 0.0;
+  c.combined_starts = "thin";
+  const nlohmann::json thin = RunAutoland(c, dir, "");
+  EXPECT_EQ(thin["combined_exploration"]["starts"], "thin");
+  EXPECT_EQ(thin["combined_exploration"]["rounds"][0]["episodes"].get<int>(), 6);
+  EXPECT_NE(thin["combined_exploration"]["rounds"][0]["labelled"], round["labelled"]);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(AutolandCombinedTest, BadFillKeysAreRefusedByName) {
+  std::string error;
+  AutolandConfig c;
+  c.combined_starts = "sparse";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_starts is 'sparse'"), std::string::npos) << error;
+  c = AutolandConfig();
+  c.combined_start_pool = 0;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_start_pool is 0"), std::string::npos) << error;
+  c = AutolandConfig();
+  c.combined_fill = -1.0;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_fill is -1"), std::string::npos) << error;
+  c.combined_fill = std::nan("");
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_fill"), std::string::npos) << error;
+  c.combined_fill = 2.0;
+  EXPECT_TRUE(c.IsValid(&error)) << error;
+}
+
+}  // namespace
+}  // namespace vfa::experiments
