@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "autoland/autoland_evaluation.h"
+#include "autoland/autoland_projections.h"
 #include "vfa/assert.h"
 #include "vfa/random.h"
 
@@ -125,9 +126,9 @@ TrainingDraw SelectDraw(const AutolandConfig& config, const dynamics::AutolandTa
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "[3/5] draw %d of %d (seed %llu, %s P-%s): %d of %d training starts "
                  "landed on the %s", k + 1, candidates, static_cast<unsigned long long>(draw.seed),
-                 inverse.c_str(), recipe.backward_noise.empty() ? "" : ", backward noise",
-                 landed, config.draw_runs,
-                 config.draw_plant == "simulator" ? "simulator" : "learned P+");
+                 config.projection == "true" && inverse == "learned" ? "true" : inverse.c_str(),
+                 recipe.backward_noise.empty() ? "" : ", backward noise", landed,
+                 config.draw_runs, FlightPlantName(config.draw_plant, config).c_str());
     if (margin) std::fprintf(stderr, ", %d with margin %g", score, config.draw_margin);
     std::fprintf(stderr, "\n");
     draws.push_back({{"seed", draw.seed}, {"backward_inverse", inverse},

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "autoland/autoland_evaluation.h"
+#include "autoland/autoland_projections.h"
 #include "vfa/assert.h"
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/pattern_value_iteration.h"
@@ -247,7 +248,7 @@ nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::
     std::fprintf(stderr, "[2/5] combined round %d: %d of %d greedy episodes on the %s landed, "
                  "%d new patterns of %d labelled\n",
                  r + 1, stats["successes"].get<int>(), n,
-                 config.combined_plant == "simulator" ? "simulator" : "learned P+", landed.size(),
+                 FlightPlantName(config.combined_plant, config).c_str(), landed.size(),
                  labelled.size());
     rounds.push_back({{"round", r + 1}, {"episodes", n}, {"landed", stats["successes"]},
                       {"outcomes", stats["outcomes"]}, {"labelled", labelled.size()},

@@ -170,6 +170,11 @@ std::shared_ptr<const Dynamics> FlightPlant(const std::string& which, const Auto
   return p.forward;
 }
 
+std::string FlightPlantName(const std::string& which, const AutolandConfig& config) {
+  if (which == "simulator") return "simulator";
+  return config.projection == "true" ? "true P+" : "learned P+";
+}
+
 std::string ProjectionPairFile(const char* name, int k) {
   return std::string(name) + (k == 0 ? "" : "_" + std::to_string(k)) + ".txt";
 }

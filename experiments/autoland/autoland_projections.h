@@ -47,6 +47,10 @@ nlohmann::json RetrainOnTubeData(const AutolandConfig& config, const Eigen::Matr
 std::shared_ptr<const Dynamics> FlightPlant(const std::string& which, const AutolandConfig& config,
                                             const AutolandProjections& p);
 
+/// How progress lines name the plant FlightPlant(which, config, ...) flies on: "simulator",
+/// "true P+" (projection=true: the method's P+ is the simulator) or "learned P+".
+std::string FlightPlantName(const std::string& which, const AutolandConfig& config);
+
 /// The file pair k is saved under in a run's directory, `name` being p_plus or p_minus: pair 0
 /// as p_plus.txt and p_minus.txt, pair k > 0 as p_plus_<k>.txt and p_minus_<k>.txt.
 std::string ProjectionPairFile(const char* name, int k);

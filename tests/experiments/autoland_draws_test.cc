@@ -15,12 +15,27 @@
 
 #include "autoland/autoland.h"
 #include "autoland/autoland_evaluation.h"
+#include "autoland/autoland_projections.h"
 #include "autoland_reduced_defaults.h"
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/rbf_network.h"
 
 namespace vfa::experiments {
 namespace {
+
+TEST(AutolandDrawsTest, TheJudgesPlantIsTheMethodsPPlusUnlessTheSimulatorIsAsked) {
+  AutolandConfig config;
+  config.projection = "true";
+  const AutolandProjections p = MakeProjections(config, "", "");
+  EXPECT_EQ(FlightPlant("learned", config, p), p.forward);
+  const std::shared_ptr<const Dynamics> simulator = FlightPlant("simulator", config, p);
+  EXPECT_NE(simulator, p.forward);  // A simulator of its own, not the method's model.
+  EXPECT_EQ(FlightPlantName("simulator", config), "simulator");
+  EXPECT_EQ(FlightPlantName("learned", config), "true P+");
+  config.projection = "learned";
+  EXPECT_EQ(FlightPlantName("learned", config), "learned P+");
+  EXPECT_EQ(FlightPlantName("simulator", config), "simulator");
+}
 
 TEST(AutolandDrawsTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
   // The default pipeline (one neuron per pattern, value iteration) on the true projections with
