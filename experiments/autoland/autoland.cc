@@ -262,6 +262,11 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
       c.seed = seed;
       c.backward_inverse = recipe.backward_inverse;
       c.backward_noise = recipe.backward_noise;
+      // One draw is one training: the keys that choose among draws are resolved into its
+      // recipe, and left as they are they would not hold for it (draw_noise=both with this
+      // draw's empty backward_noise), which MakeGreedy's check refuses in combined rounds.
+      c.draw_noise = "all";
+      c.draw_inverse = "same";
       TrainingDraw draw;
       Clock::time_point t = Clock::now();
       if (c.exploration == "forward") {

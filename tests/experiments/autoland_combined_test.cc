@@ -120,6 +120,27 @@ TEST(AutolandCombinedTest, TheFillOnlyFiltersAndThinStartsFly) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(AutolandCombinedTest, CombinedRoundsRunInsideDrawsWithAndWithoutNoise) {
+  // draw_noise=both trains every draw seed once without backward noise and once with it; each
+  // draw's combined round flies with that draw's own settings.
+  AutolandConfig c = ReducedDefaults(300, 2);
+  c.exploration = "combined";
+  c.combined_rounds = 1;
+  c.combined_episodes = 3;
+  c.draws = 2;
+  c.draw_runs = 4;
+  c.backward_noise = "0.001,0.001,0.1,1,3";
+  c.draw_noise = "both";
+  const std::string dir = AutolandTestDir("combined_draw_noise");
+  const nlohmann::json r = RunAutoland(c, dir, "");
+  const nlohmann::json& draws = r["draw_selection"]["draws"];
+  ASSERT_EQ(draws.size(), 4u);
+  EXPECT_EQ(draws[0]["backward_noise"], "");
+  EXPECT_EQ(draws[2]["backward_noise"], c.backward_noise);
+  EXPECT_EQ(r["combined_exploration"]["rounds"][0]["episodes"].get<int>(), 3);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(AutolandCombinedTest, BadFillKeysAreRefusedByName) {
   std::string error;
   AutolandConfig c;
