@@ -5,6 +5,8 @@
 #include "autoland/autoland_exploration.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -548,34 +550,36 @@ TEST(AutolandExplorationTest, TheMarginsKeepBackwardStatesOffBothVhLimits) {
 }
 
 TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
-  // The defaults (backward exploration inside the near box, in restart islands of 800
-  // trajectories, one neuron per pattern with narrower d_h widths near the ground, 12 clipped
-  // sweeps of value iteration over the patterns) with the true projections and smaller budgets:
-  // 1200 backward trajectories in 3 islands, 30 evaluation runs from eval seed 5. Measured: 28
-  // of 30 landed (one island: 22; 10 islands of 120 trajectories: 10, too few per island), and
-  // 15 of 30 with the same patterns and no value iteration (session 9, one island: 22 and 8;
-  // without the sink-rate margin: 23 and 6; session 6,
-  // backward_box=task: 11 and 8 of 30; before the
-  // height widths, session 5: 12 and 0 of 30; with 600 trajectories: 3 of 30, too few
-  // patterns for the clipped backups; random and constant policies: 0 of 500,
-  // docs/autoland.md). A regression in any stage (exploration, labels, the backups, the greedy
-  // policy) shows as fewer landings than the bound below.
-  // One draw, the default since session 13 (measured again then: 28 and 15 of 30). With
-  // sink_width_floor=0.3, the default since session 14: 24 and 4 of 30 (narrower V_h widths
-  // leave gaps between this test's few patterns; on validation seed 98 they land more).
-  AutolandConfig c = ReducedDefaults(1200, 30);
+  // The defaults with the true projections and smaller budgets: 3000 backward trajectories in 3
+  // islands, one draw, 30 evaluation runs from eval seed 5, over training seeds 1-3. One seed
+  // is not a measurement at this scale: with 1200 trajectories training seed 1 landed 24 of 30
+  // while the median over 15 seeds was 4, and a change of a few per cent in V flipped the whole
+  // set (session 31, docs/autoland_sessions.md, "The reduced pipeline's 24 of 30 is one
+  // seed's"). Measured before the bound was set (session 31): 19 / 15 / 25 (59 of 90) with
+  // value iteration and 8 / 7 / 3 (18) without; random and constant policies land 0 of 500
+  // (docs/autoland.md). The bound is midway between the two sums, so a stage that stops working
+  // (exploration, labels, the backups, the greedy policy) shows as fewer landings than it.
   const std::string dir = AutolandTestDir("exploration_default_pipeline");
-  const nlohmann::json r = RunAutoland(c, dir, "");
-  std::fprintf(stderr, "default pipeline: %d of 30 landed\n", r["successes"].get<int>());
-  EXPECT_GE(r["successes"].get<int>(), 20) << r["outcomes"].dump();
-  const nlohmann::json& vi = r["value_function"]["value_iteration"];
-  EXPECT_EQ(vi["sweeps"].get<int>(), 12) << vi.dump();
-  EXPECT_GT(vi["rewarded_successors"].get<int>(), 0) << vi.dump();
-  EXPECT_EQ(r["value_function"]["neurons"].get<int>(), r["value_function"]["patterns"].get<int>());
-  c.value_iteration = 0;
-  const nlohmann::json plain = RunAutoland(c, dir, "");
-  std::fprintf(stderr, "without value iteration: %d of 30 landed\n", plain["successes"].get<int>());
-  EXPECT_GT(r["successes"].get<int>(), plain["successes"].get<int>());
+  int landed = 0, plain_landed = 0;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    AutolandConfig c = ReducedDefaults(3000, 30);
+    c.seed = seed;
+    const nlohmann::json r = RunAutoland(c, dir, "");
+    landed += r["successes"].get<int>();
+    const nlohmann::json& vi = r["value_function"]["value_iteration"];
+    EXPECT_EQ(vi["sweeps"].get<int>(), 12) << vi.dump();
+    EXPECT_GT(vi["rewarded_successors"].get<int>(), 0) << vi.dump();
+    EXPECT_EQ(r["value_function"]["neurons"].get<int>(),
+              r["value_function"]["patterns"].get<int>());
+    c.value_iteration = 0;
+    const nlohmann::json plain = RunAutoland(c, dir, "");
+    plain_landed += plain["successes"].get<int>();
+    std::fprintf(stderr, "training seed %d: %d of 30 landed, %d without value iteration\n",
+                 static_cast<int>(seed), r["successes"].get<int>(),
+                 plain["successes"].get<int>());
+  }
+  EXPECT_GE(landed, 38);
+  EXPECT_GT(landed, plain_landed);
   std::filesystem::remove_all(dir);
 }
 
