@@ -63,15 +63,19 @@ struct AutolandConfig {
   LearnProjectionsConfig projections = DefaultProjections();
 
   // Stage 2: exploration (docs/autoland.md).
-  /// backward (the paper, default; with value_iteration below) | forward | combined (backward,
-  /// then greedy episodes on P+ labelled and refitted, the paper's future work) | bidirectional.
-  std::string exploration = "backward";
+  /// backward (the paper; with value_iteration below) | forward | combined (default since
+  /// session 31: backward, then greedy episodes on P+ labelled and refitted, the paper's future
+  /// work, as a fill of the thin places: combined_starts, combined_fill) | bidirectional.
+  std::string exploration = "combined";
   int forward_episodes = 2000;    ///< exploration=forward: random-policy episodes on P+.
   int forward_trajectories = 2000;  ///< exploration=bidirectional: forward trajectories on P+.
   double join_radius = 0.02;      ///< exploration=bidirectional: join distance (box widths).
-  int combined_rounds = 3;        ///< exploration=combined: greedy-episode / refit rounds.
-  int combined_episodes = 500;    ///< Greedy episodes per round (training starts).
-  double combined_epsilon = 0.1;  ///< Probability of a uniform random action per step.
+  // The combined defaults are session 30's fill, the default since session 31
+  // (docs/autoland_sessions.md, "The greedy's own landings where the patterns are thin");
+  // session 7 measured 1-3 rounds of 500 episodes with epsilon 0.1 and every landed state kept.
+  int combined_rounds = 1;        ///< exploration=combined: greedy-episode / refit rounds.
+  int combined_episodes = 200;    ///< Greedy episodes per round (training starts).
+  double combined_epsilon = 0.0;  ///< Probability of a uniform random action per step.
   /// exploration=combined: which greedy episodes become patterns. landed (the paper's future
   /// work): the landed ones, labelled gamma^(steps to touchdown). visited: every episode; the
   /// states of the failed ones start at V = 0 and value iteration backs them up (needs
@@ -87,14 +91,14 @@ struct AutolandConfig {
   /// combined_episodes where the round's value function has the fewest neurons (the least
   /// NeuronDensity), since the failures start where the backward patterns are thin
   /// (docs/autoland.md, "Why it fails").
-  std::string combined_starts = "uniform";
+  std::string combined_starts = "thin";
   int combined_start_pool = 5;    ///< combined_starts=thin: candidate starts per episode.
   /// exploration=combined: a labelled state becomes a pattern only where the round's value
   /// function has less than this NeuronDensity (about that many neurons' worth of overlap), so
   /// the greedy's own paths fill thin places and do not pile up on the dense tubes (session 7's
   /// inflation). 0: every labelled state (no filter). The density is the one before the round;
   /// states of different episodes of a round may stack in the same thin place.
-  double combined_fill = 0.0;
+  double combined_fill = 1.0;
   /// Backward trajectories (restarts from target states). 8000 since session 13 (4000 since
   /// session 7, 2000 before): with the box projection data the start region's corners near and
   /// fast starts fly from are covered only by the larger populations (docs/autoland.md).

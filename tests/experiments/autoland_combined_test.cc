@@ -87,10 +87,10 @@ TEST(AutolandCombinedTest, PatternsWhereThinKeepsTheStatesBelowTheFill) {
 
 TEST(AutolandCombinedTest, TheFillOnlyFiltersAndThinStartsFly) {
   AutolandConfig c = ReducedDefaults(1200, 2);
-  c.exploration = "combined";
-  c.combined_rounds = 1;
-  c.combined_episodes = 6;
   c.combined_epsilon = 0.0;
+  c.combined_episodes = 6;
+  c.combined_starts = "uniform";
+  c.combined_fill = 0.0;  // Every landed state: the run the fill is compared with.
   const std::string dir = AutolandTestDir("combined_fill");
   const nlohmann::json plain = RunAutoland(c, dir, "");
   // A fill no density reaches keeps every labelled state: the same run, bit for bit.

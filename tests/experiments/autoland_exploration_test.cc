@@ -223,7 +223,7 @@ TEST(AutolandExplorationTest, TimeReversedSwapsStepAndStepBack) {
 
 AutolandConfig Reduced() {
   AutolandConfig c;
-  c.exploration = "backward";
+  c.exploration = "backward";  // The paper's; the default combined fill has its own tests.
   c.projection = "true";
   c.runs = 8;
   c.eval_seed = 5;
@@ -267,6 +267,9 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
   c.exploration = "combined";
   c.combined_rounds = 2;
   c.combined_episodes = 6;
+  c.combined_epsilon = 0.1;
+  c.combined_starts = "uniform";
+  c.combined_fill = 0.0;  // Session 7's combined exploration: every landed state, noisy.
   const std::string dir2 = AutolandTestDir("exploration_combined");
   const nlohmann::json r = RunAutoland(c, dir2, "");
   ASSERT_TRUE(r.contains("combined_exploration"));

@@ -24,6 +24,7 @@ inline AutolandConfig ReducedDefaults(int trajectories, int runs) {
   c.baselines = false;
   c.traces = 0;
   c.draws = 1;  // One training: the draws' selection has its own test, and 2 x 200 flights are slow.
+  c.combined_episodes = 20;  // The fill's round, with a tenth of its greedy episodes.
   return c;
 }
 
