@@ -561,7 +561,9 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   // seed's"). Measured before the bound was set (session 31): 19 / 15 / 25 (59 of 90) with
   // value iteration and 8 / 7 / 3 (18) without; random and constant policies land 0 of 500
   // (docs/autoland.md). The bound is midway between the two sums, so a stage that stops working
-  // (exploration, labels, the backups, the greedy policy) shows as fewer landings than it.
+  // (exploration, labels, the backups, the fill, the greedy policy) shows as fewer landings than
+  // it. With the fill as the default (session 31; ReducedDefaults flies 20 of its episodes):
+  // 20 / 2 / 29 (51) and 7 / 17 / 2 (26) without value iteration.
   const std::string dir = AutolandTestDir("exploration_default_pipeline");
   int landed = 0, plain_landed = 0;
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
