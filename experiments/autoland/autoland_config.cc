@@ -171,6 +171,12 @@ bool AutolandConfig::IsValid(std::string* error) const {
   } else if (combined_label == "visited" && (epochs != 0 || value_iteration < 1)) {
     out << "combined_label=visited needs epochs=0 and value_iteration >= 1 (value iteration "
            "gives the failed episodes' states their values)";
+  } else if (!(combined_zeros_near_fill >= 0 && std::isfinite(combined_zeros_near_fill))) {
+    out << "combined_zeros_near_fill is " << combined_zeros_near_fill
+        << ", expected >= 0 (0 = off)";
+  } else if (combined_zeros_near_fill > 0 && combined_label != "visited") {
+    out << "combined_zeros_near_fill needs combined_label=visited (it filters the failed "
+           "episodes' states)";
   } else if (trajectories < 1) {
     out << "trajectories is " << trajectories << ", expected >= 1";
   } else if (max_steps_back < 1) {

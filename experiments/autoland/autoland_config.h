@@ -99,6 +99,13 @@ struct AutolandConfig {
   /// inflation). 0: every labelled state (no filter). The density is the one before the round;
   /// states of different episodes of a round may stack in the same thin place.
   double combined_fill = 1.0;
+  /// exploration=combined with combined_label=visited: a failed episode's state (V = 0) becomes
+  /// a pattern only where the neurons of the round's kept landed states (placed and widened as
+  /// the refit places them, UntrainedNeurons) have at least this NeuronDensity, so the zeros
+  /// weigh against V where the round raised it and not on the backward patterns (session 31's
+  /// visited arm mended pair 1's near, high, fast corner but spread zeros everywhere). 0: every
+  /// failed state (session 7's visited).
+  double combined_zeros_near_fill = 0.0;
   /// Backward trajectories (restarts from target states). 8000 since session 13 (4000 since
   /// session 7, 2000 before): with the box projection data the start region's corners near and
   /// fast starts fly from are covered only by the larger populations (docs/autoland.md).
@@ -389,6 +396,9 @@ struct AutolandConfig {
     a->Visit("combined_fill", &combined_fill,
              "exploration=combined: a labelled state becomes a pattern only where the round's "
              "value function has less neuron density than this (0 = every labelled state)");
+    a->Visit("combined_zeros_near_fill", &combined_zeros_near_fill,
+             "combined_label=visited: a failed episode's state becomes a pattern only where the "
+             "round's landed states' neurons are at least this dense (0 = every failed state)");
     a->Visit("trajectories", &trajectories, "backward trajectories from target states");
     a->Visit("max_steps_back", &max_steps_back, "K: longest backward trajectory");
     a->Visit("gamma", &gamma, "discount of eq. 2 (V = gamma^k)");

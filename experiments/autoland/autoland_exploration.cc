@@ -12,6 +12,8 @@
 
 #include "autoland/autoland_evaluation.h"
 #include "autoland/autoland_projections.h"
+#include "autoland/autoland_value_function.h"
+#include "common/patterns_csv.h"
 #include "vfa/assert.h"
 #include "vfa/dynamics/aircraft_model.h"
 #include "vfa/pattern_value_iteration.h"
@@ -133,6 +135,26 @@ LabelledPatterns PatternsWhereThin(const LabelledPatterns& patterns, const RbfNe
   return SubsetPatterns(patterns, kept);
 }
 
+LabelledPatterns FailedStatesNear(const LabelledPatterns& patterns, int failed_level,
+                                  const RbfNetwork& landed_neurons, double near) {
+  VFA_THROW_UNLESS(near > 0.0 && failed_level >= 0,
+                   "FailedStatesNear(): near is " << near << " and failed_level " << failed_level
+                                                  << ", expected > 0 and >= 0");
+  std::vector<int> failed, kept;
+  for (int j = 0; j < patterns.size(); ++j) {
+    (patterns.steps(j) >= failed_level ? failed : kept).push_back(j);
+  }
+  if (!failed.empty() && landed_neurons.num_neurons() > 0) {
+    const Eigen::VectorXd density =
+        NeuronDensity(landed_neurons, SubsetPatterns(patterns, failed).states);
+    for (std::size_t i = 0; i < failed.size(); ++i) {
+      if (density(static_cast<Eigen::Index>(i)) >= near) kept.push_back(failed[i]);
+    }
+    std::sort(kept.begin(), kept.end());
+  }
+  return SubsetPatterns(patterns, kept);
+}
+
 void AppendPatterns(const LabelledPatterns& more, LabelledPatterns* patterns) {
   VFA_THROW_UNLESS(patterns != nullptr, "AppendPatterns(): patterns is null");
   if (more.size() == 0) return;
@@ -199,6 +221,30 @@ LabelledPatterns ExploreForwards(const AutolandConfig& config, const dynamics::A
   return patterns;
 }
 
+namespace {
+
+// combined_zeros_near_fill: the failed episodes' states of `round` kept only where the neurons
+// its landed states would get in the refit (UntrainedNeurons, in the refit's scaling box) are
+// dense, so that the zeros weigh against V where the round raised it and nowhere else.
+LabelledPatterns ZerosNearFill(const AutolandConfig& config, const LabelledPatterns& patterns,
+                               const LabelledPatterns& round, int failed_level) {
+  std::vector<int> landed;
+  for (int j = 0; j < round.size(); ++j) {
+    if (round.steps(j) < failed_level) landed.push_back(j);
+  }
+  RbfNetwork neurons(5);
+  if (!landed.empty()) {
+    LabelledPatterns all = patterns;
+    AppendPatterns(round, &all);
+    const LabelledPatterns fill = SubsetPatterns(round, landed);
+    neurons = UntrainedNeurons(config, fill.states, fill.values, PatternScalingBox(all.states),
+                               fill.size());
+  }
+  return FailedStatesNear(round, failed_level, neurons, config.combined_zeros_near_fill);
+}
+
+}  // namespace
+
 // exploration=combined (the paper's future work): rounds of greedy episodes with the current
 // value function on P+ from fresh training starts (epsilon-noisy), whose landed states are
 // labelled gamma^(steps to touchdown) and added to the patterns; the value function is refitted
@@ -240,10 +286,13 @@ nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::
                                  : -1;
     const LabelledPatterns labelled =
         LabelLandedEpisodes(episodes, config.gamma, config.record_every, offset, failed_level);
-    const LabelledPatterns landed =
+    LabelledPatterns landed =
         config.combined_fill > 0.0
             ? PatternsWhereThin(labelled, **value_function, config.combined_fill)
             : labelled;
+    if (config.combined_zeros_near_fill > 0.0) {
+      landed = ZerosNearFill(config, *patterns, landed, failed_level);
+    }
     const nlohmann::json stats = EpisodeStatistics(episodes);
     std::fprintf(stderr, "[2/5] combined round %d: %d of %d greedy episodes on the %s landed, "
                  "%d new patterns of %d labelled\n",
@@ -253,13 +302,17 @@ nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::
     rounds.push_back({{"round", r + 1}, {"episodes", n}, {"landed", stats["successes"]},
                       {"outcomes", stats["outcomes"]}, {"labelled", labelled.size()},
                       {"new_patterns", landed.size()}});
+    if (failed_level >= 0) {
+      rounds.back()["zero_patterns"] = (landed.steps.array() >= failed_level).count();
+    }
     if (landed.size() == 0) continue;
     AppendPatterns(landed, patterns);
     *value_function = std::make_shared<RbfNetwork>(fit(*patterns, fit_info));
   }
   return {{"rounds", rounds}, {"epsilon", config.combined_epsilon}, {"plant", config.combined_plant},
           {"label", config.combined_label}, {"starts", config.combined_starts},
-          {"fill", config.combined_fill}, {"patterns", patterns->size()}};
+          {"fill", config.combined_fill}, {"zeros_near_fill", config.combined_zeros_near_fill},
+          {"patterns", patterns->size()}};
 }
 
 TimeReversed::TimeReversed(std::shared_ptr<const Dynamics> model)

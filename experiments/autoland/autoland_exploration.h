@@ -67,6 +67,13 @@ std::vector<int> LeastDensePoints(const RbfNetwork& network, const Eigen::Matrix
 LabelledPatterns PatternsWhereThin(const LabelledPatterns& patterns, const RbfNetwork& network,
                                    double fill);
 
+/// The patterns with steps < failed_level (landed episodes' states) all kept, and those with
+/// steps >= failed_level (failed episodes' states, LabelLandedEpisodes) kept only where
+/// `landed_neurons`' NeuronDensity is at least `near`, in order (combined_zeros_near_fill).
+/// @throws std::invalid_argument unless near > 0 and failed_level >= 0.
+LabelledPatterns FailedStatesNear(const LabelledPatterns& patterns, int failed_level,
+                                  const RbfNetwork& landed_neurons, double near);
+
 /// Appends `more` to `patterns` (sizes must agree unless one is empty).
 void AppendPatterns(const LabelledPatterns& more, LabelledPatterns* patterns);
 

@@ -38,6 +38,27 @@ std::array<std::pair<int, double>, 3> HeightProfileFloors(const AutolandConfig& 
 
 }  // namespace
 
+bool HeightWidths(const AutolandConfig& config) {
+  const auto floors = HeightProfileFloors(config);
+  return config.epochs == 0 &&
+         std::any_of(floors.begin(), floors.end(), [](const auto& f) { return f.second < 1.0; });
+}
+
+RbfNetwork UntrainedNeurons(const AutolandConfig& config, const Eigen::MatrixXd& points,
+                            const Eigen::VectorXd& targets, const Box& scaling, int count) {
+  // Diagonal when a width follows the height profile (a floor < 1).
+  const bool height_widths = HeightWidths(config);
+  const bool diagonal = config.shape == "diagonal" || height_widths;
+  RbfNetwork network(5, diagonal ? RbfNetwork::Shape::kDiagonal : RbfNetwork::Shape::kIsotropic);
+  network.set_input_scaling(scaling);
+  NeuronPlacement placement;
+  placement.count = count;
+  placement.sigma = config.sigma;
+  PlaceNeuronsOnPatterns(placement, points, targets, &network);
+  if (height_widths) SetHeightWidths(config, &network);
+  return network;
+}
+
 void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network) {
   VFA_THROW_UNLESS(network != nullptr && network->shape() == RbfNetwork::Shape::kDiagonal &&
                        network->dim() == 5,
@@ -166,20 +187,10 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     targets(j) = all.values(index[j]);
     levels[j] = all.steps(index[j]);
   }
-  // The untrained network is diagonal when a width follows the height profile (a floor < 1).
   const ValueReading reading = config.value_reading();
-  const auto floors = HeightProfileFloors(config);
-  const bool height_widths =
-      config.epochs == 0 &&
-      std::any_of(floors.begin(), floors.end(), [](const auto& f) { return f.second < 1.0; });
-  const bool diagonal = config.shape == "diagonal" || height_widths;
-  RbfNetwork network(5, diagonal ? RbfNetwork::Shape::kDiagonal : RbfNetwork::Shape::kIsotropic);
-  network.set_input_scaling(PatternScalingBox(points));
-  NeuronPlacement placement;
-  placement.count = std::min(config.neurons, count);
-  placement.sigma = config.sigma;
-  PlaceNeuronsOnPatterns(placement, points, targets, &network);
-  if (height_widths) SetHeightWidths(config, &network);
+  const bool height_widths = HeightWidths(config);
+  RbfNetwork network = UntrainedNeurons(config, points, targets, PatternScalingBox(points),
+                                        std::min(config.neurons, count));
   nlohmann::json iteration_info;
   if (config.epochs == 0 && config.value_iteration > 0) {
     PatternValueIteration::Options vi;
@@ -229,7 +240,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
     std::fprintf(stderr, "[3/5] value function: %d neurons on %d patterns, no training, RMSE %g\n",
                  network.num_neurons(), count, rmse);
     *info = {{"patterns", count}, {"fitter", "none (epochs=0)"},
-             {"shape", diagonal ? "diagonal" : "isotropic"},
+             {"shape", network.shape() == RbfNetwork::Shape::kDiagonal ? "diagonal" : "isotropic"},
              {"height_widths", height_widths ? "on" : "off"},
              {"initial_neurons", network.num_neurons()}, {"neurons", network.num_neurons()},
              {"initial_rmse", rmse}, {"final_rmse", rmse}, {"epochs", 0},

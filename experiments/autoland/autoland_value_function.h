@@ -34,6 +34,19 @@ void AddFailurePatterns(const AutolandConfig& config, const dynamics::AutolandTa
 /// @throws std::invalid_argument unless `network` is a diagonal 5-D network.
 void SetHeightWidths(const AutolandConfig& config, RbfNetwork* network);
 
+/// Whether the untrained network's widths follow the height profile: epochs = 0 and some
+/// floor (height_width_floor, distance_width_floor, sink_width_floor) below 1.
+bool HeightWidths(const AutolandConfig& config);
+
+/// The untrained value function's neurons: `count` of the columns of `points` (evenly spaced,
+/// all if count = points.cols()) with weights `targets`, width config.sigma in `scaling`'s
+/// feature space, widened by SetHeightWidths where HeightWidths(config); diagonal then or with
+/// shape=diagonal. FitValueFunction starts from it; combined_zeros_near_fill measures where a
+/// round's landed states would put neurons with it. @throws std::invalid_argument as
+/// PlaceNeuronsOnPatterns.
+RbfNetwork UntrainedNeurons(const AutolandConfig& config, const Eigen::MatrixXd& points,
+                            const Eigen::VectorXd& targets, const Box& scaling, int count);
+
 /// Option edge_neurons = N > 0: the touchdown patterns (level 0) among `points` whose d_x lies in
 /// the far half of the task's target region, up to N of them (a seeded subset), mirrored beyond
 /// the region's far d_x edge X (d_x' = 2 X - d_x), become neurons with the widths a pattern there

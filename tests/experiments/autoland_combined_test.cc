@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -160,6 +161,91 @@ TEST(AutolandCombinedTest, BadFillKeysAreRefusedByName) {
   EXPECT_NE(error.find("combined_fill"), std::string::npos) << error;
   c.combined_fill = 2.0;
   EXPECT_TRUE(c.IsValid(&error)) << error;
+  c = AutolandConfig();
+  c.combined_zeros_near_fill = -0.5;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_zeros_near_fill is -0.5"), std::string::npos) << error;
+  c.combined_zeros_near_fill = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_zeros_near_fill is inf"), std::string::npos) << error;
+  c.combined_zeros_near_fill = 0.5;  // The default label, landed, has no failed states.
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_zeros_near_fill needs combined_label=visited"),
+            std::string::npos)
+      << error;
+  c.combined_label = "visited";
+  EXPECT_TRUE(c.IsValid(&error)) << error;
+}
+
+TEST(AutolandCombinedTest, FailedStatesNearKeepsZerosOnlyWhereTheLandedNeuronsAreDense) {
+  const RbfNetwork network = ThreeNeurons();
+  // Steps 0-2 are landed states, 5 and more failed ones (failed_level 5).
+  LabelledPatterns p;
+  const std::vector<double> at = {3.0, 0.05, 0.5, 3.0, 0.05, 0.5, 2.0};
+  const std::vector<int> steps = {0, 1, 2, 5, 6, 7, 8};
+  const int n = static_cast<int>(at.size());
+  p.states.resize(1, n);
+  p.values.resize(n);
+  p.steps.resize(n);
+  p.trajectory.resize(n);
+  for (int j = 0; j < n; ++j) {
+    p.states(0, j) = at[j];
+    p.values(j) = steps[j] < 5 ? std::pow(0.9, steps[j]) : 0.0;
+    p.steps(j) = steps[j];
+    p.trajectory(j) = 20 + j;
+  }
+  const double near = 0.2;
+  // By hand: the failed states at 0.05 (about 1.9) and 0.5 (about 0.22) are dense enough; 3.0
+  // and 2.0 (below 1e-5) are not. Landed states stay wherever they are, 3.0 included.
+  ASSERT_GE(HandDensity(0.5), near);
+  ASSERT_LT(HandDensity(2.0), near);
+  const LabelledPatterns kept = FailedStatesNear(p, 5, network, near);
+  const std::vector<int> expected = {0, 1, 2, 4, 5};
+  ASSERT_EQ(kept.size(), static_cast<int>(expected.size()));
+  for (int i = 0; i < kept.size(); ++i) {
+    const int j = expected[i];
+    EXPECT_EQ(kept.states(0, i), p.states(0, j));
+    EXPECT_EQ(kept.values(i), p.values(j));
+    EXPECT_EQ(kept.steps(i), p.steps(j));
+    EXPECT_EQ(kept.trajectory(i), p.trajectory(j));
+  }
+  // Above every density: only the landed states; no neurons: the same.
+  EXPECT_EQ(FailedStatesNear(p, 5, network, 10.0).size(), 3);
+  EXPECT_EQ(FailedStatesNear(p, 5, RbfNetwork(1), near).size(), 3);
+  // A failed level above every step: nothing is a failed state.
+  EXPECT_EQ(FailedStatesNear(p, 9, network, 10.0).size(), n);
+  EXPECT_THROW(FailedStatesNear(p, 5, network, 0.0), std::invalid_argument);
+  EXPECT_THROW(FailedStatesNear(p, -1, network, near), std::invalid_argument);
+}
+
+TEST(AutolandCombinedTest, ZerosNearTheFillAreASubsetOfTheVisitedZeros) {
+  // combined_label=visited end to end, with every failed state, with those near the landed
+  // states' neurons, and with none (a density no state reaches).
+  AutolandConfig c = ReducedDefaults(1200, 2);
+  c.exploration = "combined";
+  c.combined_label = "visited";
+  c.combined_episodes = 6;
+  c.combined_starts = "uniform";
+  c.combined_fill = 0.0;
+  const std::string dir = AutolandTestDir("combined_zeros_near_fill");
+  const nlohmann::json all = RunAutoland(c, dir, "")["combined_exploration"]["rounds"][0];
+  c.combined_zeros_near_fill = 0.5;
+  const nlohmann::json near = RunAutoland(c, dir, "")["combined_exploration"]["rounds"][0];
+  c.combined_zeros_near_fill = 1e300;
+  const nlohmann::json none = RunAutoland(c, dir, "")["combined_exploration"]["rounds"][0];
+  ASSERT_GT(all["landed"].get<int>(), 0) << "no greedy episode landed: the case tests nothing";
+  ASSERT_LT(all["landed"].get<int>(), 6) << "every greedy episode landed: no zeros to filter";
+  const int zeros = all["zero_patterns"].get<int>(), kept = near["zero_patterns"].get<int>();
+  EXPECT_EQ(all["new_patterns"], all["labelled"]);  // No fill: every labelled state.
+  EXPECT_GT(zeros, 0);
+  EXPECT_LT(kept, zeros);  // The case must drop some failed states and keep some.
+  EXPECT_GT(kept, 0);
+  EXPECT_EQ(none["zero_patterns"].get<int>(), 0);
+  // The same episodes: only the failed states differ.
+  EXPECT_EQ(near["labelled"], all["labelled"]);
+  EXPECT_EQ(near["new_patterns"].get<int>(), all["new_patterns"].get<int>() - (zeros - kept));
+  EXPECT_EQ(none["new_patterns"].get<int>(), all["new_patterns"].get<int>() - zeros);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
