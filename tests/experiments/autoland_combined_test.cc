@@ -35,6 +35,38 @@ double HandDensity(double x) {
   return d;
 }
 
+// 1-D patterns at `at` with those steps, V = 0.9^steps below failed_level and 0 from it (a
+// failed episode's states), trajectories numbered from `first_trajectory`.
+LabelledPatterns PatternsAt(const std::vector<double>& at, const std::vector<int>& steps,
+                            int failed_level, int first_trajectory) {
+  const int n = static_cast<int>(at.size());
+  LabelledPatterns p;
+  p.states.resize(1, n);
+  p.values.resize(n);
+  p.steps.resize(n);
+  p.trajectory.resize(n);
+  for (int j = 0; j < n; ++j) {
+    p.states(0, j) = at[j];
+    p.values(j) = steps[j] < failed_level ? std::pow(0.9, steps[j]) : 0.0;
+    p.steps(j) = steps[j];
+    p.trajectory(j) = first_trajectory + j;
+  }
+  return p;
+}
+
+// `kept` is the patterns `expected` of `p`, in that order, every field equal.
+void ExpectSubset(const LabelledPatterns& kept, const LabelledPatterns& p,
+                  const std::vector<int>& expected) {
+  ASSERT_EQ(kept.size(), static_cast<int>(expected.size()));
+  for (int i = 0; i < kept.size(); ++i) {
+    const int j = expected[i];
+    EXPECT_EQ(kept.states(0, i), p.states(0, j));
+    EXPECT_EQ(kept.values(i), p.values(j));
+    EXPECT_EQ(kept.steps(i), p.steps(j));
+    EXPECT_EQ(kept.trajectory(i), p.trajectory(j));
+  }
+}
+
 TEST(AutolandCombinedTest, LeastDensePointsOrdersByTheNeuronsDensity) {
   const RbfNetwork network = ThreeNeurons();
   Eigen::MatrixXd points(1, 5);
@@ -51,34 +83,16 @@ TEST(AutolandCombinedTest, LeastDensePointsOrdersByTheNeuronsDensity) {
 
 TEST(AutolandCombinedTest, PatternsWhereThinKeepsTheStatesBelowTheFill) {
   const RbfNetwork network = ThreeNeurons();
-  LabelledPatterns p;
   const std::vector<double> at = {0.05, 0.5, 1.0, 3.0, 0.3};
   const int n = static_cast<int>(at.size());
-  p.states.resize(1, n);
-  p.values.resize(n);
-  p.steps.resize(n);
-  p.trajectory.resize(n);
-  for (int j = 0; j < n; ++j) {
-    p.states(0, j) = at[j];
-    p.values(j) = std::pow(0.9, j);
-    p.steps(j) = j;
-    p.trajectory(j) = 10 + j;
-  }
+  const LabelledPatterns p = PatternsAt(at, {0, 1, 2, 3, 4}, n, 10);
   const double fill = 0.9;
   std::vector<int> expected;
   for (int j = 0; j < n; ++j) {
     if (HandDensity(at[j]) < fill) expected.push_back(j);
   }
   ASSERT_EQ(expected.size(), 2u);  // 0.5 and 3.0: the case must keep some and drop some.
-  const LabelledPatterns thin = PatternsWhereThin(p, network, fill);
-  ASSERT_EQ(thin.size(), 2);
-  for (int i = 0; i < thin.size(); ++i) {
-    const int j = expected[i];
-    EXPECT_EQ(thin.states(0, i), p.states(0, j));
-    EXPECT_EQ(thin.values(i), p.values(j));
-    EXPECT_EQ(thin.steps(i), p.steps(j));
-    EXPECT_EQ(thin.trajectory(i), p.trajectory(j));
-  }
+  ExpectSubset(PatternsWhereThin(p, network, fill), p, expected);
   EXPECT_EQ(PatternsWhereThin(p, network, 1e300).size(), n);
   EXPECT_EQ(PatternsWhereThin(LabelledPatterns(), network, fill).size(), 0);
   EXPECT_THROW(PatternsWhereThin(p, network, 0.0), std::invalid_argument);
@@ -180,35 +194,15 @@ TEST(AutolandCombinedTest, BadFillKeysAreRefusedByName) {
 TEST(AutolandCombinedTest, FailedStatesNearKeepsZerosOnlyWhereTheLandedNeuronsAreDense) {
   const RbfNetwork network = ThreeNeurons();
   // Steps 0-2 are landed states, 5 and more failed ones (failed_level 5).
-  LabelledPatterns p;
-  const std::vector<double> at = {3.0, 0.05, 0.5, 3.0, 0.05, 0.5, 2.0};
-  const std::vector<int> steps = {0, 1, 2, 5, 6, 7, 8};
-  const int n = static_cast<int>(at.size());
-  p.states.resize(1, n);
-  p.values.resize(n);
-  p.steps.resize(n);
-  p.trajectory.resize(n);
-  for (int j = 0; j < n; ++j) {
-    p.states(0, j) = at[j];
-    p.values(j) = steps[j] < 5 ? std::pow(0.9, steps[j]) : 0.0;
-    p.steps(j) = steps[j];
-    p.trajectory(j) = 20 + j;
-  }
+  const LabelledPatterns p =
+      PatternsAt({3.0, 0.05, 0.5, 3.0, 0.05, 0.5, 2.0}, {0, 1, 2, 5, 6, 7, 8}, 5, 20);
+  const int n = p.size();
   const double near = 0.2;
   // By hand: the failed states at 0.05 (about 1.9) and 0.5 (about 0.22) are dense enough; 3.0
   // and 2.0 (below 1e-5) are not. Landed states stay wherever they are, 3.0 included.
   ASSERT_GE(HandDensity(0.5), near);
   ASSERT_LT(HandDensity(2.0), near);
-  const LabelledPatterns kept = FailedStatesNear(p, 5, network, near);
-  const std::vector<int> expected = {0, 1, 2, 4, 5};
-  ASSERT_EQ(kept.size(), static_cast<int>(expected.size()));
-  for (int i = 0; i < kept.size(); ++i) {
-    const int j = expected[i];
-    EXPECT_EQ(kept.states(0, i), p.states(0, j));
-    EXPECT_EQ(kept.values(i), p.values(j));
-    EXPECT_EQ(kept.steps(i), p.steps(j));
-    EXPECT_EQ(kept.trajectory(i), p.trajectory(j));
-  }
+  ExpectSubset(FailedStatesNear(p, 5, network, near), p, {0, 1, 2, 4, 5});
   // Above every density: only the landed states; no neurons: the same.
   EXPECT_EQ(FailedStatesNear(p, 5, network, 10.0).size(), 3);
   EXPECT_EQ(FailedStatesNear(p, 5, RbfNetwork(1), near).size(), 3);
