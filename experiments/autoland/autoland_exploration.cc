@@ -69,10 +69,7 @@ LabelledPatterns LabelLandedEpisodes(const std::vector<dynamics::AutolandEpisode
   LabelledPatterns p;
   const int n = static_cast<int>(columns.size());
   const int dim = n > 0 ? static_cast<int>(sources[0]->rows()) : 0;
-  p.states.resize(dim, n);
-  p.values.resize(n);
-  p.steps.resize(n);
-  p.trajectory.resize(n);
+  p.Resize(dim, n);
   for (int j = 0; j < n; ++j) {
     p.states.col(j) = sources[j]->col(columns[j]);
     p.values(j) = landed[j] ? std::pow(gamma, steps[j]) : 0.0;
@@ -420,10 +417,7 @@ LabelledPatterns JoinTrajectories(const LabelledPatterns& forward, const Labelle
     }
   }
   const int count = static_cast<int>(states.size());
-  out.states.resize(n, count);
-  out.values.resize(count);
-  out.steps.resize(count);
-  out.trajectory.resize(count);
+  out.Resize(n, count);
   for (int j = 0; j < count; ++j) {
     out.states.col(j) = states[j];
     out.steps(j) = steps[j];
@@ -472,18 +466,7 @@ LabelledPatterns ExploreBidirectional(const AutolandConfig& config, const dynami
     for (int j = 0; j < joined.size(); ++j) {
       if (j % config.record_every == 0) keep.push_back(j);
     }
-    LabelledPatterns thin;
-    thin.states.resize(joined.states.rows(), static_cast<Eigen::Index>(keep.size()));
-    thin.values.resize(static_cast<Eigen::Index>(keep.size()));
-    thin.steps.resize(static_cast<Eigen::Index>(keep.size()));
-    thin.trajectory.resize(static_cast<Eigen::Index>(keep.size()));
-    for (std::size_t i = 0; i < keep.size(); ++i) {
-      thin.states.col(i) = joined.states.col(keep[i]);
-      thin.values(i) = joined.values(keep[i]);
-      thin.steps(i) = joined.steps(keep[i]);
-      thin.trajectory(i) = joined.trajectory(keep[i]);
-    }
-    joined = thin;
+    joined = SubsetPatterns(joined, keep);
   }
   int joined_trajectories = 0, in_start = 0;
   for (int j = 0; j < joined.size(); ++j) {

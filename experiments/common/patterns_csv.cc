@@ -98,10 +98,7 @@ LabelledPatterns PatternsFromCsv(const std::string& text, const std::string& sou
   }
   const int n = static_cast<int>(rows.size() / kFields);
   LabelledPatterns p;
-  p.states.resize(kStateSize, n);
-  p.values.resize(n);
-  p.steps.resize(n);
-  p.trajectory.resize(n);
+  p.Resize(kStateSize, n);
   for (int j = 0; j < n; ++j) {
     const double* r = rows.data() + static_cast<std::size_t>(j) * kFields;
     for (int i = 0; i < kStateSize; ++i) p.states(i, j) = r[i];

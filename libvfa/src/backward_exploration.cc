@@ -408,10 +408,7 @@ BackwardExploration::Summary BackwardExploration::Run(const Dynamics& dynamics,
     }
   }
   const int count = static_cast<int>(values.size());
-  patterns->states.resize(n, count);
-  patterns->values.resize(count);
-  patterns->steps.resize(count);
-  patterns->trajectory.resize(count);
+  patterns->Resize(n, count);
   for (int j = 0; j < count; ++j) {
     patterns->states.col(j) = states[j];
     patterns->values(j) = values[j];

@@ -41,10 +41,7 @@ LabelledPatterns PatternsAt(const std::vector<double>& at, const std::vector<int
                             int failed_level, int first_trajectory) {
   const int n = static_cast<int>(at.size());
   LabelledPatterns p;
-  p.states.resize(1, n);
-  p.values.resize(n);
-  p.steps.resize(n);
-  p.trajectory.resize(n);
+  p.Resize(1, n);
   for (int j = 0; j < n; ++j) {
     p.states(0, j) = at[j];
     p.values(j) = steps[j] < failed_level ? std::pow(0.9, steps[j]) : 0.0;

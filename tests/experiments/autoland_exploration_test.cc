@@ -157,10 +157,8 @@ LabelledPatterns Patterns(const std::vector<Eigen::Vector2d>& states, const std:
                           const std::vector<int>& trajectory) {
   LabelledPatterns p;
   const int n = static_cast<int>(states.size());
-  p.states.resize(2, n);
-  p.values = Eigen::VectorXd::Ones(n);
-  p.steps.resize(n);
-  p.trajectory.resize(n);
+  p.Resize(2, n);
+  p.values.setOnes();
   for (int j = 0; j < n; ++j) {
     p.states.col(j) = states[j];
     p.steps(j) = steps[j];
@@ -347,10 +345,8 @@ TEST(AutolandExplorationTest, ForwardAndCombinedModesRunEndToEnd) {
 TEST(AutolandExplorationTest, ThinHighPatternsKeepsEveryStateNearTheGround) {
   LabelledPatterns p;
   const int n = 8;
-  p.states = Eigen::MatrixXd::Zero(5, n);
-  p.values.resize(n);
-  p.steps.resize(n);
-  p.trajectory.resize(n);
+  p.Resize(5, n);
+  p.states.setZero();
   for (int j = 0; j < n; ++j) {
     p.states(dynamics::kDh, j) = j < 4 ? 500.0 : 2000.0;  // Four low, four high.
     p.steps(j) = 2 * j;                                   // k = 0, 2, ..., 14.

@@ -33,10 +33,7 @@ std::string TempDir(const std::string& name) {
 LabelledPatterns TubePatterns(int n, std::uint64_t seed) {
   Rng rng(seed);
   LabelledPatterns p;
-  p.states.resize(5, n);
-  p.values.resize(n);
-  p.steps.resize(n);
-  p.trajectory.resize(n);
+  p.Resize(5, n);
   for (int j = 0; j < n; ++j) {
     const int k = j % 200;
     const double s = k / 200.0;

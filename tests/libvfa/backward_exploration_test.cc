@@ -495,5 +495,21 @@ TEST(BackwardExplorationTest, RejectsBadInput) {
   }
 }
 
+TEST(BackwardExplorationTest, ResizeSizesEveryFieldAlike) {
+  LabelledPatterns p;
+  p.Resize(3, 7);
+  EXPECT_EQ(p.states.rows(), 3);
+  EXPECT_EQ(p.states.cols(), 7);
+  EXPECT_EQ(p.values.size(), 7);
+  EXPECT_EQ(p.steps.size(), 7);
+  EXPECT_EQ(p.trajectory.size(), 7);
+  EXPECT_EQ(p.size(), 7);
+  p.Resize(2, 0);
+  EXPECT_EQ(p.states.rows(), 2);
+  EXPECT_EQ(p.size(), 0);
+  EXPECT_EQ(p.steps.size(), 0);
+  EXPECT_EQ(p.trajectory.size(), 0);
+}
+
 }  // namespace
 }  // namespace vfa

@@ -19,6 +19,13 @@ struct LabelledPatterns {
   Eigen::VectorXi steps;      ///< k: steps from the state to the target along its trajectory.
   Eigen::VectorXi trajectory; ///< Index of the backward trajectory the pattern came from.
   int size() const { return static_cast<int>(values.size()); }
+  /// n patterns of state_size, contents unset (Eigen's resize), to be filled column by column.
+  void Resize(int state_size, int n) {
+    states.resize(state_size, n);
+    values.resize(n);
+    steps.resize(n);
+    trajectory.resize(n);
+  }
 };
 
 /// Backward exploration with an inverse projection P- (Dynamics::StepBack): each trajectory
