@@ -18,6 +18,21 @@ bool ObstacleModes(const std::string& obstacles, std::vector<std::string>* modes
   return true;
 }
 
+bool RoomTrialKeysAreValid(const std::string& obstacles, int trials, int threads, int traces,
+                           std::string* error) {
+  auto fail = [error](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  std::vector<std::string> modes;
+  std::string mode_error;
+  if (!ObstacleModes(obstacles, &modes, &mode_error)) return fail(mode_error);
+  if (trials < 1) return fail("trials is " + std::to_string(trials) + ", expected >= 1");
+  if (threads < 1) return fail("threads is " + std::to_string(threads) + ", expected >= 1");
+  if (traces < 0) return fail("traces is " + std::to_string(traces) + ", expected >= 0");
+  return true;
+}
+
 using dynamics::DegreesToRadians;
 using dynamics::RadiansToDegrees;
 

@@ -14,6 +14,11 @@ namespace vfa::experiments {
 bool ObstacleModes(const std::string& obstacles, std::vector<std::string>* modes,
                    std::string* error);
 
+/// The keys every room runner shares: `obstacles` (ObstacleModes), trials >= 1, threads >= 1
+/// and traces >= 0. Returns false, with a message naming the first bad key, otherwise.
+bool RoomTrialKeysAreValid(const std::string& obstacles, int trials, int threads, int traces,
+                           std::string* error);
+
 struct RoomConfig {
   double room_size = 0;
   double robot_diameter = 0;

@@ -65,12 +65,7 @@ bool PathplanConfig::IsValid(std::string* error) const {
     if (error != nullptr) *error = message;
     return false;
   };
-  std::vector<std::string> modes;
-  std::string mode_error;
-  if (!ObstacleModes(obstacles, &modes, &mode_error)) return fail(mode_error);
-  if (trials < 1) return fail("trials is " + std::to_string(trials) + ", expected >= 1");
-  if (threads < 1) return fail("threads is " + std::to_string(threads) + ", expected >= 1");
-  if (traces < 0) return fail("traces is " + std::to_string(traces) + ", expected >= 0");
+  if (!RoomTrialKeysAreValid(obstacles, trials, threads, traces, error)) return false;
   if (avoidance_candidates < 1) return fail("avoidance_candidates must be >= 1");
   if (gif_frames < 1) return fail("gif_frames must be >= 1");
   std::string detail;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/config_archive.h"
+#include "common/room_config.h"
 
 namespace vfa::experiments {
 namespace {
@@ -97,6 +98,24 @@ TEST(SimulateConfigTest, BadValuesNameTheKey) {
   room.policy = "greedy";
   EXPECT_FALSE(room.IsValid(&error));
   EXPECT_THAT(error, HasSubstr("unknown policy 'greedy'"));
+  room = SimulateRoomConfig();
+  room.traces = -1;
+  EXPECT_FALSE(room.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("traces is -1, expected >= 0"));
+}
+
+TEST(SimulateConfigTest, RoomTrialKeysNameTheFirstBadKey) {
+  std::string error;
+  EXPECT_TRUE(RoomTrialKeysAreValid("both", 1, 1, 0, &error)) << error;
+  EXPECT_FALSE(RoomTrialKeysAreValid("some", 1, 1, 0, &error));
+  EXPECT_THAT(error, HasSubstr("obstacles is 'some'"));
+  EXPECT_FALSE(RoomTrialKeysAreValid("static", 0, 1, 0, &error));
+  EXPECT_THAT(error, HasSubstr("trials is 0, expected >= 1"));
+  EXPECT_FALSE(RoomTrialKeysAreValid("dynamic", 5, 0, 0, &error));
+  EXPECT_THAT(error, HasSubstr("threads is 0, expected >= 1"));
+  EXPECT_FALSE(RoomTrialKeysAreValid("dynamic", 5, 2, -3, &error));
+  EXPECT_THAT(error, HasSubstr("traces is -3, expected >= 0"));
+  EXPECT_FALSE(RoomTrialKeysAreValid("dynamic", 5, 2, -3, nullptr));
 }
 
 }  // namespace
