@@ -2,14 +2,17 @@
 //
 // BM_ScalarLoop_EvaluateBatch is the baseline: the same sums as a plain loop over neurons with
 // one std::exp each (array-of-structures, no SIMD intent), so the speed-up of the vectorised
-// kernel is the ratio of two rows of one run.
+// kernel is the ratio of two rows of one run. Likewise BM_LocalRbfNetwork_Scan (every neuron
+// visited) is the baseline of BM_LocalRbfIndex_Local (the same local networks from the index).
 
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "vfa/local_rbf_network.h"
 #include "vfa/random.h"
 #include "vfa/rbf_fit_objective.h"
 #include "vfa/rbf_network.h"
@@ -153,5 +156,53 @@ void BM_RpropTrainer_Epoch(benchmark::State& state) {
       2.0 * patterns * neurons, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_RpropTrainer_Epoch)->Unit(benchmark::kMillisecond);
+
+// A greedy decision's local network: narrow diagonal neurons (sigma 0.03, the value function's)
+// on uniform centres in [0, 1]^5, and small regions (half-width 0.005, a step's successors)
+// around 64 points taken in turn.
+vfa::RbfNetwork NarrowNetwork(int neurons) {
+  vfa::RbfNetwork network(kDim, vfa::RbfNetwork::Shape::kDiagonal);
+  const Eigen::MatrixXd centers = UniformPoints(kDim, neurons, 17);
+  for (int i = 0; i < neurons; ++i) {
+    network.AddNeuron(centers.col(i), Eigen::VectorXd::Constant(kDim, 0.03), std::sin(i), 0.0);
+  }
+  return network;
+}
+std::vector<vfa::Box> SmallRegions() {
+  const Eigen::MatrixXd centres = UniformPoints(kDim, 64, 19);
+  std::vector<vfa::Box> regions;
+  for (int j = 0; j < centres.cols(); ++j) {
+    regions.emplace_back(centres.col(j).array() - 0.005, centres.col(j).array() + 0.005);
+  }
+  return regions;
+}
+
+void BM_LocalRbfNetwork_Scan(benchmark::State& state) {
+  const vfa::RbfNetwork network = NarrowNetwork(static_cast<int>(state.range(0)));
+  const std::vector<vfa::Box> regions = SmallRegions();
+  std::size_t r = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(vfa::LocalRbfNetwork(network, regions[r++ % regions.size()]));
+  }
+}
+BENCHMARK(BM_LocalRbfNetwork_Scan)->ArgNames({"neurons"})->Arg(10000)->Arg(50000)
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_LocalRbfIndex_Local(benchmark::State& state) {
+  const vfa::LocalRbfIndex index(
+      std::make_shared<const vfa::RbfNetwork>(NarrowNetwork(static_cast<int>(state.range(0)))));
+  const std::vector<vfa::Box> regions = SmallRegions();
+  std::size_t r = 0;
+  long kept = 0;
+  for (auto _ : state) {
+    const vfa::RbfNetwork local = index.Local(regions[r++ % regions.size()]);
+    kept += local.num_neurons();
+    benchmark::DoNotOptimize(local);
+  }
+  state.counters["kept_neurons"] =
+      benchmark::Counter(static_cast<double>(kept), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_LocalRbfIndex_Local)->ArgNames({"neurons"})->Arg(10000)->Arg(50000)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -122,6 +122,16 @@ GreedyController::GreedyController(std::shared_ptr<const Dynamics> projection,
   if (reading_.needs_density()) density_ = std::make_shared<RbfNetwork>(DensityNetwork(*first));
   CheckStateDimension("GreedyController()", *first, *projection_);
   argmax_ = solvers::MakeActionMaximizer(argmax_name_);
+  local_indexes_.push_back(LocalIndexFor(value_functions_.front()));
+  if (density_ != nullptr && local_indexes_.front() != nullptr) {
+    local_density_index_ = std::make_shared<const LocalRbfIndex>(density_);
+  }
+}
+
+std::shared_ptr<const LocalRbfIndex> GreedyController::LocalIndexFor(
+    const std::shared_ptr<const RbfNetwork>& value_function) const {
+  if (local_neurons_ <= 0 || value_function->num_neurons() < local_neurons_) return nullptr;
+  return std::make_shared<const LocalRbfIndex>(value_function);
 }
 
 void GreedyController::set_terminal(TerminalTest terminal, double gamma) {
@@ -139,6 +149,7 @@ void GreedyController::AddValueFunction(std::shared_ptr<const RbfNetwork> value_
   VFA_THROW_UNLESS(!reading_.needs_density(), "GreedyController::AddValueFunction(): available "
                                               "only for the plain sum (value_average=sum)");
   CheckStateDimension("GreedyController::AddValueFunction()", *value_function, *projection_);
+  local_indexes_.push_back(LocalIndexFor(value_function));
   value_functions_.push_back(std::move(value_function));
 }
 
@@ -148,9 +159,12 @@ void GreedyController::Reset() {
 }
 
 std::unique_ptr<dynamics::AircraftController> GreedyController::Clone() const {
+  // Built without local_neurons, so that no index is built again; the originals are shared.
   auto copy = std::make_unique<GreedyController>(std::shared_ptr<const Dynamics>(projection_->Clone()),
-                                                 value_functions_.front(), argmax_name_,
-                                                 local_neurons_);
+                                                 value_functions_.front(), argmax_name_);
+  copy->local_neurons_ = local_neurons_;
+  copy->local_indexes_ = local_indexes_;
+  copy->local_density_index_ = local_density_index_;
   copy->density_ = density_;  // shared, not rebuilt per clone
   copy->reading_ = reading_;
   copy->terminal_ = terminal_;
@@ -162,25 +176,26 @@ std::unique_ptr<dynamics::AircraftController> GreedyController::Clone() const {
 void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::VectorXd* action) {
   const Box& bounds = action_bounds();
   if (!has_previous_) previous_ = 0.5 * (bounds.lower + bounds.upper);
-  // Networks this large are evaluated through LocalRbfNetwork over the successors' region.
-  auto large = [&](const std::shared_ptr<const RbfNetwork>& network) {
-    return local_neurons_ > 0 && network->num_neurons() >= local_neurons_;
-  };
+  // Networks this large (those with an index) are evaluated through their local network over
+  // the successors' region.
   Box region;
-  const bool has_region = std::any_of(value_functions_.begin(), value_functions_.end(), large) &&
-                          SuccessorRegion(*projection_, state, &region);
+  const bool has_region =
+      std::any_of(local_indexes_.begin(), local_indexes_.end(),
+                  [](const std::shared_ptr<const LocalRbfIndex>& index) { return index != nullptr; }) &&
+      SuccessorRegion(*projection_, state, &region);
   // One q per value function (several under draw_combine=max), each with its local network;
   // the locals are all built before any q points at one.
   std::vector<RbfNetwork> locals;
-  for (const auto& v : value_functions_) {
-    locals.push_back(has_region && large(v) ? LocalRbfNetwork(*v, region) : RbfNetwork(v->dim()));
+  for (std::size_t k = 0; k < value_functions_.size(); ++k) {
+    locals.push_back(has_region && local_indexes_[k] ? local_indexes_[k]->Local(region)
+                                                     : RbfNetwork(value_functions_[k]->dim()));
   }
   std::vector<std::unique_ptr<ProjectedValue>> qs;
   std::vector<const ActionValue*> members;
   for (std::size_t k = 0; k < value_functions_.size(); ++k) {
     qs.push_back(std::make_unique<ProjectedValue>(*projection_, *value_functions_[k], state));
     if (terminal_) qs.back()->set_terminal(terminal_, gamma_);
-    if (has_region && large(value_functions_[k])) qs.back()->set_local(&locals[k], region);
+    if (has_region && local_indexes_[k]) qs.back()->set_local(&locals[k], region);
     members.push_back(qs.back().get());
   }
   // A reading of N and D (one value function only: AddValueFunction refuses it).
@@ -189,8 +204,8 @@ void GreedyController::DoAct(CRef state, std::mt19937_64* /*rng*/, Eigen::Vector
   std::unique_ptr<ReadProjectedValue> read_value;
   if (density_ != nullptr) {
     mass = std::make_unique<ProjectedValue>(*projection_, *density_, state);
-    if (has_region && large(value_functions_.front())) {
-      local_density = LocalRbfNetwork(*density_, region);
+    if (has_region && local_density_index_) {
+      local_density = local_density_index_->Local(region);
       mass->set_local(&local_density, region);
     }
     read_value = std::make_unique<ReadProjectedValue>(*qs.front(), *mass, reading_);

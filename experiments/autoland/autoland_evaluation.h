@@ -18,6 +18,7 @@
 #include "vfa/dynamics/aircraft_dynamics.h"
 #include "vfa/dynamics/autoland.h"
 #include "vfa/dynamics/autoland_episodes.h"
+#include "vfa/local_rbf_network.h"
 #include "vfa/rbf_network.h"
 #include "vfa/value_reading.h"
 
@@ -32,7 +33,8 @@ class GreedyController final : public dynamics::AircraftController {
   /// With `local_neurons` > 0 and at least that many neurons, each decision evaluates V with
   /// LocalRbfNetwork over a box around the successors of the action bounds' corners and centre
   /// (twice their spread; successors outside it use the whole network), which gives the same
-  /// values to ~1e-14 and is much faster for value functions of many narrow neurons.
+  /// values to ~1e-14 and is much faster for value functions of many narrow neurons. The local
+  /// networks come from a LocalRbfIndex built once per value function and shared by clones.
   /// V is read off value_function as `reading` says (vfa::ValueReading, with D =
   /// DensityNetwork(value_function) unless it is a plain sum), as vfa::PatternValueIteration
   /// backed its values up.
@@ -64,11 +66,18 @@ class GreedyController final : public dynamics::AircraftController {
 
  private:
   void DoAct(CRef state, std::mt19937_64* rng, Eigen::VectorXd* action) override;
+  // An index for a value function of at least local_neurons_ neurons, else null.
+  std::shared_ptr<const LocalRbfIndex> LocalIndexFor(
+      const std::shared_ptr<const RbfNetwork>& value_function) const;
 
   std::shared_ptr<const Dynamics> projection_;  // Clone()d per controller (thread safety).
   // The constructor's first, then AddValueFunction's.
   std::vector<std::shared_ptr<const RbfNetwork>> value_functions_;
   std::shared_ptr<const RbfNetwork> density_;  // Null for the plain sum.
+  // One per value function (null where it has fewer than local_neurons_ neurons), and the
+  // density's; built once, shared by clones.
+  std::vector<std::shared_ptr<const LocalRbfIndex>> local_indexes_;
+  std::shared_ptr<const LocalRbfIndex> local_density_index_;
   ValueReading reading_;
   std::string argmax_name_;
   int local_neurons_ = 0;

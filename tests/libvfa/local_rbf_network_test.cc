@@ -5,6 +5,9 @@
 #include "vfa/local_rbf_network.h"
 
 #include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -64,6 +67,73 @@ TEST(LocalRbfNetworkTest, KeepsTheThresholdsOfDroppedNeurons) {
   EXPECT_THROW(LocalRbfNetwork(net, Box(Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones())),
                std::invalid_argument);
   EXPECT_THROW(LocalRbfNetwork(net, region, 0.0), std::invalid_argument);
+}
+
+// Exactly equal: the same neurons in the same order, the same scaling and thresholds.
+void ExpectSameNetwork(const RbfNetwork& a, const RbfNetwork& b) {
+  ASSERT_EQ(a.num_neurons(), b.num_neurons());
+  ASSERT_EQ(a.shape(), b.shape());
+  EXPECT_TRUE((a.input_offset().array() == b.input_offset().array()).all());
+  EXPECT_TRUE((a.input_scale().array() == b.input_scale().array()).all());
+  EXPECT_TRUE((a.parameters().array() == b.parameters().array()).all());
+  EXPECT_EQ(a.threshold_sum(), b.threshold_sum());
+}
+
+TEST(LocalRbfNetworkTest, TheIndexGivesExactlyTheScansNetwork) {
+  for (const auto shape : {RbfNetwork::Shape::kIsotropic, RbfNetwork::Shape::kDiagonal}) {
+    for (const bool thresholds : {true, false}) {
+      RbfNetwork net = NarrowNetwork(shape, 3000, 5);
+      if (!thresholds) {
+        // All thresholds zero, as value iteration's networks: the index skips their sum.
+        Eigen::VectorXd p = net.parameters();
+        for (int i = 0; i < net.num_neurons(); ++i) p((i + 1) * net.parameters_per_neuron() - 1) = 0;
+        net.set_parameters(p);
+      }
+      // A negative scale along one axis swaps the region's bounds in feature space.
+      net.set_input_scaling(Eigen::Vector3d(0.0, 10.0, 0.0), Eigen::Vector3d(0.1, -0.1, 0.1));
+      // Twenty neurons on one centre: a node whose centres cannot be split.
+      for (int i = 0; i < 20; ++i) {
+        net.AddNeuron(Eigen::Vector3d::Constant(0.5), Eigen::VectorXd::Constant(net.sigma_size(), 0.02),
+                      1.0, thresholds ? 0.001 * i : 0.0);
+      }
+      const LocalRbfIndex index(std::make_shared<const RbfNetwork>(net));
+      Rng rng(11);
+      int kept_some = 0, kept_none = 0;
+      for (int r = 0; r < 200; ++r) {
+        Eigen::Vector3d centre, half;
+        for (int k = 0; k < 3; ++k) {
+          centre(k) = Uniform(-8.0, 18.0, &rng);
+          half(k) = r % 10 == 0 ? 0.0 : std::pow(10.0, Uniform(-2.0, 0.7, &rng));
+        }
+        const Box region(centre - half, centre + half);
+        const RbfNetwork scan = LocalRbfNetwork(net, region);
+        ExpectSameNetwork(index.Local(region), scan);
+        (scan.num_neurons() > 1 ? kept_some : kept_none) += 1;
+      }
+      // The regions ranged from empty to covering most of the network.
+      EXPECT_GT(kept_some, 20);
+      EXPECT_GT(kept_none, 20);
+      ExpectSameNetwork(index.Local(Box(Eigen::Vector3d::Constant(-100), Eigen::Vector3d::Constant(100))), net);
+    }
+  }
+}
+
+TEST(LocalRbfNetworkTest, TheIndexRefusesBadInputByName) {
+  EXPECT_THROW(LocalRbfIndex(nullptr), std::invalid_argument);
+  const auto net = std::make_shared<const RbfNetwork>(NarrowNetwork(RbfNetwork::Shape::kIsotropic, 10, 1));
+  EXPECT_THROW(LocalRbfIndex(net, 0.0), std::invalid_argument);
+  EXPECT_THROW(LocalRbfIndex(net, std::nan("")), std::invalid_argument);
+  const LocalRbfIndex index(net);
+  try {
+    index.Local(Box(Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones()));
+    ADD_FAILURE() << "a 2-D region of a 3-D network was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("LocalRbfIndex::Local(): region has 2 dimensions"),
+              std::string::npos) << e.what();
+  }
+  // An empty network gives an empty local network with its scaling.
+  const LocalRbfIndex empty(std::make_shared<const RbfNetwork>(3));
+  EXPECT_EQ(empty.Local(Box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones())).num_neurons(), 0);
 }
 
 // x+ = x + (a, a, a) / 10: successors of one state lie on a short segment.
