@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 
@@ -44,11 +45,17 @@ bool Reaches(const double* mu, const double* sigma, int sigma_size, const Eigen:
 
 // The local network of the neurons `kept` (ascending), with the thresholds of all others folded
 // into one zero-weight neuron, summed in index order. `any_threshold` false: all are zero.
-RbfNetwork Assemble(const RbfNetwork& network, const std::vector<int>& kept, bool any_threshold) {
+// neuron(i, &mu, &sigma) gives neuron i's centre and widths.
+template <typename NeuronSource>
+RbfNetwork Assemble(const RbfNetwork& network, const std::vector<int>& kept, bool any_threshold,
+                    const NeuronSource& neuron) {
   RbfNetwork local(network.dim(), network.shape());
   local.set_input_scaling(network.input_offset(), network.input_scale());
+  local.Reserve(static_cast<int>(kept.size()) + 1);
+  Eigen::VectorXd mu(network.dim()), sigma(network.sigma_size());
   for (int i : kept) {
-    local.AddNeuron(network.center(i), network.sigma(i), network.weight(i), network.threshold(i));
+    neuron(i, &mu, &sigma);
+    local.AddNeuron(mu, sigma, network.weight(i), network.threshold(i));
   }
   double dropped_thresholds = 0.0;
   if (any_threshold) {
@@ -63,7 +70,7 @@ RbfNetwork Assemble(const RbfNetwork& network, const std::vector<int>& kept, boo
   }
   if (dropped_thresholds != 0.0) {
     // V = sum_i (w_i g_i - theta_i): the dropped thresholds stay, as one zero-weight neuron's.
-    Eigen::VectorXd sigma = Eigen::VectorXd::Ones(local.sigma_size());
+    sigma.setOnes();
     local.AddNeuron(Eigen::VectorXd::Zero(network.dim()), sigma, 0.0, dropped_thresholds);
   }
   return local;
@@ -83,7 +90,11 @@ RbfNetwork LocalRbfNetwork(const RbfNetwork& network, const Box& region, double 
       kept.push_back(i);
     }
   }
-  return Assemble(network, kept, /*any_threshold=*/true);
+  return Assemble(network, kept, /*any_threshold=*/true,
+                  [&](int i, Eigen::VectorXd* mu, Eigen::VectorXd* sigma) {
+                    *mu = network.center(i);
+                    *sigma = network.sigma(i);
+                  });
 }
 
 LocalRbfIndex::LocalRbfIndex(std::shared_ptr<const RbfNetwork> network, double cutoff_sigmas)
@@ -153,7 +164,10 @@ int LocalRbfIndex::Build(int begin, int end) {
 RbfNetwork LocalRbfIndex::Local(const Box& region) const {
   Eigen::VectorXd low, high;
   FeatureRegion("LocalRbfIndex::Local()", *network_, region, cutoff_, &low, &high);
-  std::vector<int> kept;
+  // Kept neurons are marked in a bitmap and read out in index order, which Assemble needs and
+  // which a sort of the leaves' finds took as long as the search itself.
+  std::vector<std::uint64_t> marks((network_->num_neurons() + 63) / 64, 0);
+  int count = 0;
   std::vector<int> stack;
   if (!nodes_.empty()) stack.push_back(0);
   while (!stack.empty()) {
@@ -175,12 +189,26 @@ RbfNetwork LocalRbfIndex::Local(const Box& region) const {
       if (Reaches(&centers_[static_cast<std::size_t>(i) * dim_],
                   &sigmas_[static_cast<std::size_t>(i) * sigma_size_], sigma_size_, low, high,
                   cutoff_)) {
-        kept.push_back(i);
+        marks[i >> 6] |= std::uint64_t{1} << (i & 63);
+        ++count;
       }
     }
   }
-  std::sort(kept.begin(), kept.end());
-  return Assemble(*network_, kept, any_threshold_);
+  std::vector<int> kept;
+  kept.reserve(count);
+  for (std::size_t w = 0; w < marks.size(); ++w) {
+    if (marks[w] == 0) continue;
+    for (int b = 0; b < 64; ++b) {
+      if ((marks[w] >> b) & 1) kept.push_back(static_cast<int>(w * 64) + b);
+    }
+  }
+  return Assemble(*network_, kept, any_threshold_,
+                  [this](int i, Eigen::VectorXd* mu, Eigen::VectorXd* sigma) {
+                    const double* c = &centers_[static_cast<std::size_t>(i) * dim_];
+                    const double* s = &sigmas_[static_cast<std::size_t>(i) * sigma_size_];
+                    std::copy(c, c + dim_, mu->data());
+                    std::copy(s, s + sigma_size_, sigma->data());
+                  });
 }
 
 bool SuccessorRegion(const Dynamics& model, CRef state, Box* region) {

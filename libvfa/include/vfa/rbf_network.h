@@ -65,6 +65,9 @@ class RbfNetwork {
   /// Removes neuron `index`; later neurons move down by one. @throws std::invalid_argument if
   /// the index is out of range.
   void RemoveNeuron(int index);
+  /// Room for `capacity` neurons, so that adding up to that many does not reallocate (as
+  /// std::vector::reserve; values do not depend on it). Never shrinks.
+  void Reserve(int capacity);
 
   Eigen::VectorXd center(int index) const;  ///< mu_i, feature space.
   Eigen::VectorXd sigma(int index) const;   ///< sigma_i, size sigma_size().
@@ -149,7 +152,6 @@ class RbfNetwork {
   double Exponent(int i, const Eigen::VectorXd& u) const;
   void EvaluateBatchRef(const Eigen::Ref<const Eigen::MatrixXd>& points,
                         Eigen::VectorXd* values) const;
-  void Reserve(int capacity);
   double SquaredErrorGeneric(const Eigen::Ref<const Eigen::MatrixXd>& points,
                              const Eigen::Ref<const Eigen::VectorXd>& targets,
                              Eigen::VectorXd* gradient) const;
