@@ -201,6 +201,53 @@ TEST(AutolandGreedyTest, TheGreedyReadsVAsTheReadingSaysAlsoInClones) {
               ThrowsMessage<std::invalid_argument>(HasSubstr("density_exponent")));
 }
 
+// Local networks (local_neurons > 0, from a LocalRbfIndex shared by clones) decide as the whole
+// network does: for the plain sum, for two value functions and for a reading with a density.
+TEST(AutolandGreedyTest, LocalNetworksDecideAsTheWholeNetworkAlsoInClones) {
+  const dynamics::AutolandTask task;
+  std::mt19937_64 rng(12);
+  std::shared_ptr<const Dynamics> model(dynamics::MakeAircraftDynamics("euler"));
+  const Box start = task.options().start_region;
+  const Eigen::VectorXd width = start.upper - start.lower;
+  auto narrow = [&](int neurons) {
+    auto v = std::make_shared<RbfNetwork>(5, RbfNetwork::Shape::kDiagonal);
+    v->set_input_scaling(Box(start.lower - width, start.upper + width));
+    std::uniform_real_distribution<double> weight(0.1, 1.0);
+    for (int i = 0; i < neurons; ++i) {
+      v->AddNeuron(v->ToFeatureSpace(task.SampleStart(&rng)), Eigen::VectorXd::Constant(5, 0.02),
+                   weight(rng), 0.0);
+    }
+    return v;
+  };
+  const auto va = narrow(3000), vb = narrow(3000);
+  ValueReading geometric;
+  geometric.kind = ValueReading::Kind::kGeometric;
+  geometric.density_exponent = 0.5;
+  GreedyController whole(model, va, "grid-40"), local(model, va, "grid-40", 1000);
+  GreedyController whole2(model, va, "grid-40"), local2(model, va, "grid-40", 1000);
+  whole2.AddValueFunction(vb);
+  local2.AddValueFunction(vb);
+  GreedyController whole_read(model, va, "grid-40", 0, geometric);
+  GreedyController local_read(model, va, "grid-40", 1000, geometric);
+  int moved = 0;
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd z = task.SampleStart(&rng);
+    Eigen::VectorXd expected, action, clone;
+    for (auto [w, l] : {std::pair{&whole, &local}, std::pair{&whole2, &local2},
+                        std::pair{&whole_read, &local_read}}) {
+      w->Clone()->Act(z, &rng, &expected);  // fresh clones: no previous action
+      l->Act(z, &rng, &action);
+      l->Clone()->Act(z, &rng, &clone);
+      l->Reset();
+      EXPECT_LT((action - expected).norm(), 1e-12) << "start " << k;
+      EXPECT_LT((clone - expected).norm(), 1e-12) << "start " << k;
+    }
+    moved += (expected - 0.5 * (model->action_bounds().lower + model->action_bounds().upper))
+                 .norm() > 1e-9;
+  }
+  EXPECT_GT(moved, 0);  // the value functions decide, not the fallback to the midpoint
+}
+
 // A touchdown state (d_h < 0) in SI units from paper units: km, deg, km/h.
 Eigen::VectorXd Touchdown(double dx_km, double alpha_deg, double vx_kmh, double vh_kmh) {
   Eigen::VectorXd z(5);
