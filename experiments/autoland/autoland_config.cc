@@ -2,10 +2,12 @@
 
 // The configuration's validity check, and the training task and landing reward it describes.
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "autoland/autoland_evaluation.h"
 #include "common/split.h"
@@ -330,6 +332,10 @@ std::vector<std::string> AutolandConfig::ProjectionDirs() const {
 
 int AutolandConfig::ProjectionMembers() const {
   return projection_dir.empty() ? projection_members : static_cast<int>(ProjectionDirs().size());
+}
+
+int AutolandConfig::Threads() const {
+  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 }  // namespace vfa::experiments

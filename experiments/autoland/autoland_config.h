@@ -584,6 +584,8 @@ struct AutolandConfig {
   /// How many P+ / P- pairs the method averages: projection_dir's directories if it is set,
   /// else projection_members.
   int ProjectionMembers() const;
+  /// The threads `threads` asks for: itself if > 0, else the hardware's (at least 1).
+  int Threads() const;
 };
 
 /// backward_noise in SI state units (empty if it is ""). @throws std::invalid_argument unless it

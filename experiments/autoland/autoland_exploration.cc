@@ -121,10 +121,10 @@ std::vector<int> LeastDensePoints(const RbfNetwork& network, const Eigen::Matrix
 }
 
 LabelledPatterns PatternsWhereThin(const LabelledPatterns& patterns, const RbfNetwork& network,
-                                   double fill) {
+                                   double fill, int threads) {
   VFA_THROW_UNLESS(fill > 0.0, "PatternsWhereThin(): fill is " << fill << ", expected > 0");
   if (patterns.size() == 0) return patterns;
-  const Eigen::VectorXd density = NeuronDensity(network, patterns.states);
+  const Eigen::VectorXd density = NeuronDensity(network, patterns.states, threads);
   std::vector<int> kept;
   for (int j = 0; j < patterns.size(); ++j) {
     if (density(j) < fill) kept.push_back(j);
@@ -285,7 +285,7 @@ nlohmann::json CombineExploration(const AutolandConfig& config, const dynamics::
         LabelLandedEpisodes(episodes, config.gamma, config.record_every, offset, failed_level);
     LabelledPatterns landed =
         config.combined_fill > 0.0
-            ? PatternsWhereThin(labelled, **value_function, config.combined_fill)
+            ? PatternsWhereThin(labelled, **value_function, config.combined_fill, config.Threads())
             : labelled;
     if (config.combined_zeros_near_fill > 0.0) {
       landed = ZerosNearFill(config, *patterns, landed, failed_level);

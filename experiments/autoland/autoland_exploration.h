@@ -63,9 +63,10 @@ std::vector<int> LeastDensePoints(const RbfNetwork& network, const Eigen::Matrix
                                   int count);
 
 /// The patterns at whose states `network`'s NeuronDensity is below `fill`, in order
-/// (combined_fill). @throws std::invalid_argument unless fill > 0.
+/// (combined_fill), the densities computed on `threads` threads.
+/// @throws std::invalid_argument unless fill > 0 and threads >= 1.
 LabelledPatterns PatternsWhereThin(const LabelledPatterns& patterns, const RbfNetwork& network,
-                                   double fill);
+                                   double fill, int threads = 1);
 
 /// The patterns with steps < failed_level (landed episodes' states) all kept, and those with
 /// steps >= failed_level (failed episodes' states, LabelLandedEpisodes) kept only where

@@ -8,7 +8,6 @@
 #include <future>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "autoland/autoland_exploration.h"
@@ -101,8 +100,7 @@ nlohmann::json TrainDirections(const LearnProjectionsConfig& c, const Transition
 // Whether a pair's two networks may train on two threads: `threads` allows it and no other
 // pairs train beside it.
 bool TrainDirectionsInParallel(const AutolandConfig& config) {
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return config.ProjectionMembers() == 1 && (config.threads > 0 ? config.threads : hardware) >= 2;
+  return config.ProjectionMembers() == 1 && config.Threads() >= 2;
 }
 
 // The box of projection_data=box: projection_box, or the start/target hull.
@@ -216,9 +214,7 @@ AutolandProjections MakeProjections(const AutolandConfig& config, const std::str
   };
   // The pairs train independently (each from its own seed), so on `threads` cores they train
   // side by side in batches, with the same networks as one after the other.
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int workers =
-      std::max(1, std::min(members, config.threads > 0 ? config.threads : hardware));
+  const int workers = std::max(1, std::min(members, config.Threads()));
   for (int first = 0; first < members; first += workers) {
     std::vector<std::future<void>> batch;
     for (int k = first; k < std::min(members, first + workers); ++k) {

@@ -222,10 +222,11 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
   } else if (config.epochs == 0 && config.value_weights == "density") {
     // With w_i = y_i / D_i a crowd of patterns with equal labels sums to about that label
     // instead of growing with their number.
-    network.set_weights(targets.cwiseQuotient(NeuronDensity(network, points)));
+    network.set_weights(targets.cwiseQuotient(NeuronDensity(network, points, config.Threads())));
   } else if (config.epochs == 0 && reading.needs_density()) {
     // The labels as they are, in the weights of the reading.
-    network.set_weights(reading.Weights(targets, NeuronDensity(network, points)));
+    network.set_weights(
+        reading.Weights(targets, NeuronDensity(network, points, config.Threads())));
   }
   if (config.epochs == 0) {
     // No training: the neurons on the patterns are the value function (theta_i = 0, w_i = the
@@ -235,7 +236,7 @@ RbfNetwork FitValueFunction(const AutolandConfig& config, const dynamics::Autola
       AddEdgeCorrection(config, task, points, levels, &network, &edge_info);
     }
     Eigen::VectorXd values;
-    reading.EvaluateBatch(network, points, &values);
+    reading.EvaluateBatch(network, points, &values, config.Threads());
     const double rmse = std::sqrt((values - targets).squaredNorm() / std::max(1, count));
     std::fprintf(stderr, "[3/5] value function: %d neurons on %d patterns, no training, RMSE %g\n",
                  network.num_neurons(), count, rmse);

@@ -42,9 +42,10 @@ RbfNetwork DensityNetwork(const RbfNetwork& network) {
   return unit;
 }
 
-Eigen::VectorXd NeuronDensity(const RbfNetwork& network, const Eigen::MatrixXd& points) {
+Eigen::VectorXd NeuronDensity(const RbfNetwork& network, const Eigen::MatrixXd& points,
+                              int threads) {
   Eigen::VectorXd density;
-  DensityNetwork(network).EvaluateBatch(points, &density);
+  DensityNetwork(network).EvaluateBatch(points, &density, threads);
   return density;
 }
 
@@ -264,7 +265,7 @@ PatternValueIteration::Summary PatternValueIteration::Run(
   const bool normalized = reading.kind == ValueReading::Kind::kNormalized;
   // Only the sum and the geometric reading need D at the patterns (one O(n^2) pass).
   const Eigen::VectorXd density =
-      normalized ? Eigen::VectorXd::Ones(n) : NeuronDensity(*network, states);
+      normalized ? Eigen::VectorXd::Ones(n) : NeuronDensity(*network, states, threads);
   Eigen::VectorXd& v = *values;
   v = v.cwiseMax(0.0).cwiseMin(1.0);
   Eigen::VectorXd weight = reading.Weights(v, density);

@@ -6,6 +6,7 @@
 
 #include "rbf_kernel.h"
 #include "vfa/assert.h"
+#include "vfa/parallel_for.h"
 
 namespace vfa {
 namespace {
@@ -209,19 +210,33 @@ void RbfNetwork::EvaluateBatch(const Eigen::MatrixXd& points, Eigen::VectorXd* v
   EvaluateBatchRef(points, values);
 }
 
+void RbfNetwork::EvaluateBatch(const Eigen::MatrixXd& points, Eigen::VectorXd* values,
+                               int threads) const {
+  EvaluateBatchRef(points, values, threads);
+}
+
 void RbfNetwork::EvaluateBatchRef(const Eigen::Ref<const Eigen::MatrixXd>& points,
-                                  Eigen::VectorXd* values) const {
+                                  Eigen::VectorXd* values, int threads) const {
   VFA_THROW_UNLESS(values != nullptr, "RbfNetwork::EvaluateBatch(): values is null");
   VFA_THROW_UNLESS(points.rows() == dim_, "RbfNetwork::EvaluateBatch(): points have "
                                               << points.rows() << " rows, expected " << dim_);
   VFA_THROW_UNLESS(points.allFinite(), "RbfNetwork::EvaluateBatch(): points are not finite");
+  VFA_THROW_UNLESS(threads >= 1,
+                   "RbfNetwork::EvaluateBatch(): threads is " << threads << ", expected >= 1");
   const Eigen::Index m = points.cols();
   values->resize(m);
-  Eigen::VectorXd u(dim_);
-  for (Eigen::Index j = 0; j < m; ++j) {
-    u = ((points.col(j) - input_offset_).array() * input_scale_.array()).matrix();
-    (*values)(j) = EvaluateFeature(u.data());
-  }
+  // Blocks of points, so that a thread fetches its next index once per block.
+  constexpr Eigen::Index kPoints = 64;
+  const int blocks = static_cast<int>((m + kPoints - 1) / kPoints);
+  ParallelFor(
+      blocks, threads, [this] { return Eigen::VectorXd(dim_); },
+      [&](Eigen::VectorXd& u, int block) {
+        const Eigen::Index end = std::min(m, (block + 1) * kPoints);
+        for (Eigen::Index j = block * kPoints; j < end; ++j) {
+          u = ((points.col(j) - input_offset_).array() * input_scale_.array()).matrix();
+          (*values)(j) = EvaluateFeature(u.data());
+        }
+      });
 }
 
 Eigen::VectorXd RbfNetwork::Gradient(const Eigen::VectorXd& z) const {

@@ -99,12 +99,11 @@ double ValueReading::Weight(double value, double density) const {
 }
 
 void ValueReading::EvaluateBatch(const RbfNetwork& network, const Eigen::MatrixXd& points,
-                                 Eigen::VectorXd* values) const {
+                                 Eigen::VectorXd* values, int threads) const {
   VFA_THROW_UNLESS(values != nullptr, "ValueReading::EvaluateBatch(): null output");
-  network.EvaluateBatch(points, values);
+  network.EvaluateBatch(points, values, threads);
   if (!needs_density()) return;
-  Eigen::VectorXd density;
-  DensityNetwork(network).EvaluateBatch(points, &density);
+  const Eigen::VectorXd density = NeuronDensity(network, points, threads);
   for (Eigen::Index j = 0; j < values->size(); ++j) (*values)(j) = Value((*values)(j), density(j));
 }
 

@@ -81,6 +81,28 @@ TEST_P(RbfNetworkShapeTest, BatchEqualsPointwise) {
   }
 }
 
+TEST_P(RbfNetworkShapeTest, BatchOnThreadsIsTheOneThreadBatchBitForBit) {
+  const RbfNetwork network = testing::RandomNetwork(5, GetParam(), 637, 5);
+  // 1000 points: fifteen whole blocks of 64 and a partial one.
+  const Eigen::MatrixXd points = testing::UniformPoints(5, 1000, 8);
+  Eigen::VectorXd one;
+  network.EvaluateBatch(points, &one);
+  for (int threads : {1, 2, 3, 7}) {
+    Eigen::VectorXd shared;
+    network.EvaluateBatch(points, &shared, threads);
+    ASSERT_EQ(shared.size(), one.size());
+    for (Eigen::Index j = 0; j < one.size(); ++j) {
+      ASSERT_EQ(shared(j), one(j)) << "point " << j << ", " << threads << " threads";
+    }
+  }
+  Eigen::VectorXd none;
+  network.EvaluateBatch(Eigen::MatrixXd(5, 0), &none, 2);
+  EXPECT_EQ(none.size(), 0);
+  EXPECT_THAT([&] { network.EvaluateBatch(points, &none, 0); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("RbfNetwork::EvaluateBatch(): threads is 0, expected >= 1")));
+}
+
 TEST_P(RbfNetworkShapeTest, BatchMatchesScalarReference) {
   const RbfNetwork network = testing::RandomNetwork(3, GetParam(), 50, 5);
   const Eigen::MatrixXd points = testing::UniformPoints(3, 20, 9);

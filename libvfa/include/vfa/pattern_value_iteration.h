@@ -23,8 +23,10 @@ namespace vfa {
 /// D_i = sum_j exp(-|u_i - mu_j|^2 / (2 sigma_j^2)) at every column i of `points`: the value a
 /// copy of `network` with all weights 1 and no thresholds takes there, i.e. how densely the
 /// neurons crowd around each point (>= 1 at a neuron's own centre).
+/// `threads` share the points (the same values for every count).
 /// @throws std::invalid_argument as RbfNetwork::EvaluateBatch.
-Eigen::VectorXd NeuronDensity(const RbfNetwork& network, const Eigen::MatrixXd& points);
+Eigen::VectorXd NeuronDensity(const RbfNetwork& network, const Eigen::MatrixXd& points,
+                              int threads = 1);
 /// The same neurons (centres, widths, scaling) with weight 1 and no threshold: D(z) above.
 RbfNetwork DensityNetwork(const RbfNetwork& network);
 

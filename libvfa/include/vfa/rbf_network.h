@@ -92,6 +92,10 @@ class RbfNetwork {
   /// resized to m. @throws std::invalid_argument on a size mismatch, a null output or a
   /// non-finite point.
   void EvaluateBatch(const Eigen::MatrixXd& points, Eigen::VectorXd* values) const;
+  /// EvaluateBatch with the points shared among `threads` threads. Each point's sum is computed
+  /// alone, so the values are the one-thread call's, bit for bit, for every thread count.
+  /// @throws std::invalid_argument as EvaluateBatch, or unless threads >= 1.
+  void EvaluateBatch(const Eigen::MatrixXd& points, Eigen::VectorXd* values, int threads) const;
   /// EvaluateBatch for any matrix expression (a block of columns, a map).
   template <typename Derived>
   void EvaluateBatch(const Eigen::MatrixBase<Derived>& points, Eigen::VectorXd* values) const {
@@ -150,8 +154,8 @@ class RbfNetwork {
   double EvaluateRef(const Eigen::Ref<const Eigen::VectorXd>& z) const;
   // q_i = |u - mu_i|^2 / (2 sigma_i^2) at a feature-space point u (scalar reference code).
   double Exponent(int i, const Eigen::VectorXd& u) const;
-  void EvaluateBatchRef(const Eigen::Ref<const Eigen::MatrixXd>& points,
-                        Eigen::VectorXd* values) const;
+  void EvaluateBatchRef(const Eigen::Ref<const Eigen::MatrixXd>& points, Eigen::VectorXd* values,
+                        int threads = 1) const;
   double SquaredErrorGeneric(const Eigen::Ref<const Eigen::MatrixXd>& points,
                              const Eigen::Ref<const Eigen::VectorXd>& targets,
                              Eigen::VectorXd* gradient) const;

@@ -55,10 +55,11 @@ struct ValueReading {
   /// density `density` (D_i; ignored for kNormalized).
   /// @throws std::invalid_argument on a size mismatch or a density that is not > 0.
   Eigen::VectorXd Weights(const Eigen::VectorXd& values, const Eigen::VectorXd& density) const;
-  /// V at every column of `points` for a network read this way.
+  /// V at every column of `points` for a network read this way, on `threads` threads (the
+  /// same values for every count).
   /// @throws std::invalid_argument as RbfNetwork::EvaluateBatch.
   void EvaluateBatch(const RbfNetwork& network, const Eigen::MatrixXd& points,
-                     Eigen::VectorXd* values) const;
+                     Eigen::VectorXd* values, int threads = 1) const;
 };
 
 /// "sum", "normalized" or "geometric". @throws std::invalid_argument on any other name.
