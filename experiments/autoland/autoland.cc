@@ -256,17 +256,34 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
     }
     fit_info = {{"source", load_dir}, {"neurons", value_functions.front()->num_neurons()}};
   } else {
-    // Stages 2 and 3 with one seed: a training draw (option draws trains several).
-    const TrainDraw train = [&](std::uint64_t seed, const DrawRecipe& recipe) {
+    // One draw's configuration: the keys that choose among draws are resolved into its recipe,
+    // and left as they are they would not hold for it (draw_noise=both with this draw's empty
+    // backward_noise), which MakeGreedy's check refuses in combined rounds.
+    auto draw_config = [&](std::uint64_t seed, const DrawRecipe& recipe) {
       AutolandConfig c = config;
       c.seed = seed;
       c.backward_inverse = recipe.backward_inverse;
       c.backward_noise = recipe.backward_noise;
-      // One draw is one training: the keys that choose among draws are resolved into its
-      // recipe, and left as they are they would not hold for it (draw_noise=both with this
-      // draw's empty backward_noise), which MakeGreedy's check refuses in combined rounds.
       c.draw_noise = "all";
       c.draw_inverse = "same";
+      return c;
+    };
+    // Combined exploration's rounds and refits on a trained draw (exploration=combined).
+    auto fill = [&](const AutolandConfig& c, TrainingDraw* draw) {
+      const Clock::time_point t = Clock::now();
+      auto refit = [&](const LabelledPatterns& all, nlohmann::json* info) {
+        return FitValueFunction(c, training_task, projections.forward.get(), all, info);
+      };
+      const std::shared_ptr<const Dynamics> plant = FlightPlant(c.combined_plant, c, projections);
+      draw->combined_info = CombineExploration(c, task, projections.forward, *plant, refit,
+                                               &draw->patterns, &draw->value_function,
+                                               &draw->fit_info);
+      AddSeconds(&seconds, "combined_exploration", t);
+    };
+    const bool fill_kept = config.exploration == "combined" && config.combined_draws == "kept";
+    // Stages 2 and 3 with one seed: a training draw (option draws trains several).
+    const TrainDraw train = [&](std::uint64_t seed, const DrawRecipe& recipe) {
+      const AutolandConfig c = draw_config(seed, recipe);
       TrainingDraw draw;
       Clock::time_point t = Clock::now();
       if (c.exploration == "forward") {
@@ -288,18 +305,7 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
       draw.value_function = std::make_shared<RbfNetwork>(FitValueFunction(
           c, training_task, projections.forward.get(), draw.patterns, &draw.fit_info));
       AddSeconds(&seconds, "value_fit", t);
-      if (c.exploration == "combined") {
-        t = Clock::now();
-        auto refit = [&](const LabelledPatterns& all, nlohmann::json* info) {
-          return FitValueFunction(c, training_task, projections.forward.get(), all, info);
-        };
-        const std::shared_ptr<const Dynamics> plant =
-            FlightPlant(c.combined_plant, c, projections);
-        draw.combined_info = CombineExploration(c, task, projections.forward, *plant, refit,
-                                                &draw.patterns, &draw.value_function,
-                                                &draw.fit_info);
-        AddSeconds(&seconds, "combined_exploration", t);
-      }
+      if (c.exploration == "combined" && !fill_kept) fill(c, &draw);
       return draw;
     };
     TrainingDraw chosen;
@@ -315,6 +321,8 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
       for (std::size_t k = 0; k < flights.size(); ++k) {
         WriteEpisodesCsv(out_dir + "/" + DrawFlightsFile(static_cast<int>(k)), flights[k], {}, {});
       }
+      // With one candidate the draw is the seed's own training, so this is its fill as well.
+      if (fill_kept) fill(draw_config(chosen.seed, chosen.recipe), &chosen);
       value_functions = {chosen.value_function};
     }
     patterns = std::move(chosen.patterns);

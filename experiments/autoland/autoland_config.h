@@ -106,6 +106,10 @@ struct AutolandConfig {
   /// visited arm mended pair 1's near, high, fast corner but spread zeros everywhere). 0: every
   /// failed state (session 7's visited).
   double combined_zeros_near_fill = 0.0;
+  /// exploration=combined with training draws: each (every draw is filled, then judged) or kept
+  /// (the judge chooses among the unfilled draws and only the kept one is filled: one round and
+  /// refit instead of one per candidate; session 34).
+  std::string combined_draws = "each";
   /// Backward trajectories (restarts from target states). 8000 since session 13 (4000 since
   /// session 7, 2000 before): with the box projection data the start region's corners near and
   /// fast starts fly from are covered only by the larger populations (docs/autoland.md).
@@ -399,6 +403,9 @@ struct AutolandConfig {
     a->Visit("combined_zeros_near_fill", &combined_zeros_near_fill,
              "combined_label=visited: a failed episode's state becomes a pattern only where the "
              "round's landed states' neurons are at least this dense (0 = every failed state)");
+    a->Visit("combined_draws", &combined_draws,
+             "exploration=combined: each (every training draw is filled before the judge) or "
+             "kept (only the draw the judge keeps is filled)");
     a->Visit("trajectories", &trajectories, "backward trajectories from target states");
     a->Visit("max_steps_back", &max_steps_back, "K: longest backward trajectory");
     a->Visit("gamma", &gamma, "discount of eq. 2 (V = gamma^k)");

@@ -20,6 +20,7 @@ TrainingDraw TrainDrawK(const TrainDraw& train, std::uint64_t seed, int k,
                         const DrawRecipe& recipe, const char* method) {
   TrainingDraw draw = train(DrawSeed(seed, k), recipe);
   draw.seed = DrawSeed(seed, k);
+  draw.recipe = recipe;
   VFA_THROW_UNLESS(draw.value_function != nullptr,
                    method << ": draw " << k << " has no value function");
   return draw;

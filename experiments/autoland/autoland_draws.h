@@ -23,21 +23,22 @@
 
 namespace vfa::experiments {
 
-/// What one training draw produces (stages 2 and 3 with one seed).
-struct TrainingDraw {
-  std::uint64_t seed = 0;
-  LabelledPatterns patterns;
-  std::shared_ptr<RbfNetwork> value_function;
-  nlohmann::json backward_info = nlohmann::json::object();
-  nlohmann::json fit_info = nlohmann::json::object();
-  nlohmann::json combined_info;  ///< Null unless exploration=combined.
-};
-
 /// What may differ between the draws besides the seed: the backward inverse (draw_inverse) and
 /// the noise on the backward steps (draw_noise).
 struct DrawRecipe {
   std::string backward_inverse;  ///< In place of config.backward_inverse.
   std::string backward_noise;    ///< In place of config.backward_noise.
+};
+
+/// What one training draw produces (stages 2 and 3 with one seed).
+struct TrainingDraw {
+  std::uint64_t seed = 0;
+  DrawRecipe recipe;
+  LabelledPatterns patterns;
+  std::shared_ptr<RbfNetwork> value_function;
+  nlohmann::json backward_info = nlohmann::json::object();
+  nlohmann::json fit_info = nlohmann::json::object();
+  nlohmann::json combined_info;  ///< Null unless exploration=combined.
 };
 
 /// Trains one draw: the whole of stages 2 and 3 as `config` describes them, with `seed` in place

@@ -153,6 +153,54 @@ TEST(AutolandCombinedTest, CombinedRoundsRunInsideDrawsWithAndWithoutNoise) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(AutolandCombinedTest, CombinedDrawsKeptFillsOnlyTheDrawTheJudgeKeepsBeforeAnyFill) {
+  // As TheFillOnlyFiltersAndThinStartsFly's unfiltered run, whose round lands greedy episodes.
+  AutolandConfig c = ReducedDefaults(1200, 2);
+  c.combined_episodes = 6;
+  c.combined_starts = "uniform";
+  c.combined_fill = 0.0;
+  c.draws = 2;
+  c.draw_runs = 6;
+  c.combined_draws = "kept";
+  const std::string dir = AutolandTestDir("combined_draws_kept");
+  const nlohmann::json kept = RunAutoland(c, dir, "");
+  const nlohmann::json& selection = kept["draw_selection"];
+  ASSERT_EQ(selection["draws"].size(), 2u) << selection.dump();
+  const int chosen = selection["chosen"].get<int>();
+  ASSERT_EQ(kept["combined_exploration"]["rounds"].size(), 1u);
+  // The judge saw the draws unfilled: with every draw filled first it judges other models.
+  AutolandConfig each = c;
+  each.combined_draws = "each";
+  const std::string dir_each = AutolandTestDir("combined_draws_each");
+  const nlohmann::json filled_first = RunAutoland(each, dir_each, "");
+  const nlohmann::json& judged_filled = filled_first["draw_selection"]["draws"];
+  // Judged unfilled: the kept draw's backward patterns; judged filled: those and the round's.
+  EXPECT_EQ(selection["draws"][chosen]["patterns"], kept["backward_exploration"]["patterns"]);
+  const int chosen_each = filled_first["draw_selection"]["chosen"].get<int>();
+  EXPECT_EQ(judged_filled[chosen_each]["patterns"],
+            filled_first["combined_exploration"]["patterns"]);
+  ASSERT_GT(filled_first["combined_exploration"]["rounds"][0]["new_patterns"].get<int>(), 0)
+      << "the round added nothing: the case tests nothing";
+  EXPECT_NE(judged_filled, selection["draws"]);
+  // The result is the kept draw's seed trained alone with its fill.
+  AutolandConfig alone = c;
+  alone.draws = 1;
+  alone.seed = selection["draws"][chosen]["seed"].get<std::uint64_t>();
+  const std::string dir_alone = AutolandTestDir("combined_draws_alone");
+  const nlohmann::json single = RunAutoland(alone, dir_alone, "");
+  EXPECT_EQ(single["combined_exploration"], kept["combined_exploration"]);
+  EXPECT_EQ(RbfNetwork::Load(dir_alone + "/value_function.txt").parameters(),
+            RbfNetwork::Load(dir + "/value_function.txt").parameters());
+  EXPECT_EQ(single["outcomes"], kept["outcomes"]);
+  // And with one draw, kept and each are the same training.
+  alone.combined_draws = "each";
+  const nlohmann::json single_each = RunAutoland(alone, dir_each, "");
+  EXPECT_EQ(single_each["combined_exploration"], single["combined_exploration"]);
+  EXPECT_EQ(RbfNetwork::Load(dir_each + "/value_function.txt").parameters(),
+            RbfNetwork::Load(dir_alone + "/value_function.txt").parameters());
+  for (const std::string& d : {dir, dir_each, dir_alone}) std::filesystem::remove_all(d);
+}
+
 TEST(AutolandCombinedTest, BadFillKeysAreRefusedByName) {
   std::string error;
   AutolandConfig c;
@@ -186,6 +234,23 @@ TEST(AutolandCombinedTest, BadFillKeysAreRefusedByName) {
       << error;
   c.combined_label = "visited";
   EXPECT_TRUE(c.IsValid(&error)) << error;
+  c = AutolandConfig();
+  c.combined_draws = "all";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_draws is 'all', expected each or kept"), std::string::npos)
+      << error;
+  c.combined_draws = "kept";
+  EXPECT_TRUE(c.IsValid(&error)) << error;
+  c.exploration = "backward";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_draws=kept needs exploration=combined"), std::string::npos)
+      << error;
+  c.exploration = "combined";
+  c.draw_combine = "max";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("combined_draws=kept needs exploration=combined and draw_combine=best"),
+            std::string::npos)
+      << error;
 }
 
 TEST(AutolandCombinedTest, FailedStatesNearKeepsZerosOnlyWhereTheLandedNeuronsAreDense) {
