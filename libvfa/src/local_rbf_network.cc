@@ -197,9 +197,8 @@ RbfNetwork LocalRbfIndex::Local(const Box& region) const {
   std::vector<int> kept;
   kept.reserve(count);
   for (std::size_t w = 0; w < marks.size(); ++w) {
-    if (marks[w] == 0) continue;
-    for (int b = 0; b < 64; ++b) {
-      if ((marks[w] >> b) & 1) kept.push_back(static_cast<int>(w * 64) + b);
+    for (std::uint64_t bits = marks[w]; bits != 0; bits &= bits - 1) {
+      kept.push_back(static_cast<int>(w * 64) + __builtin_ctzll(bits));
     }
   }
   return Assemble(*network_, kept, any_threshold_,
