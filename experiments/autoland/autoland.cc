@@ -280,7 +280,9 @@ nlohmann::json RunAutoland(const AutolandConfig& config, const std::string& out_
                                                &draw->fit_info);
       AddSeconds(&seconds, "combined_exploration", t);
     };
-    const bool fill_kept = config.exploration == "combined" && config.combined_draws == "kept";
+    // combined_draws=kept under draw_combine=max keeps, and so fills, every draw.
+    const bool fill_kept = config.exploration == "combined" && config.combined_draws == "kept" &&
+                           config.draw_combine == "best";
     // Stages 2 and 3 with one seed: a training draw (option draws trains several).
     const TrainDraw train = [&](std::uint64_t seed, const DrawRecipe& recipe) {
       const AutolandConfig c = draw_config(seed, recipe);

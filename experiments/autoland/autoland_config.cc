@@ -181,9 +181,6 @@ bool AutolandConfig::IsValid(std::string* error) const {
            "episodes' states)";
   } else if (!one_of(combined_draws, {"each", "kept"})) {
     out << "combined_draws is '" << combined_draws << "', expected each or kept";
-  } else if (combined_draws == "kept" && (exploration != "combined" || draw_combine != "best")) {
-    out << "combined_draws=kept needs exploration=combined and draw_combine=best (one draw is "
-           "kept and filled)";
   } else if (trajectories < 1) {
     out << "trajectories is " << trajectories << ", expected >= 1";
   } else if (max_steps_back < 1) {

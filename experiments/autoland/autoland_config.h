@@ -106,10 +106,12 @@ struct AutolandConfig {
   /// visited arm mended pair 1's near, high, fast corner but spread zeros everywhere). 0: every
   /// failed state (session 7's visited).
   double combined_zeros_near_fill = 0.0;
-  /// exploration=combined with training draws: each (every draw is filled, then judged) or kept
-  /// (the judge chooses among the unfilled draws and only the kept one is filled: one round and
-  /// refit instead of one per candidate; session 34).
-  std::string combined_draws = "each";
+  /// exploration=combined with training draws: kept (the default since session 35: the judge
+  /// chooses among the unfilled draws and only the draws it keeps are filled, one round and refit
+  /// instead of one per candidate under draw_combine=best, every draw under draw_combine=max;
+  /// session 34) or each (every draw is filled, then judged; sessions 31-34). Without the fill
+  /// (exploration other than combined) the two are the same.
+  std::string combined_draws = "kept";
   /// Backward trajectories (restarts from target states). 8000 since session 13 (4000 since
   /// session 7, 2000 before): with the box projection data the start region's corners near and
   /// fast starts fly from are covered only by the larger populations (docs/autoland.md).
@@ -142,10 +144,12 @@ struct AutolandConfig {
   /// backward_inverse=refined: accepted round-trip residual per dimension, in widths of the
   /// task's state box.
   double refine_tolerance = 1e-4;
-  /// Gaussian noise added to every backward predecessor: "" (off, the default) or five standard
-  /// deviations "d_x,d_h,alpha,V_x,V_h" in paper units (km, km, deg, km/h, km/h), all >= 0
-  /// (session 23, docs/autoland_sessions.md, "Noise in the backward steps").
-  std::string backward_noise;
+  /// Gaussian noise added to the backward predecessors of the draws draw_noise gives it to: ""
+  /// (off) or five standard deviations "d_x,d_h,alpha,V_x,V_h" in paper units (km, km, deg,
+  /// km/h, km/h), all >= 0 (session 23, docs/autoland_sessions.md, "Noise in the backward
+  /// steps"). The default since session 35 is level A, about pair 1's held-out P- RMSE, which
+  /// with draw_noise=both goes to half of the judge's candidates; "" before.
+  std::string backward_noise = "0.001,0.001,0.1,1,3";
   std::string keep = "all";       ///< all | start-region (only trajectories that enter it).
   int retries = 5;                ///< New random actions tried before a trajectory ends.
   int backtrack_steps = 1;        ///< On a dead end, back up this many states and explore anew.
@@ -212,8 +216,10 @@ struct AutolandConfig {
   /// noisy half trains only if the best noiseless draw scores below extra_draws_below x
   /// draw_runs, so a run the judge trusts costs nothing more; session 27). odd, both and doubt
   /// need backward_noise, draw_combine=best and draw_inverse=same; odd needs draws >= 2, both
-  /// and doubt extra_draws=0.
-  std::string draw_noise = "all";
+  /// and doubt extra_draws=0. The default since session 35 is both (with combined_draws=kept;
+  /// docs/autoland_sessions.md, "Noisy candidates judged before the fill"); all before, which
+  /// with backward_noise="" is the noiseless draws of sessions 16-34.
+  std::string draw_noise = "both";
   double draw_margin = 0.1;  ///< draw_score=margin: the share of each extent, in [0, 0.5).
   /// More draws where the judge doubts (session 20; 0, the default, is off): if the best of the
   /// `draws` draws scores below extra_draws_below x draw_runs, draws `draws` to `draws` +
@@ -404,8 +410,8 @@ struct AutolandConfig {
              "combined_label=visited: a failed episode's state becomes a pattern only where the "
              "round's landed states' neurons are at least this dense (0 = every failed state)");
     a->Visit("combined_draws", &combined_draws,
-             "exploration=combined: each (every training draw is filled before the judge) or "
-             "kept (only the draw the judge keeps is filled)");
+             "exploration=combined: kept (only the draws the judge keeps are filled) or each "
+             "(every training draw is filled before the judge)");
     a->Visit("trajectories", &trajectories, "backward trajectories from target states");
     a->Visit("max_steps_back", &max_steps_back, "K: longest backward trajectory");
     a->Visit("gamma", &gamma, "discount of eq. 2 (V = gamma^k)");

@@ -98,7 +98,7 @@ TEST(AutolandCombinedTest, PatternsWhereThinKeepsTheStatesBelowTheFill) {
 }
 
 TEST(AutolandCombinedTest, TheFillOnlyFiltersAndThinStartsFly) {
-  AutolandConfig c = ReducedDefaults(1200, 2);
+  AutolandConfig c = NoiselessDraws(ReducedDefaults(1200, 2));  // one training, filled
   c.combined_epsilon = 0.0;
   c.combined_episodes = 6;
   c.combined_starts = "uniform";
@@ -143,6 +143,7 @@ TEST(AutolandCombinedTest, CombinedRoundsRunInsideDrawsWithAndWithoutNoise) {
   c.draw_runs = 4;
   c.backward_noise = "0.001,0.001,0.1,1,3";
   c.draw_noise = "both";
+  c.combined_draws = "each";
   const std::string dir = AutolandTestDir("combined_draw_noise");
   const nlohmann::json r = RunAutoland(c, dir, "");
   const nlohmann::json& draws = r["draw_selection"]["draws"];
@@ -154,7 +155,8 @@ TEST(AutolandCombinedTest, CombinedRoundsRunInsideDrawsWithAndWithoutNoise) {
 }
 
 TEST(AutolandCombinedTest, CombinedDrawsKeptFillsOnlyTheDrawTheJudgeKeepsBeforeAnyFill) {
-  // As TheFillOnlyFiltersAndThinStartsFly's unfiltered run, whose round lands greedy episodes.
+  // As TheFillOnlyFiltersAndThinStartsFly's unfiltered run, whose round lands greedy episodes,
+  // with the default draw_noise=both's four candidates.
   AutolandConfig c = ReducedDefaults(1200, 2);
   c.combined_episodes = 6;
   c.combined_starts = "uniform";
@@ -165,7 +167,7 @@ TEST(AutolandCombinedTest, CombinedDrawsKeptFillsOnlyTheDrawTheJudgeKeepsBeforeA
   const std::string dir = AutolandTestDir("combined_draws_kept");
   const nlohmann::json kept = RunAutoland(c, dir, "");
   const nlohmann::json& selection = kept["draw_selection"];
-  ASSERT_EQ(selection["draws"].size(), 2u) << selection.dump();
+  ASSERT_EQ(selection["draws"].size(), 4u) << selection.dump();
   const int chosen = selection["chosen"].get<int>();
   ASSERT_EQ(kept["combined_exploration"]["rounds"].size(), 1u);
   // The judge saw the draws unfilled: with every draw filled first it judges other models.
@@ -182,10 +184,12 @@ TEST(AutolandCombinedTest, CombinedDrawsKeptFillsOnlyTheDrawTheJudgeKeepsBeforeA
   ASSERT_GT(filled_first["combined_exploration"]["rounds"][0]["new_patterns"].get<int>(), 0)
       << "the round added nothing: the case tests nothing";
   EXPECT_NE(judged_filled, selection["draws"]);
-  // The result is the kept draw's seed trained alone with its fill.
+  // The result is the kept draw's seed and noise trained alone with its fill.
   AutolandConfig alone = c;
   alone.draws = 1;
   alone.seed = selection["draws"][chosen]["seed"].get<std::uint64_t>();
+  alone.draw_noise = "all";
+  alone.backward_noise = selection["draws"][chosen]["backward_noise"].get<std::string>();
   const std::string dir_alone = AutolandTestDir("combined_draws_alone");
   const nlohmann::json single = RunAutoland(alone, dir_alone, "");
   EXPECT_EQ(single["combined_exploration"], kept["combined_exploration"]);
@@ -239,18 +243,16 @@ TEST(AutolandCombinedTest, BadFillKeysAreRefusedByName) {
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("combined_draws is 'all', expected each or kept"), std::string::npos)
       << error;
+  // kept, the default, holds beside every exploration and draw_combine: without the fill it
+  // changes nothing, and under draw_combine=max every draw is kept and filled.
   c.combined_draws = "kept";
   EXPECT_TRUE(c.IsValid(&error)) << error;
   c.exploration = "backward";
-  EXPECT_FALSE(c.IsValid(&error));
-  EXPECT_NE(error.find("combined_draws=kept needs exploration=combined"), std::string::npos)
-      << error;
+  EXPECT_TRUE(c.IsValid(&error)) << error;
   c.exploration = "combined";
   c.draw_combine = "max";
-  EXPECT_FALSE(c.IsValid(&error));
-  EXPECT_NE(error.find("combined_draws=kept needs exploration=combined and draw_combine=best"),
-            std::string::npos)
-      << error;
+  c.draw_noise = "all";
+  EXPECT_TRUE(c.IsValid(&error)) << error;
 }
 
 TEST(AutolandCombinedTest, FailedStatesNearKeepsZerosOnlyWhereTheLandedNeuronsAreDense) {
@@ -277,7 +279,7 @@ TEST(AutolandCombinedTest, FailedStatesNearKeepsZerosOnlyWhereTheLandedNeuronsAr
 TEST(AutolandCombinedTest, ZerosNearTheFillAreASubsetOfTheVisitedZeros) {
   // combined_label=visited end to end, with every failed state, with those near the landed
   // states' neurons, and with none (a density no state reaches).
-  AutolandConfig c = ReducedDefaults(1200, 2);
+  AutolandConfig c = NoiselessDraws(ReducedDefaults(1200, 2));  // one training, filled
   c.exploration = "combined";
   c.combined_label = "visited";
   c.combined_episodes = 6;

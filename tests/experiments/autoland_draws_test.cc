@@ -38,10 +38,11 @@ TEST(AutolandDrawsTest, TheJudgesPlantIsTheMethodsPPlusUnlessTheSimulatorIsAsked
 }
 
 TEST(AutolandDrawsTest, DrawsKeepTheFirstDrawThatLandsMostTrainingStarts) {
-  // The default pipeline (one neuron per pattern, value iteration) on the true projections with
-  // 600 backward trajectories in 3 islands: few landings, but not the same for every draw.
+  // The default pipeline (one neuron per pattern, value iteration) with noiseless draws on the
+  // true projections and 600 backward trajectories in 3 islands: few landings, but not the same
+  // for every draw.
   // Measured: 0, 0 and 1 of 20 training starts landed, so draw 2 is chosen.
-  AutolandConfig config = ReducedDefaults(600, 6);
+  AutolandConfig config = NoiselessDraws(ReducedDefaults(600, 6));
   config.draws = 3;
   config.draw_runs = 20;
   const std::string dir = AutolandTestDir("draws");
@@ -108,7 +109,7 @@ TEST(AutolandDrawsTest, ExtraDrawsAndDoubtTrainOnlyWhenTheBestDrawScoresBelowThe
   // 2000 backward trajectories on the true projections. Measured: draws 0, 1 and 2 land 10, 3
   // and 11 of 20 training starts. The same two regular draws decide whether draw_noise=doubt
   // trains its noisy candidates.
-  AutolandConfig config = ReducedDefaults(2000, 6);
+  AutolandConfig config = NoiselessDraws(ReducedDefaults(2000, 6));
   config.draws = 2;
   config.draw_runs = 20;
   config.extra_draws = 1;
@@ -182,7 +183,7 @@ TEST(AutolandDrawsTest, DrawInverseBothJudgesEachSeedWithTheLearnedAndTheRefined
   // draw_inverse=both with one draw seed: two candidates, the learned P- first. On the true
   // projections the refined inverse is the true one again (it already round-trips), so both
   // candidates are the same training and the tie keeps the first.
-  AutolandConfig config = ReducedDefaults(300, 4);
+  AutolandConfig config = NoiselessDraws(ReducedDefaults(300, 4));
   config.draw_inverse = "both";
   config.draw_runs = 10;
   const std::string dir = AutolandTestDir("draw_inverse");
@@ -218,7 +219,7 @@ TEST(AutolandDrawsTest, DrawInverseBothJudgesEachSeedWithTheLearnedAndTheRefined
 TEST(AutolandDrawsTest, DrawCombineMaxKeepsEveryDrawAndLoadReadsThemAll) {
   // draw_combine=max: two draws, no judging flights, both value functions saved; each is the
   // training of its seed alone, and --load flies the same maximum again.
-  AutolandConfig config = ReducedDefaults(300, 6);
+  AutolandConfig config = NoiselessDraws(ReducedDefaults(300, 6));
   config.draws = 2;
   config.draw_combine = "max";
   const std::string dir = AutolandTestDir("draws_max");
@@ -304,7 +305,7 @@ TEST(AutolandDrawsTest, DrawNoiseOddAndBothMixDrawsWithoutNoiseAndWithIt) {
   // noiseless run's two draws and then the noisy run's two, so the judge chooses among them.
   // (draw_noise=doubt's runs are in the extra draws' test, whose draws land some starts.)
   const std::string level = "0.001,0.001,0.1,1,3";
-  AutolandConfig config = ReducedDefaults(300, 4);
+  AutolandConfig config = NoiselessDraws(ReducedDefaults(300, 4));
   config.draws = 2;
   config.draw_runs = 10;
   int both_chosen = -1;

@@ -37,15 +37,15 @@ AutolandConfig SmallConfig() {
   c.rounds = 2;
   c.max_neurons = 120;
   c.traces = 2;
-  c.draws = 1;  // One training; the draws test below covers the selection.
-  return c;
+  c.draws = 1;  // One training; the draws tests cover the selection and the noisy candidates.
+  return NoiselessDraws(c);
 }
 
 // Tiny learned pairs (600 box transitions, 6 hidden units, 5 epochs): the networks are poor, but
 // what the tests using them check is which networks the method trains and uses, not how well
 // they land.
 AutolandConfig TinyLearnedPairs() {
-  AutolandConfig config = ReducedDefaults(60, 3);
+  AutolandConfig config = NoiselessDraws(ReducedDefaults(60, 3));  // one training
   config.projection = "learned";
   config.projections.samples = 600;
   config.projections.test_samples = 100;
@@ -321,6 +321,7 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("draw_combine is 'mean'"), std::string::npos) << error;
   c.draw_combine = "max";
+  c.draw_noise = "all";  // The default, both, needs draw_combine=best.
   c.value_average = "normalized";
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("draw_combine=max needs value_average=sum"), std::string::npos) << error;
@@ -350,6 +351,7 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("projection=true has no learned pairs"), std::string::npos) << error;
   c = SmallConfig();
+  c.draw_noise = "all";  // The default, both, needs extra_draws=0.
   c.extra_draws = -1;
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("extra_draws is -1"), std::string::npos) << error;

@@ -234,8 +234,9 @@ AutolandConfig Reduced() {
   c.max_neurons = 60;
   c.traces = 0;
   c.baselines = false;
-  c.draws = 1;  // These tests compare one exploration's patterns; draws has its own test.
-  return c;
+  // These tests compare one exploration's patterns; draws and their noise have tests of their own.
+  c.draws = 1;
+  return NoiselessDraws(c);
 }
 
 // The patterns.csv of `c` run end to end in a scratch directory (removed again).

@@ -28,6 +28,15 @@ inline AutolandConfig ReducedDefaults(int trajectories, int runs) {
   return c;
 }
 
+/// `c` with the draws of sessions 16-34, none with backward noise (since session 35 the default
+/// draw_noise=both gives half of the candidates backward_noise), for the tests of draw keys that
+/// the noise does not concern.
+inline AutolandConfig NoiselessDraws(AutolandConfig c) {
+  c.draw_noise = "all";
+  c.backward_noise.clear();
+  return c;
+}
+
 /// An empty path for a test's output, vfa_autoland_test_<name> under the system's temporary
 /// directory (removed if it exists); each test uses names of its own.
 inline std::string AutolandTestDir(const std::string& name) {
