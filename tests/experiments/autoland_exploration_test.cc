@@ -560,7 +560,9 @@ TEST(AutolandExplorationTest, TheDefaultPipelineLandsOnAReducedConfiguration) {
   // (docs/autoland.md). The bound is midway between the two sums, so a stage that stops working
   // (exploration, labels, the backups, the fill, the greedy policy) shows as fewer landings than
   // it. With the fill as the default (session 31; ReducedDefaults flies 20 of its episodes):
-  // 20 / 2 / 29 (51) and 7 / 17 / 2 (26) without value iteration.
+  // 20 / 2 / 29 (51) and 7 / 17 / 2 (26) without value iteration. With session 35's defaults
+  // (one draw seed is two candidates, without and with backward noise, and the judge keeps one):
+  // 4 / 17 / 29 (50) and 22 / 17 / 2 (41).
   const std::string dir = AutolandTestDir("exploration_default_pipeline");
   int landed = 0, plain_landed = 0;
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
