@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "autoland/autoland.h"
+#include "autoland/autoland_draws.h"
 #include "autoland/autoland_exploration.h"
 #include "autoland_reduced_defaults.h"
 #include "vfa/rbf_network.h"
@@ -203,6 +204,35 @@ TEST(AutolandCombinedTest, CombinedDrawsKeptFillsOnlyTheDrawTheJudgeKeepsBeforeA
   EXPECT_EQ(RbfNetwork::Load(dir_each + "/value_function.txt").parameters(),
             RbfNetwork::Load(dir_alone + "/value_function.txt").parameters());
   for (const std::string& d : {dir, dir_each, dir_alone}) std::filesystem::remove_all(d);
+}
+
+TEST(AutolandCombinedTest, CombinedDrawsKeptUnderDrawCombineMaxFillsEveryDraw) {
+  // Under draw_combine=max every draw is kept, so kept fills each draw as each does: the same
+  // networks, draw for draw, from a round that adds patterns.
+  AutolandConfig c = NoiselessDraws(ReducedDefaults(1200, 2));
+  c.combined_episodes = 6;
+  c.combined_starts = "uniform";
+  c.combined_fill = 0.0;
+  c.draws = 2;
+  c.draw_combine = "max";
+  c.combined_draws = "kept";
+  const std::string dir = AutolandTestDir("combined_draws_kept_max");
+  const nlohmann::json kept = RunAutoland(c, dir, "");
+  ASSERT_TRUE(kept.contains("combined_exploration") && kept["combined_exploration"].is_object())
+      << "no draw was filled";
+  ASSERT_GT(kept["combined_exploration"]["rounds"][0]["new_patterns"].get<int>(), 0)
+      << "the round added nothing: the case tests nothing";
+  c.combined_draws = "each";
+  const std::string dir_each = AutolandTestDir("combined_draws_each_max");
+  const nlohmann::json each = RunAutoland(c, dir_each, "");
+  EXPECT_EQ(kept["draw_selection"]["draws"], each["draw_selection"]["draws"]);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(RbfNetwork::Load(dir + "/" + DrawValueFunctionFile(k)).parameters(),
+              RbfNetwork::Load(dir_each + "/" + DrawValueFunctionFile(k)).parameters())
+        << "draw " << k;
+  }
+  EXPECT_EQ(kept["outcomes"], each["outcomes"]);
+  for (const std::string& d : {dir, dir_each}) std::filesystem::remove_all(d);
 }
 
 TEST(AutolandCombinedTest, BadFillKeysAreRefusedByName) {

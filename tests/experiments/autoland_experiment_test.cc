@@ -321,7 +321,6 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("draw_combine is 'mean'"), std::string::npos) << error;
   c.draw_combine = "max";
-  c.draw_noise = "all";  // The default, both, needs draw_combine=best.
   c.value_average = "normalized";
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("draw_combine=max needs value_average=sum"), std::string::npos) << error;
@@ -351,7 +350,6 @@ TEST(AutolandExperimentTest, RejectsBadConfigurationsNamingTheKey) {
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("projection=true has no learned pairs"), std::string::npos) << error;
   c = SmallConfig();
-  c.draw_noise = "all";  // The default, both, needs extra_draws=0.
   c.extra_draws = -1;
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_NE(error.find("extra_draws is -1"), std::string::npos) << error;
